@@ -1,0 +1,1 @@
+"""Schedulers for many-camera robots, RL baselines, and the SOM team planner."""

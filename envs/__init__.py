@@ -1,0 +1,1 @@
+"""Simulated world: robot model, depth cameras, ray casting, occupancy map and Gymnasium environments."""

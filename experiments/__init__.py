@@ -1,0 +1,1 @@
+"""Command-line experiments (``python -m experiments.NAME``) that reproduce the papers' results."""

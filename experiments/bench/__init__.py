@@ -1,0 +1,1 @@
+"""Performance benchmarks; each prints its headline figure last as ``metric=value``."""

@@ -1,0 +1,1 @@
+"""Many-sensor placement: candidates, tasks, coverage, symmetry, NSGA-II and design files."""
