@@ -1,0 +1,1 @@
+"""Package data: the shipped robot URDF and its generator."""
