@@ -1,0 +1,251 @@
+"""Dense probabilistic occupancy map (SPEC §3) with the paper's mapping metrics.
+
+The map is a cube of log-odds voxels (float32) in the world frame, prior P = 0.5 everywhere.
+Each call to :meth:`OccupancyMap.insert_point_cloud` integrates one camera's cloud: endpoint
+voxels get an occupied update from the sensor model, voxels crossed before them a free update,
+each voxel at most once per cloud with hits winning over free (OctoMap's semantics), with
+clamping. The map keeps its total entropy (bits) and surface count up to date incrementally:
+
+- map entropy ``IG_t = Σ_i H(P_t(m_i))`` in bits ([P] eq. 18),
+- surface coverage ``SC_t = #{i : P_t(m_i) ≥ P_occ}`` ([P] eq. 20).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from envs.sensor_model import SensorModel, log_odds_entropy_bits
+from envs.voxel_kernels import apply_marks, mark_cloud
+
+INVALID_POINT_POLICIES = ("skip", "raise")
+
+
+@dataclass(frozen=True)
+class InsertionResult:
+    """What one cloud insertion did.
+
+    Attributes:
+        n_points: points given.
+        n_skipped: points dropped because a coordinate was NaN or infinite.
+        n_free_updates: voxels that received a free update.
+        n_hit_updates: voxels that received an occupied update.
+        entropy_change: change of the map entropy in bits (negative means information gained).
+        surface_change: change of the surface count SC.
+    """
+
+    n_points: int
+    n_skipped: int
+    n_free_updates: int
+    n_hit_updates: int
+    entropy_change: float
+    surface_change: int
+
+
+def _as_point(value: ArrayLike, name: str) -> NDArray[np.float64]:
+    point = np.asarray(value, dtype=np.float64)
+    if point.shape != (3,):
+        raise ValueError(f"{name} must have shape (3,), got {point.shape}")
+    if not np.all(np.isfinite(point)):
+        raise ValueError(f"{name} must be finite, got {point}")
+    return point
+
+
+class OccupancyMap:
+    """Dense log-odds occupancy grid.
+
+    Args:
+        center: (3,) world position in metres the cube is centred on (the grid's minimum corner
+            is snapped to a multiple of the resolution, so voxels align with OctoMap's keys).
+        size: edge length(s) of the mapped box in metres, a scalar for a cube or (3,).
+        sensor_model: inverse sensor model; its ``resolution`` is the voxel edge δ in metres.
+    """
+
+    def __init__(
+        self,
+        center: ArrayLike = (0.0, 0.0, 0.0),
+        size: float | ArrayLike = 15.0,
+        sensor_model: SensorModel | None = None,
+    ) -> None:
+        self.sensor_model = sensor_model if sensor_model is not None else SensorModel()
+        res = self.sensor_model.resolution
+        center_arr = _as_point(center, "center")
+        size_arr = np.broadcast_to(np.asarray(size, dtype=np.float64), (3,)).copy()
+        if not np.all(np.isfinite(size_arr) & (size_arr >= res)):
+            raise ValueError(f"size must be >= resolution ({res} m) on every axis, got {size_arr}")
+        shape = np.maximum(np.round(size_arr / res).astype(np.int64), 1)
+        n_voxels = int(np.prod(shape))
+        if n_voxels > 2**31 - 1:
+            raise ValueError(
+                f"size {size_arr} m at resolution {res} m gives {n_voxels} voxels; "
+                "use a coarser resolution or a smaller box (at most 2^31 - 1 voxels)"
+            )
+        self.shape: tuple[int, int, int] = (int(shape[0]), int(shape[1]), int(shape[2]))
+        self._shape_arr = shape
+        self.grid_origin: NDArray[np.float64] = np.round((center_arr - shape * res / 2) / res) * res
+        self._log_odds = np.zeros(n_voxels, dtype=np.float32)
+        self._marks = np.zeros(n_voxels, dtype=np.uint8)
+        self._entropy = float(n_voxels)
+        self._surface = 0
+
+    # ----------------------------------------------------------------------------- geometry
+    @property
+    def resolution(self) -> float:
+        """Voxel edge length δ in metres."""
+        return self.sensor_model.resolution
+
+    @property
+    def n_voxels(self) -> int:
+        return self._log_odds.size
+
+    @property
+    def bounds(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """World-frame minimum and maximum corners of the grid, metres."""
+        return self.grid_origin.copy(), self.grid_origin + self._shape_arr * self.resolution
+
+    def world_to_index(self, points: ArrayLike) -> NDArray[np.int64]:
+        """(N, 3) voxel indices of world points (N, 3); out-of-grid points get -1 rows."""
+        pts = np.asarray(points, dtype=np.float64).reshape(-1, 3)
+        idx = np.floor((pts - self.grid_origin) / self.resolution).astype(np.int64)
+        outside = np.any((idx < 0) | (idx >= self._shape_arr), axis=1) | ~np.all(
+            np.isfinite(pts), axis=1
+        )
+        idx[outside] = -1
+        return idx
+
+    def index_to_world(self, indices: ArrayLike) -> NDArray[np.float64]:
+        """World-frame centres (N, 3) in metres of voxel indices (N, 3)."""
+        idx = np.asarray(indices, dtype=np.float64).reshape(-1, 3)
+        return self.grid_origin + (idx + 0.5) * self.resolution
+
+    # ------------------------------------------------------------------------------- state
+    @property
+    def log_odds(self) -> NDArray[np.float32]:
+        """Read-only (nx, ny, nz) view of the log-odds grid."""
+        view = self._log_odds.reshape(self.shape).view()
+        view.flags.writeable = False
+        return view
+
+    def probabilities(self) -> NDArray[np.float64]:
+        """(nx, ny, nz) occupancy probabilities."""
+        return 1.0 / (1.0 + np.exp(-self._log_odds.astype(np.float64).reshape(self.shape)))
+
+    @property
+    def entropy(self) -> float:
+        """Map entropy IG_t in bits ([P] eq. 18), kept up to date incrementally."""
+        return self._entropy
+
+    @property
+    def surface_count(self) -> int:
+        """SC_t: number of voxels with P ≥ P_occ ([P] eq. 20)."""
+        return self._surface
+
+    def occupied_mask(self) -> NDArray[np.bool_]:
+        """(nx, ny, nz) mask of voxels with P ≥ P_occ."""
+        threshold = np.float32(self.sensor_model.occupied_threshold_log_odds)
+        return (self._log_odds >= threshold).reshape(self.shape)
+
+    def known_mask(self) -> NDArray[np.bool_]:
+        """(nx, ny, nz) mask of voxels that received at least one net update (L ≠ 0)."""
+        return (self._log_odds != 0).reshape(self.shape)
+
+    def recompute_metrics(self) -> tuple[float, int]:
+        """Entropy (bits) and surface count recomputed from scratch over the whole grid."""
+        entropy = float(np.sum(log_odds_entropy_bits(self._log_odds.astype(np.float64))))
+        return entropy, int(np.count_nonzero(self.occupied_mask()))
+
+    def reset(self) -> None:
+        """Back to the prior P = 0.5 everywhere."""
+        self._log_odds.fill(0.0)
+        self._marks.fill(0)
+        self._entropy = float(self.n_voxels)
+        self._surface = 0
+
+    # ----------------------------------------------------------------------------- updates
+    def insert_point_cloud(
+        self, origin: ArrayLike, points: ArrayLike, invalid_points: str = "skip"
+    ) -> InsertionResult:
+        """Integrate one cloud measured from ``origin``.
+
+        Args:
+            origin: (3,) optical centre in world coordinates, metres; must be finite.
+            points: (N, 3) measured endpoints in world coordinates, metres. N may be 0.
+                Endpoints outside the grid update the free voxels up to the grid boundary and
+                nothing outside it.
+            invalid_points: ``"skip"`` drops points with NaN/inf coordinates (a depth camera's
+                pixels without return); ``"raise"`` rejects such a cloud.
+
+        Returns:
+            The :class:`InsertionResult` of this cloud.
+        """
+        if invalid_points not in INVALID_POINT_POLICIES:
+            raise ValueError(
+                f"invalid_points must be one of {INVALID_POINT_POLICIES}, got {invalid_points!r}"
+            )
+        origin_arr = _as_point(origin, "origin")
+        pts = np.asarray(points, dtype=np.float64)
+        if pts.ndim != 2 or pts.shape[1] != 3:
+            raise ValueError(f"points must have shape (N, 3), got {pts.shape}")
+        finite = np.all(np.isfinite(pts), axis=1)
+        n_skipped = int(pts.shape[0] - np.count_nonzero(finite))
+        if n_skipped and invalid_points == "raise":
+            raise ValueError(
+                f"points contains {n_skipped} of {pts.shape[0]} rows with NaN or inf coordinates"
+            )
+        if n_skipped:
+            pts = pts[finite]
+        pts = np.ascontiguousarray(pts)
+        if pts.shape[0] == 0:
+            return InsertionResult(int(finite.size), n_skipped, 0, 0, 0.0, 0)
+        box = self._touched_box(origin_arr, pts)
+        if box is None:
+            return InsertionResult(int(finite.size), n_skipped, 0, 0, 0.0, 0)
+        model = self.sensor_model
+        mark_cloud(
+            self._marks, origin_arr, pts, self.grid_origin, model.resolution, self._shape_arr
+        )
+        d_entropy, d_surface, n_free, n_hit = apply_marks(
+            self._log_odds,
+            self._marks,
+            box[0],
+            box[1],
+            self._shape_arr,
+            origin_arr,
+            self.grid_origin,
+            model.resolution,
+            model.free_log_odds,
+            model.clamp_min_log_odds,
+            model.clamp_max_log_odds,
+            model.occupied_threshold_log_odds,
+            model.gaussian,
+            model.axial_noise_coefficient,
+            model.fixed_hit_probability,
+            model.clamp_max,
+        )
+        self._entropy += d_entropy
+        self._surface += int(d_surface)
+        return InsertionResult(
+            int(finite.size), n_skipped, int(n_free), int(n_hit), float(d_entropy), int(d_surface)
+        )
+
+    def _touched_box(
+        self, origin: NDArray[np.float64], points: NDArray[np.float64]
+    ) -> tuple[NDArray[np.int64], NDArray[np.int64]] | None:
+        """Inclusive voxel-index box containing every voxel the cloud's rays can touch.
+
+        Each ray is the segment from ``origin`` to its point, so the box of the origin and the
+        points, clipped to the grid, contains all of them. None when it misses the grid.
+        """
+        lo = np.minimum(points.min(axis=0), origin)
+        hi = np.maximum(points.max(axis=0), origin)
+        grid_lo, grid_hi = self.bounds
+        if np.any(hi < grid_lo) or np.any(lo > grid_hi):
+            return None
+        box_lo = np.floor((np.maximum(lo, grid_lo) - self.grid_origin) / self.resolution)
+        box_hi = np.floor((np.minimum(hi, grid_hi) - self.grid_origin) / self.resolution)
+        last = self._shape_arr - 1
+        box_lo = np.clip(box_lo.astype(np.int64), 0, last)
+        box_hi = np.clip(box_hi.astype(np.int64), 0, last)
+        return box_lo, box_hi

@@ -1,0 +1,260 @@
+"""Compiled voxel kernels of the dense occupancy grid: ray traversal and point-cloud insertion.
+
+Grid convention: voxel ``(i, j, k)`` covers ``origin + res·[i, i+1) × [j, j+1) × [k, k+1)`` metres
+in the world frame; arrays are C-ordered with shape ``(nx, ny, nz)`` and the kernels work on their
+flat views, ``flat = (i·ny + j)·nz + k``.
+
+Insertion is the two-pass scheme of SPEC §3. Pass one marks voxels in a byte grid in parallel over
+rays: first every traversed voxel as free, then every endpoint voxel as hit, so a hit always wins
+and each voxel collects at most one mark per cloud. Pass two walks the touched box once, applies
+each marked voxel's log-odds update with clamping, clears its mark and sums the metric changes.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit, prange
+
+from envs.sensor_model import endpoint_hit_probability, log_odds_entropy_bits
+
+UNMARKED = np.uint8(0)
+FREE = np.uint8(1)
+HIT = np.uint8(2)
+
+
+@njit(cache=True, inline="always")
+def _clip_axis(p0: float, d: float, size: float, t0: float, t1: float) -> tuple[float, float]:
+    """Slab clipping of ``p0 + t·d`` to ``[0, size]`` on one axis; returns the new (t0, t1)."""
+    if d == 0.0:
+        if p0 < 0.0 or p0 > size:
+            return 1.0, 0.0
+        return t0, t1
+    ta = (0.0 - p0) / d
+    tb = (size - p0) / d
+    if ta > tb:
+        ta, tb = tb, ta
+    return max(t0, ta), min(t1, tb)
+
+
+@njit(cache=True, inline="always")
+def _axis_setup(s: float, e: float, first: int, last: int) -> tuple[int, float, float]:
+    """Steps left, first crossing parameter and crossing spacing on one axis (grid units).
+
+    An axis with no steps left gets an infinite crossing parameter, so it is never chosen.
+    """
+    n = abs(last - first)
+    d = abs(e - s)
+    if n == 0:
+        return 0, np.inf, np.inf
+    if d == 0.0:
+        # Rounding put the end voxel one off along an axis the segment does not move on:
+        # step it after every real crossing.
+        return n, 1e300, 0.0
+    boundary = first + 1.0 - s if last > first else s - first
+    return n, boundary / d, 1.0 / d
+
+
+@njit(cache=True)
+def traverse_segment(
+    start: np.ndarray,
+    end: np.ndarray,
+    grid_origin: np.ndarray,
+    resolution: float,
+    shape: np.ndarray,
+    out: np.ndarray,
+) -> tuple[int, bool]:
+    """Flat indices of the voxels crossed by the world segment ``start → end``, in order.
+
+    Amanatides–Woo traversal, 6-connected, from the voxel containing the clipped start to the
+    voxel containing the clipped end. Each axis steps exactly as often as its index differs
+    between the two, so the walk ends in the end voxel whatever the rounding.
+
+    Args:
+        start, end: (3,) world points in metres.
+        grid_origin: (3,) world position of the grid's minimum corner, metres.
+        resolution: voxel edge in metres.
+        shape: (3,) int64 voxel counts ``(nx, ny, nz)``.
+        out: (M,) int64 buffer for flat voxel indices ``(i·ny + j)·nz + k``; the walk stops
+            when it is full (``M ≥ nx + ny + nz`` always suffices).
+
+    Returns:
+        ``(count, end_inside)``: number of voxels written to ``out`` and whether ``end`` lies in
+        the grid (then the last voxel written is the one containing ``end``).
+    """
+    nx, ny, nz = shape[0], shape[1], shape[2]
+    x0 = (start[0] - grid_origin[0]) / resolution
+    y0 = (start[1] - grid_origin[1]) / resolution
+    z0 = (start[2] - grid_origin[2]) / resolution
+    x1 = (end[0] - grid_origin[0]) / resolution
+    y1 = (end[1] - grid_origin[1]) / resolution
+    z1 = (end[2] - grid_origin[2]) / resolution
+    end_inside = 0.0 <= x1 < nx and 0.0 <= y1 < ny and 0.0 <= z1 < nz
+    dx, dy, dz = x1 - x0, y1 - y0, z1 - z0
+    t0, t1 = _clip_axis(x0, dx, nx, 0.0, 1.0)
+    t0, t1 = _clip_axis(y0, dy, ny, t0, t1)
+    t0, t1 = _clip_axis(z0, dz, nz, t0, t1)
+    if t0 > t1:
+        return 0, False
+    sx, sy, sz = x0 + t0 * dx, y0 + t0 * dy, z0 + t0 * dz
+    ex, ey, ez = x0 + t1 * dx, y0 + t1 * dy, z0 + t1 * dz
+    ix = min(max(int(math.floor(sx)), 0), nx - 1)
+    iy = min(max(int(math.floor(sy)), 0), ny - 1)
+    iz = min(max(int(math.floor(sz)), 0), nz - 1)
+    lx = min(max(int(math.floor(ex)), 0), nx - 1)
+    ly = min(max(int(math.floor(ey)), 0), ny - 1)
+    lz = min(max(int(math.floor(ez)), 0), nz - 1)
+    rx, tx, dtx = _axis_setup(sx, ex, ix, lx)
+    ry, ty, dty = _axis_setup(sy, ey, iy, ly)
+    rz, tz, dtz = _axis_setup(sz, ez, iz, lz)
+    step_x = ny * nz if lx >= ix else -ny * nz
+    step_y = nz if ly >= iy else -nz
+    step_z = 1 if lz >= iz else -1
+    flat = (ix * ny + iy) * nz + iz
+    count = min(rx + ry + rz + 1, out.shape[0])
+    for c in range(count):
+        out[c] = flat
+        if tx <= ty and tx <= tz:
+            flat += step_x
+            rx -= 1
+            tx = tx + dtx if rx > 0 else np.inf
+        elif ty <= tz:
+            flat += step_y
+            ry -= 1
+            ty = ty + dty if ry > 0 else np.inf
+        else:
+            flat += step_z
+            rz -= 1
+            tz = tz + dtz if rz > 0 else np.inf
+    return count, end_inside
+
+
+@njit(cache=True, inline="always")
+def _voxel_of(point: np.ndarray, grid_origin: np.ndarray, resolution: float, shape: np.ndarray):
+    """Flat index of the voxel containing ``point`` or -1 when it lies outside the grid."""
+    flat = 0
+    for a in range(3):
+        g = math.floor((point[a] - grid_origin[a]) / resolution)
+        if g < 0 or g >= shape[a]:
+            return -1
+        flat = flat * shape[a] + int(g)
+    return flat
+
+
+@njit(cache=True, parallel=True)
+def mark_cloud(
+    marks: np.ndarray,
+    origin: np.ndarray,
+    points: np.ndarray,
+    grid_origin: np.ndarray,
+    resolution: float,
+    shape: np.ndarray,
+) -> None:
+    """Pass one: mark the free and hit voxels of one cloud in ``marks`` (flat uint8 grid).
+
+    Every voxel a ray crosses before its endpoint voxel is marked FREE (the origin's voxel
+    included, as OctoMap does); then every endpoint voxel inside the grid is marked HIT,
+    overriding FREE. Points with NaN/inf coordinates must have been removed by the caller.
+    """
+    n = points.shape[0]
+    max_len = int(shape[0] + shape[1] + shape[2]) + 3
+    n_chunks = min(n, 64)
+    for chunk in prange(n_chunks):
+        buf = np.empty(max_len, np.int64)
+        for r in range(chunk * n // n_chunks, (chunk + 1) * n // n_chunks):
+            count, end_inside = traverse_segment(
+                origin, points[r], grid_origin, resolution, shape, buf
+            )
+            n_free = count - 1 if end_inside else count
+            for v in range(n_free):
+                flat = buf[v]
+                # Reading first keeps cache lines shared between threads near the origin,
+                # where almost every ray passes through the same voxels.
+                if marks[flat] == UNMARKED:
+                    marks[flat] = FREE
+    for r in prange(n):
+        flat = _voxel_of(points[r], grid_origin, resolution, shape)
+        if flat >= 0:
+            marks[flat] = HIT
+
+
+@njit(cache=True, parallel=True)
+def apply_marks(
+    log_odds: np.ndarray,
+    marks: np.ndarray,
+    box_min: np.ndarray,
+    box_max: np.ndarray,
+    shape: np.ndarray,
+    origin: np.ndarray,
+    grid_origin: np.ndarray,
+    resolution: float,
+    free_log_odds: float,
+    clamp_min: float,
+    clamp_max: float,
+    occupied_threshold: float,
+    gaussian: bool,
+    axial_noise_coefficient: float,
+    fixed_hit_probability: float,
+    clamp_max_probability: float,
+) -> tuple[float, int, int, int]:
+    """Pass two: apply each marked voxel's update once and clear its mark.
+
+    ``box_min``/``box_max`` (inclusive voxel indices) bound every marked voxel. A hit voxel's
+    inverse-sensor probability is evaluated at its centre's range from ``origin``. Log-odds
+    arrays hold float32 values; ``occupied_threshold`` is in log-odds.
+
+    Returns:
+        ``(entropy_change_bits, surface_change, n_free_updates, n_hit_updates)``.
+    """
+    # Compared in float32, the precision the grid stores, so P = P_occ exactly counts.
+    threshold32 = np.float32(occupied_threshold)
+    free_from_prior_entropy = log_odds_entropy_bits(
+        np.float64(np.float32(min(max(free_log_odds, clamp_min), clamp_max)))
+    )
+    d_entropy = 0.0
+    d_surface = 0
+    n_free = 0
+    n_hit = 0
+    stride_y = shape[2]
+    stride_x = shape[1] * shape[2]
+    for i in prange(box_min[0], box_max[0] + 1):
+        for j in range(box_min[1], box_max[1] + 1):
+            row = i * stride_x + j * stride_y
+            for k in range(box_min[2], box_max[2] + 1):
+                flat = row + k
+                mark = marks[flat]
+                if mark == UNMARKED:
+                    continue
+                marks[flat] = UNMARKED
+                old32 = log_odds[flat]
+                old = np.float64(old32)
+                if mark == HIT:
+                    cx = grid_origin[0] + (i + 0.5) * resolution - origin[0]
+                    cy = grid_origin[1] + (j + 0.5) * resolution - origin[1]
+                    cz = grid_origin[2] + (k + 0.5) * resolution - origin[2]
+                    p_hit = endpoint_hit_probability(
+                        math.sqrt(cx * cx + cy * cy + cz * cz),
+                        resolution,
+                        axial_noise_coefficient,
+                        gaussian,
+                        fixed_hit_probability,
+                        clamp_max_probability,
+                    )
+                    new = old + math.log(p_hit / (1.0 - p_hit))
+                    n_hit += 1
+                else:
+                    new = old + free_log_odds
+                    n_free += 1
+                new = min(max(new, clamp_min), clamp_max)
+                stored = np.float32(new)
+                log_odds[flat] = stored
+                if old32 == 0.0 and mark == FREE:
+                    # The commonest update (a free update of a voxel at the prior) has a
+                    # constant entropy change.
+                    d_entropy += free_from_prior_entropy - 1.0
+                else:
+                    old_entropy = 1.0 if old32 == 0.0 else log_odds_entropy_bits(old)
+                    d_entropy += log_odds_entropy_bits(np.float64(stored)) - old_entropy
+                d_surface += int(stored >= threshold32) - int(old32 >= threshold32)
+    return d_entropy, d_surface, n_free, n_hit
