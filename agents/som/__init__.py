@@ -1,0 +1,17 @@
+"""SOM team planner for multi-robot active perception ([S] Best, Faigl, Fitch) and its baselines."""
+
+from agents.som.plan import Plan
+from agents.som.planner import EpochInfo, SOMConfig, SOMPlanner, SOMResult
+from agents.som.problem import Node, PathMode, Problem, Robot
+
+__all__ = [
+    "EpochInfo",
+    "Node",
+    "PathMode",
+    "Plan",
+    "Problem",
+    "Robot",
+    "SOMConfig",
+    "SOMPlanner",
+    "SOMResult",
+]

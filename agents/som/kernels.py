@@ -1,0 +1,360 @@
+"""Compiled (numba) geometry kernels for packed polygon regions.
+
+Regions are packed as ``verts`` (T, 2) float64 world coordinates and ``offsets`` (N + 1,) int64, so
+region ``k`` has vertices ``verts[offsets[k]:offsets[k + 1]]`` (ring implicitly closed). A region
+with a single vertex is a point region (used by the centroid baseline). ``orient[k]`` is +1 for a
+counter-clockwise ring and -1 for a clockwise one, which fixes the inward normal of each edge.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+
+@njit(cache=True)
+def _project(ax: float, ay: float, bx: float, by: float, px: float, py: float):
+    """Closest point of segment ab to p: returns (t, qx, qy, squared distance)."""
+    dx = bx - ax
+    dy = by - ay
+    l2 = dx * dx + dy * dy
+    t = 0.0
+    if l2 > 0.0:
+        t = ((px - ax) * dx + (py - ay) * dy) / l2
+        t = min(1.0, max(0.0, t))
+    qx = ax + t * dx
+    qy = ay + t * dy
+    return t, qx, qy, (px - qx) * (px - qx) + (py - qy) * (py - qy)
+
+
+@njit(cache=True)
+def crossing_inside(px: float, py: float, verts: np.ndarray, s: int, e: int) -> bool:
+    """Even-odd crossing test for polygon verts[s:e]; boundary points may go either way."""
+    inside = False
+    j = e - 1
+    for i in range(s, e):
+        yi = verts[i, 1]
+        yj = verts[j, 1]
+        if (yi > py) != (yj > py):
+            xc = verts[i, 0] + (py - yi) * (verts[j, 0] - verts[i, 0]) / (yj - yi)
+            if px < xc:
+                inside = not inside
+        j = i
+    return inside
+
+
+@njit(cache=True)
+def boundary_nearest(px: float, py: float, verts: np.ndarray, s: int, e: int):
+    """Nearest boundary point of region verts[s:e] to p.
+
+    Returns (qx, qy, squared distance, edge index i such that the edge runs verts[i] ->
+    verts[i + 1 (wrapping)], parameter t along that edge).
+    """
+    best = np.inf
+    bqx = verts[s, 0]
+    bqy = verts[s, 1]
+    bi = s
+    bt = 0.0
+    for i in range(s, e):
+        j = i + 1 if i + 1 < e else s
+        t, qx, qy, d2 = _project(verts[i, 0], verts[i, 1], verts[j, 0], verts[j, 1], px, py)
+        if d2 < best:
+            best = d2
+            bqx = qx
+            bqy = qy
+            bi = i
+            bt = t
+    return bqx, bqy, best, bi, bt
+
+
+@njit(cache=True)
+def region_nearest(px: float, py: float, verts: np.ndarray, s: int, e: int):
+    """Nearest point of the closed region (boundary and interior) to p: (qx, qy, distance)."""
+    if e - s >= 3 and crossing_inside(px, py, verts, s, e):
+        return px, py, 0.0
+    qx, qy, d2, _, _ = boundary_nearest(px, py, verts, s, e)
+    return qx, qy, np.sqrt(d2)
+
+
+@njit(cache=True)
+def _seg_intersection(ax, ay, bx, by, cx, cy, dx, dy):
+    """Intersection of segments ab and cd: (hit, x, y) with the point on ab."""
+    rx = bx - ax
+    ry = by - ay
+    sx = dx - cx
+    sy = dy - cy
+    den = rx * sy - ry * sx
+    if den == 0.0:
+        return False, 0.0, 0.0
+    qx = cx - ax
+    qy = cy - ay
+    t = (qx * sy - qy * sx) / den
+    u = (qx * ry - qy * rx) / den
+    if 0.0 <= t <= 1.0 and 0.0 <= u <= 1.0:
+        return True, ax + t * rx, ay + t * ry
+    return False, 0.0, 0.0
+
+
+@njit(cache=True)
+def segment_region_nearest(ax, ay, bx, by, verts: np.ndarray, s: int, e: int):
+    """Closest pair between segment ab and the region: (xx, xy) on ab, (zx, zy) in the region,
+    and their distance."""
+    zx, zy, d = region_nearest(ax, ay, verts, s, e)
+    bxx, bxy, bzx, bzy, bd = ax, ay, zx, zy, d
+    zx, zy, d = region_nearest(bx, by, verts, s, e)
+    if d < bd:
+        bxx, bxy, bzx, bzy, bd = bx, by, zx, zy, d
+    if bd == 0.0:
+        return bxx, bxy, bzx, bzy, bd
+    for i in range(s, e):
+        # Region vertices against the segment cover the remaining closest-pair candidates.
+        vx = verts[i, 0]
+        vy = verts[i, 1]
+        _, qx, qy, d2 = _project(ax, ay, bx, by, vx, vy)
+        d = np.sqrt(d2)
+        if d < bd:
+            bxx, bxy, bzx, bzy, bd = qx, qy, vx, vy, d
+        if e - s >= 2:
+            j = i + 1 if i + 1 < e else s
+            hit, hx, hy = _seg_intersection(ax, ay, bx, by, vx, vy, verts[j, 0], verts[j, 1])
+            if hit:
+                return hx, hy, hx, hy, 0.0
+    return bxx, bxy, bzx, bzy, bd
+
+
+@njit(cache=True)
+def nudge_inside(
+    zx: float, zy: float, verts: np.ndarray, s: int, e: int, orient: float, eps: float
+):
+    """Move a point lying on (or within eps of) the boundary eps inwards.
+
+    The direction is the inward normal of the nearest edge, or the mean of the two adjacent
+    edges' normals at a vertex. Returns the point unchanged when it is already deeper inside than
+    eps, for point regions, or when the nudged point would leave the region (thin spikes).
+    """
+    n = e - s
+    if n < 3:
+        return zx, zy
+    qx, qy, d2, i, t = boundary_nearest(zx, zy, verts, s, e)
+    if d2 > eps * eps and crossing_inside(zx, zy, verts, s, e):
+        return zx, zy
+    j = i + 1 if i + 1 < e else s
+    ex = verts[j, 0] - verts[i, 0]
+    ey = verts[j, 1] - verts[i, 1]
+    le = np.hypot(ex, ey)
+    # Left normal of an edge points inside a counter-clockwise ring.
+    nx = -orient * ey / le
+    ny = orient * ex / le
+    if t <= 1e-9 or t >= 1.0 - 1e-9:
+        k = (i - 1 if i > s else e - 1) if t <= 1e-9 else (j + 1 if j + 1 < e else s)
+        a = i if t <= 1e-9 else j
+        if t <= 1e-9:
+            fx = verts[a, 0] - verts[k, 0]
+            fy = verts[a, 1] - verts[k, 1]
+        else:
+            fx = verts[k, 0] - verts[a, 0]
+            fy = verts[k, 1] - verts[a, 1]
+        lf = np.hypot(fx, fy)
+        nx += -orient * fy / lf
+        ny += orient * fx / lf
+        ln = np.hypot(nx, ny)
+        if ln == 0.0:
+            return zx, zy
+        nx /= ln
+        ny /= ln
+    cx = qx + eps * nx
+    cy = qy + eps * ny
+    if crossing_inside(cx, cy, verts, s, e):
+        return cx, cy
+    return zx, zy
+
+
+@njit(cache=True)
+def _box_gap(ax0, ay0, ax1, ay1, bx0, by0, bx1, by1) -> float:
+    """Distance between two axis-aligned boxes (0 when they overlap)."""
+    gx = max(0.0, max(ax0, bx0) - min(ax1, bx1))
+    gy = max(0.0, max(ay0, by0) - min(ay1, by1))
+    return np.sqrt(gx * gx + gy * gy)
+
+
+@njit(cache=True)
+def winner_query(
+    path: np.ndarray, closed: bool, verts: np.ndarray, s: int, e: int, orient: float, eps: float
+):
+    """[S] Alg. 2 lines 1-7 and the nudge: winner of region verts[s:e] on a path (M, 2).
+
+    Returns (is_edge, index, zx, zy, xx, xy). For a waypoint winner ``index`` is the waypoint;
+    for an edge winner the new waypoint (xx, xy) goes between ``index`` and ``index + 1``
+    (wrapping for closed paths). (zx, zy) is the nudged target inside the region.
+    """
+    m = path.shape[0]
+    rx0 = verts[s, 0]
+    ry0 = verts[s, 1]
+    rx1 = rx0
+    ry1 = ry0
+    for i in range(s + 1, e):
+        rx0 = min(rx0, verts[i, 0])
+        rx1 = max(rx1, verts[i, 0])
+        ry0 = min(ry0, verts[i, 1])
+        ry1 = max(ry1, verts[i, 1])
+    bw = 0
+    bzx = path[0, 0]
+    bzy = path[0, 1]
+    dw = np.inf
+    for i in range(m):
+        # The region's bounding box bounds the distance from below: skip hopeless candidates.
+        px = path[i, 0]
+        py = path[i, 1]
+        if _box_gap(px, py, px, py, rx0, ry0, rx1, ry1) >= dw:
+            continue
+        zx, zy, d = region_nearest(px, py, verts, s, e)
+        if d < dw:
+            dw = d
+            bw = i
+            bzx = zx
+            bzy = zy
+            if d == 0.0:
+                break
+    n_edges = m if (closed and m >= 2) else m - 1
+    de = np.inf
+    be = 0
+    exx = 0.0
+    exy = 0.0
+    ezx = 0.0
+    ezy = 0.0
+    if dw > 0.0:
+        for i in range(n_edges):
+            j = i + 1 if i + 1 < m else 0
+            ax = path[i, 0]
+            ay = path[i, 1]
+            bx = path[j, 0]
+            by = path[j, 1]
+            gap = _box_gap(min(ax, bx), min(ay, by), max(ax, bx), max(ay, by), rx0, ry0, rx1, ry1)
+            if gap >= min(de, dw):
+                continue
+            xx, xy, zx, zy, d = segment_region_nearest(
+                path[i, 0], path[i, 1], path[j, 0], path[j, 1], verts, s, e
+            )
+            if d < de:
+                de = d
+                be = i
+                exx, exy, ezx, ezy = xx, xy, zx, zy
+    if dw <= de:
+        if dw == 0.0:
+            return False, bw, bzx, bzy, path[bw, 0], path[bw, 1]
+        zx, zy = nudge_inside(bzx, bzy, verts, s, e, orient, eps)
+        return False, bw, zx, zy, path[bw, 0], path[bw, 1]
+    zx, zy = nudge_inside(ezx, ezy, verts, s, e, orient, eps)
+    return True, be, zx, zy, exx, exy
+
+
+@njit(cache=True)
+def coverage_matrix(
+    points: np.ndarray, verts: np.ndarray, offsets: np.ndarray, bbox: np.ndarray, tol: float
+) -> np.ndarray:
+    """cov[m, k] is True when point m lies within distance tol of region k. Shapes (M, 2) ->
+    (M, N); bbox is (N, 4) = (xmin, ymin, xmax, ymax) per region."""
+    n = offsets.shape[0] - 1
+    m = points.shape[0]
+    cov = np.zeros((m, n), dtype=np.bool_)
+    for a in range(m):
+        px = points[a, 0]
+        py = points[a, 1]
+        for k in range(n):
+            if (
+                px < bbox[k, 0] - tol
+                or px > bbox[k, 2] + tol
+                or py < bbox[k, 1] - tol
+                or py > bbox[k, 3] + tol
+            ):
+                continue
+            _, _, d = region_nearest(px, py, verts, offsets[k], offsets[k + 1])
+            cov[a, k] = d <= tol
+    return cov
+
+
+@njit(cache=True)
+def adapt_path(
+    path: np.ndarray,
+    fixed: np.ndarray,
+    closed: bool,
+    is_edge: bool,
+    index: int,
+    zx: float,
+    zy: float,
+    xx: float,
+    xy: float,
+    sigma: float,
+    mu: float,
+):
+    """[S] Alg. 2 lines 8-19 on a copy of the path: insert the winner if needed, then move every
+    free waypoint towards z by f(sigma, l) = mu * exp(-l^2 / sigma^2), l = hops from the winner.
+
+    Returns (new path (M', 2), new fixed mask (M',), path length).
+    """
+    m = path.shape[0]
+    insert_at = -1
+    if is_edge:
+        insert_at = index + 1
+    elif fixed[index]:
+        # A fixed waypoint never moves: a free copy next to it (inside the path) wins instead.
+        insert_at = index + 1 if index == 0 else index
+    if insert_at >= 0:
+        new = np.empty((m + 1, 2))
+        new_fixed = np.empty(m + 1, dtype=np.bool_)
+        new[:insert_at] = path[:insert_at]
+        new_fixed[:insert_at] = fixed[:insert_at]
+        new[insert_at, 0] = xx
+        new[insert_at, 1] = xy
+        new_fixed[insert_at] = False
+        new[insert_at + 1 :] = path[insert_at:]
+        new_fixed[insert_at + 1 :] = fixed[insert_at:]
+        w = insert_at
+    else:
+        new = path.copy()
+        new_fixed = fixed.copy()
+        w = index
+    mm = new.shape[0]
+    inv_s2 = 1.0 / (sigma * sigma)
+    for i in range(mm):
+        if new_fixed[i]:
+            continue
+        hops = abs(i - w)
+        if closed:
+            hops = min(hops, mm - hops)
+        f = mu * np.exp(-(hops * hops) * inv_s2) if hops > 0 else mu
+        if f > 0.0:
+            new[i, 0] += f * (zx - new[i, 0])
+            new[i, 1] += f * (zy - new[i, 1])
+    return new, new_fixed, path_length(new, closed)
+
+
+@njit(cache=True)
+def adapted_length(
+    path: np.ndarray,
+    fixed: np.ndarray,
+    closed: bool,
+    is_edge: bool,
+    index: int,
+    zx: float,
+    zy: float,
+    xx: float,
+    xy: float,
+    sigma: float,
+    mu: float,
+) -> float:
+    """Length of ``adapt_path``'s result only: returning a float instead of two new arrays
+    avoids boxing them for robots that are not selected."""
+    return adapt_path(path, fixed, closed, is_edge, index, zx, zy, xx, xy, sigma, mu)[2]
+
+
+@njit(cache=True)
+def path_length(path: np.ndarray, closed: bool) -> float:
+    """Length of a path (M, 2); closed loops include the edge back to the first waypoint."""
+    total = 0.0
+    m = path.shape[0]
+    for i in range(m - 1):
+        total += np.hypot(path[i + 1, 0] - path[i, 0], path[i + 1, 1] - path[i, 1])
+    if closed and m >= 2:
+        total += np.hypot(path[0, 0] - path[m - 1, 0], path[0, 1] - path[m - 1, 1])
+    return total

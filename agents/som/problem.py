@@ -1,0 +1,202 @@
+"""Problem model of the budgeted multi-robot active perception problem ([S] §3).
+
+All coordinates are planar world coordinates in metres (or any consistent length unit); speeds are
+length per second and budgets are travel times in seconds, so a path's cost is its length divided by
+the robot's speed.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from enum import StrEnum
+
+import numpy as np
+import shapely
+from shapely.geometry import Polygon
+
+
+class PathMode(StrEnum):
+    """Start/end condition of a robot's path."""
+
+    CLOSED = "closed"  # free closed loop: the robot returns to wherever it starts
+    OPEN = "open"  # free open path: start and end chosen by the planner
+    FIXED_START = "fixed_start"  # open path from a given start, free end
+    FIXED_START_END = "fixed_start_end"  # open path from a given start to a given end
+
+    @property
+    def closed(self) -> bool:
+        return self is PathMode.CLOSED
+
+    @property
+    def n_fixed(self) -> int:
+        """Number of fixed waypoints (0, 1 or 2) this mode pins to the path ends."""
+        return {"closed": 0, "open": 0, "fixed_start": 1, "fixed_start_end": 2}[self.value]
+
+
+def _point(value: object, name: str) -> np.ndarray:
+    arr = np.asarray(value, dtype=float)
+    if arr.shape != (2,) or not np.all(np.isfinite(arr)):
+        raise ValueError(f"{name} must be a finite (x, y) pair, got {value!r}")
+    return arr
+
+
+@dataclass(frozen=True)
+class Robot:
+    """One robot: travel speed (length/s), budget (s), start/end condition and fixed waypoints.
+
+    ``start`` is required for ``fixed_start`` and ``fixed_start_end``; ``end`` only for
+    ``fixed_start_end``; both must be ``None`` otherwise.
+    """
+
+    speed: float = 1.0
+    budget: float = 800.0
+    mode: PathMode = PathMode.CLOSED
+    start: tuple[float, float] | None = None
+    end: tuple[float, float] | None = None
+
+    def __post_init__(self) -> None:
+        try:
+            object.__setattr__(self, "mode", PathMode(self.mode))
+        except ValueError:
+            allowed = ", ".join(m.value for m in PathMode)
+            raise ValueError(f"Robot.mode must be one of {allowed}; got {self.mode!r}") from None
+        if not (math.isfinite(self.speed) and self.speed > 0):
+            raise ValueError(f"Robot.speed must be a finite number > 0, got {self.speed!r}")
+        if not (math.isfinite(self.budget) and self.budget > 0):
+            raise ValueError(f"Robot.budget must be a finite number > 0, got {self.budget!r}")
+        needs_start = self.mode in (PathMode.FIXED_START, PathMode.FIXED_START_END)
+        needs_end = self.mode is PathMode.FIXED_START_END
+        for name, needed in (("start", needs_start), ("end", needs_end)):
+            value = getattr(self, name)
+            if needed and value is None:
+                raise ValueError(f"Robot.{name} is required for mode {self.mode.value!r}")
+            if not needed and value is not None:
+                raise ValueError(f"Robot.{name} must be None for mode {self.mode.value!r}")
+            if value is not None:
+                object.__setattr__(self, name, tuple(float(v) for v in _point(value, name)))
+        if needs_end:
+            gap = math.dist(self.start, self.end) / self.speed  # type: ignore[arg-type]
+            if gap > self.budget:
+                raise ValueError(
+                    f"Robot.budget {self.budget} is below the straight-line travel time {gap:.6g} "
+                    "from start to end; the problem has no feasible path"
+                )
+
+    def fixed_points(self) -> np.ndarray:
+        """Fixed waypoints as a (F, 2) array, F = mode.n_fixed, in path order."""
+        pts = [p for p in (self.start, self.end) if p is not None]
+        return np.asarray(pts, dtype=float).reshape(-1, 2)
+
+
+@dataclass(frozen=True)
+class Node:
+    """A node to observe: a simple polygon viewpoint region (V, 2) and a positive reward."""
+
+    polygon: np.ndarray
+    reward: float = 1.0
+
+    def __post_init__(self) -> None:
+        verts = np.asarray(self.polygon, dtype=float)
+        if verts.ndim != 2 or verts.shape[1] != 2 or verts.shape[0] < 3:
+            raise ValueError(
+                f"Node.polygon must be a (V, 2) vertex array with V >= 3, got shape {verts.shape}"
+            )
+        if np.allclose(verts[0], verts[-1]):
+            verts = verts[:-1]  # accept explicitly closed rings; store each vertex once
+        if verts.shape[0] < 3 or not np.all(np.isfinite(verts)):
+            raise ValueError("Node.polygon needs at least 3 distinct finite vertices")
+        ring = shapely.LinearRing(verts)
+        if not ring.is_simple:
+            raise ValueError("Node.polygon must be a simple polygon (its edges self-intersect)")
+        if Polygon(verts).area <= 0:
+            raise ValueError("Node.polygon has zero area")
+        if not (math.isfinite(self.reward) and self.reward > 0):
+            raise ValueError(f"Node.reward must be a finite number > 0, got {self.reward!r}")
+        verts.setflags(write=False)
+        object.__setattr__(self, "polygon", verts)
+        object.__setattr__(self, "reward", float(self.reward))
+
+    def interior_point(self) -> np.ndarray:
+        """A point inside the region: the area centroid when it is inside, else shapely's
+        representative point (for non-convex regions whose centroid falls outside)."""
+        poly = Polygon(self.polygon)
+        c = poly.centroid
+        if not poly.contains(c):
+            c = poly.representative_point()
+        return np.array([c.x, c.y])
+
+
+@dataclass(frozen=True)
+class Problem:
+    """Robots, nodes and the world rectangle ``bounds = (xmin, ymin, xmax, ymax)``.
+
+    The world rectangle is used to validate fixed waypoints and to scale default parameters; the
+    regions themselves may extend beyond it.
+    """
+
+    robots: tuple[Robot, ...]
+    nodes: tuple[Node, ...]
+    bounds: tuple[float, float, float, float] = (0.0, 0.0, 1000.0, 1000.0)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "robots", tuple(self.robots))
+        object.__setattr__(self, "nodes", tuple(self.nodes))
+        if not self.robots:
+            raise ValueError("Problem.robots must contain at least one Robot")
+        if not self.nodes:
+            raise ValueError("Problem.nodes must contain at least one Node")
+        for i, r in enumerate(self.robots):
+            if not isinstance(r, Robot):
+                raise TypeError(f"Problem.robots[{i}] must be a Robot, got {type(r).__name__}")
+        for k, n in enumerate(self.nodes):
+            if not isinstance(n, Node):
+                raise TypeError(f"Problem.nodes[{k}] must be a Node, got {type(n).__name__}")
+        xmin, ymin, xmax, ymax = (float(v) for v in self.bounds)
+        if not (xmax > xmin and ymax > ymin):
+            raise ValueError(
+                f"Problem.bounds must be (xmin, ymin, xmax, ymax) with max > min, got "
+                f"{self.bounds!r}"
+            )
+        object.__setattr__(self, "bounds", (xmin, ymin, xmax, ymax))
+        for i, r in enumerate(self.robots):
+            for name in ("start", "end"):
+                p = getattr(r, name)
+                if p is not None and not (xmin <= p[0] <= xmax and ymin <= p[1] <= ymax):
+                    raise ValueError(
+                        f"Problem.robots[{i}].{name} {p} lies outside the world bounds "
+                        f"{self.bounds}"
+                    )
+
+    @property
+    def n_robots(self) -> int:
+        return len(self.robots)
+
+    @property
+    def n_nodes(self) -> int:
+        return len(self.nodes)
+
+    @property
+    def rewards(self) -> np.ndarray:
+        """Node rewards, shape (N,)."""
+        return np.array([n.reward for n in self.nodes])
+
+    @property
+    def total_reward(self) -> float:
+        """Sum of all node rewards (the reward of observing everything)."""
+        return float(sum(n.reward for n in self.nodes))
+
+    @property
+    def polygons(self) -> list[np.ndarray]:
+        return [n.polygon for n in self.nodes]
+
+    @property
+    def extent(self) -> float:
+        """Largest side of the world rectangle."""
+        return max(self.bounds[2] - self.bounds[0], self.bounds[3] - self.bounds[1])
+
+    def with_nodes(self, nodes: tuple[Node, ...] | list[Node]) -> Problem:
+        return Problem(self.robots, tuple(nodes), self.bounds)
+
+    def with_robots(self, robots: tuple[Robot, ...] | list[Robot]) -> Problem:
+        return Problem(tuple(robots), self.nodes, self.bounds)

@@ -1,0 +1,42 @@
+"""Hypothesis strategies shared by the SOM tests: small random problems in all path modes."""
+
+from __future__ import annotations
+
+import numpy as np
+from hypothesis import strategies as st
+
+from agents.som.generator import EnvConfig, random_environment
+from agents.som.problem import PathMode, Problem, Robot
+
+
+@st.composite
+def problems(draw: st.DrawFn) -> Problem:
+    """A random [S]-style environment (shrunk) with robots in random start/end modes."""
+    seed = draw(st.integers(0, 10_000))
+    cfg = EnvConfig(
+        size=200.0,
+        n_nodes=draw(st.integers(1, 12)),
+        radius_min=5.0,
+        radius_max=draw(st.floats(5.0, 40.0)),
+        max_reward=draw(st.integers(1, 5)),
+        n_robots=1,
+    )
+    base = random_environment(seed, cfg)
+    rng = np.random.default_rng(seed)
+    robots = []
+    for _ in range(draw(st.integers(1, 3))):
+        mode = draw(st.sampled_from(list(PathMode)))
+        speed = draw(st.floats(0.5, 2.0))
+        budget = draw(st.floats(10.0, 400.0))
+        start = end = None
+        if mode in (PathMode.FIXED_START, PathMode.FIXED_START_END):
+            start = tuple(rng.uniform(0, 200, 2))
+        if mode is PathMode.FIXED_START_END:
+            # Keep the end reachable within the budget.
+            direction = rng.normal(size=2)
+            reach = rng.uniform(0, 0.9) * budget * speed
+            end = tuple(
+                np.clip(np.asarray(start) + reach * direction / np.linalg.norm(direction), 0, 200)
+            )
+        robots.append(Robot(speed, budget, mode, start, end))
+    return base.with_robots(robots)
