@@ -1,0 +1,127 @@
+"""Static scene geometry from primitives, loaded from JSON scene files.
+
+A scene file is a JSON object; its ``"geometry"`` list holds primitives in the world frame
+(x forward, y left, z up; metres, radians)::
+
+    {"kind": "box", "size": [sx, sy, sz], "position": [x, y, z], "rpy": [r, p, y],
+     "label": "wall"}
+    {"kind": "cylinder", "radius": r, "height": h, "position": [x, y, z], "label": "valve"}
+
+A cylinder's axis is its local z axis; ``rpy`` is optional (default zero) and ``label`` names
+the object so metrics can ask about it (e.g. when the valve was first seen).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import trimesh
+from numpy.typing import NDArray
+from scipy.spatial.transform import Rotation
+
+PRIMITIVE_KINDS = ("box", "cylinder")
+CYLINDER_SECTIONS = 32
+
+
+def _vector(entry: Mapping[str, Any], key: str, where: str, default: Sequence[float] | None = None):
+    if key not in entry:
+        if default is None:
+            raise ValueError(f"{where}: missing field '{key}'")
+        return np.asarray(default, dtype=np.float64)
+    try:
+        value = np.asarray(entry[key], dtype=np.float64)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"{where}.{key} must be a list of 3 numbers, got {entry[key]!r}") from exc
+    if value.shape != (3,) or not np.all(np.isfinite(value)):
+        raise ValueError(f"{where}.{key} must be a list of 3 finite numbers, got {entry[key]!r}")
+    return value
+
+
+def _positive(entry: Mapping[str, Any], key: str, where: str) -> float:
+    if key not in entry:
+        raise ValueError(f"{where}: missing field '{key}'")
+    value = entry[key]
+    if isinstance(value, bool) or not isinstance(value, int | float) or not value > 0:
+        raise ValueError(f"{where}.{key} must be a positive number of metres, got {value!r}")
+    return float(value)
+
+
+@dataclass(frozen=True)
+class Primitive:
+    """One solid of the static scene.
+
+    Attributes:
+        kind: ``"box"`` or ``"cylinder"``.
+        dimensions: box edge lengths (sx, sy, sz) or cylinder (radius, height), metres.
+        position: (3,) centre in the world frame, metres.
+        rpy: (3,) roll, pitch, yaw of the solid in the world frame, radians.
+        label: object name (several primitives may share one).
+    """
+
+    kind: str
+    dimensions: tuple[float, ...]
+    position: tuple[float, float, float]
+    rpy: tuple[float, float, float]
+    label: str
+
+    @classmethod
+    def from_dict(cls, entry: Mapping[str, Any], where: str) -> Primitive:
+        """Validated primitive from a scene-file entry; errors name ``where`` and the field."""
+        if not isinstance(entry, Mapping):
+            raise ValueError(f"{where} must be an object, got {type(entry).__name__}")
+        kind = entry.get("kind")
+        if kind not in PRIMITIVE_KINDS:
+            raise ValueError(f"{where}.kind must be one of {PRIMITIVE_KINDS}, got {kind!r}")
+        if kind == "box":
+            size = _vector(entry, "size", where)
+            if not np.all(size > 0):
+                raise ValueError(f"{where}.size must be positive, got {entry['size']!r}")
+            dimensions = tuple(float(s) for s in size)
+        else:
+            dimensions = (_positive(entry, "radius", where), _positive(entry, "height", where))
+        label = entry.get("label", kind)
+        if not isinstance(label, str) or not label:
+            raise ValueError(f"{where}.label must be a non-empty string, got {label!r}")
+        position = _vector(entry, "position", where)
+        rpy = _vector(entry, "rpy", where, default=(0.0, 0.0, 0.0))
+        return cls(kind, dimensions, tuple(position), tuple(rpy), label)
+
+    def to_dict(self) -> dict[str, Any]:
+        """The scene-file entry of this primitive."""
+        entry: dict[str, Any] = {"kind": self.kind}
+        if self.kind == "box":
+            entry["size"] = list(self.dimensions)
+        else:
+            entry["radius"], entry["height"] = self.dimensions
+        entry.update(position=list(self.position), rpy=list(self.rpy), label=self.label)
+        return entry
+
+    def mesh(self) -> trimesh.Trimesh:
+        """Watertight triangle mesh of the primitive in the world frame."""
+        if self.kind == "box":
+            mesh = trimesh.creation.box(extents=self.dimensions)
+        else:
+            radius, height = self.dimensions
+            mesh = trimesh.creation.cylinder(radius, height, sections=CYLINDER_SECTIONS)
+        transform = np.eye(4)
+        transform[:3, :3] = Rotation.from_euler("xyz", self.rpy).as_matrix()
+        transform[:3, 3] = self.position
+        mesh.apply_transform(transform)
+        return mesh
+
+
+def parse_geometry(entries: Any, where: str = "geometry") -> tuple[Primitive, ...]:
+    """Validated primitives of a scene file's ``geometry`` list."""
+    if not isinstance(entries, list) or not entries:
+        raise ValueError(f"{where} must be a non-empty list of primitives")
+    return tuple(Primitive.from_dict(e, f"{where}[{i}]") for i, e in enumerate(entries))
+
+
+def scene_mesh(primitives: Sequence[Primitive]) -> tuple[trimesh.Trimesh, NDArray[np.int64]]:
+    """One mesh of all primitives and, per face, the index of the primitive it came from."""
+    meshes = [p.mesh() for p in primitives]
+    owner = np.concatenate([np.full(len(m.faces), i, dtype=np.int64) for i, m in enumerate(meshes)])
+    return trimesh.util.concatenate(meshes), owner

@@ -1,0 +1,77 @@
+"""Scene files: shipped scenes load, bad files name the bad field."""
+
+from __future__ import annotations
+
+import copy
+import json
+
+import numpy as np
+import pytest
+
+from envs.scenes import load_scene, shipped_scene_names
+
+GOOD = {
+    "schema_version": 1,
+    "name": "tiny",
+    "geometry": [
+        {"kind": "box", "size": [1.0, 2.0, 0.5], "position": [0.0, 0.0, 0.25]},
+        {
+            "kind": "cylinder",
+            "radius": 0.1,
+            "height": 1.0,
+            "position": [2, 0, 0.5],
+            "label": "valve",
+        },
+    ],
+    "robot": {"base_position": [0.0, 0.0, 0.4], "posture": "stand"},
+}
+
+
+def _write(tmp_path, data) -> str:
+    path = tmp_path / "scene.json"
+    path.write_text(json.dumps(data))
+    return str(path)
+
+
+def test_shipped_scenes_load() -> None:
+    assert "demo_stairs" in shipped_scene_names()
+    for name in shipped_scene_names():
+        scene = load_scene(name)
+        mesh, owner = scene.mesh()
+        assert mesh.is_watertight or len(scene.primitives) > 1
+        assert len(owner) == len(mesh.faces)
+
+
+def test_scene_geometry_has_the_right_bounds(tmp_path) -> None:
+    scene = load_scene(_write(tmp_path, GOOD))
+    mesh, owner = scene.mesh()
+    np.testing.assert_allclose(mesh.bounds, [[-0.5, -1.0, 0.0], [2.1, 1.0, 1.0]], atol=1e-9)
+    assert scene.labels() == ("box", "valve")
+    assert set(owner) == {0, 1}
+
+
+@pytest.mark.parametrize(
+    ("path", "value", "message"),
+    [
+        (("schema_version",), 7, "schema_version"),
+        (("geometry", 0, "kind"), "sphere", r"geometry\[0\].kind"),
+        (("geometry", 0, "size"), [1.0, -2.0, 0.5], r"geometry\[0\].size"),
+        (("geometry", 1, "radius"), 0, r"geometry\[1\].radius"),
+        (("geometry", 1, "position"), [0, 0], r"geometry\[1\].position"),
+        (("robot", "posture"), "moonwalk", r"robot.posture"),
+        (("robot", "base_position"), [0, "x", 1], r"robot.base_position"),
+    ],
+)
+def test_bad_scene_files_name_the_field(tmp_path, path: tuple, value: object, message: str) -> None:
+    data = copy.deepcopy(GOOD)
+    target = data
+    for key in path[:-1]:
+        target = target[key]
+    target[path[-1]] = value
+    with pytest.raises(ValueError, match=message):
+        load_scene(_write(tmp_path, data))
+
+
+def test_unknown_scene_name_lists_the_shipped_ones() -> None:
+    with pytest.raises(ValueError, match="demo_stairs"):
+        load_scene("no_such_scene")
