@@ -187,6 +187,17 @@ class Robot:
         return self._urdf_path
 
     @property
+    def physics_client(self) -> int:
+        """Id of this robot's private PyBullet client (for extra PyBullet queries on its world)."""
+        self._check_open()
+        return self._client
+
+    @property
+    def body_id(self) -> int:
+        """PyBullet body id of the robot inside :attr:`physics_client`."""
+        return self._body
+
+    @property
     def joint_names(self) -> tuple[str, ...]:
         """Movable joints in URDF order; also the order of joint-angle arrays."""
         return self._joint_names
