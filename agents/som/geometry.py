@@ -133,12 +133,13 @@ class ShapelyGeometry:
             return (False, iw, *xw, *xw)
         m = path.shape[0]
         if m >= 2:
-            nxt = np.roll(path, -1, axis=0) if closed else path[1:]
-            start = path if closed else path[:-1]
+            loop = closed and m >= 3  # as in kernels.winner_query
+            nxt = np.roll(path, -1, axis=0) if loop else path[1:]
+            start = path if loop else path[:-1]
             segs = shapely.linestrings(np.stack([start, nxt], axis=1))
             de_all = shapely.distance(segs, geom)
             ie = int(np.argmin(de_all))
-            if de_all[ie] < dw:
+            if de_all[ie] < dw - kernels.TIE_TOL:
                 line = np.asarray(shapely.shortest_line(segs[ie], geom).coords)
                 z = self._nudge(line[1], k, eps)
                 return (True, ie, *z, float(line[0, 0]), float(line[0, 1]))

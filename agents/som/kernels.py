@@ -11,6 +11,9 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+#: Distances (world units) closer than this count as a tie in winner selection.
+TIE_TOL = 1e-9
+
 
 @njit(cache=True)
 def _project(ax: float, ay: float, bx: float, by: float, px: float, py: float):
@@ -215,7 +218,8 @@ def winner_query(
             bzy = zy
             if d == 0.0:
                 break
-    n_edges = m if (closed and m >= 2) else m - 1
+    # A two-waypoint loop is one segment travelled twice; test it once so ties cannot arise.
+    n_edges = m if (closed and m >= 3) else m - 1
     de = np.inf
     be = 0
     exx = 0.0
@@ -239,7 +243,9 @@ def winner_query(
                 de = d
                 be = i
                 exx, exy, ezx, ezy = xx, xy, zx, zy
-    if dw <= de:
+    # An edge point wins only when it is closer by more than round-off: when the nearest edge
+    # point is the nearest waypoint itself, the two distances tie up to the last bits.
+    if de >= dw - TIE_TOL:
         if dw == 0.0:
             return False, bw, bzx, bzy, path[bw, 0], path[bw, 1]
         zx, zy = nudge_inside(bzx, bzy, verts, s, e, orient, eps)
@@ -296,8 +302,10 @@ def adapt_path(
     insert_at = -1
     if is_edge:
         insert_at = index + 1
-    elif fixed[index]:
+    elif fixed[index] or m == 1:
         # A fixed waypoint never moves: a free copy next to it (inside the path) wins instead.
+        # A lone waypoint is copied too: a path without edges could otherwise never grow again
+        # and would only hop from region to region.
         insert_at = index + 1 if index == 0 else index
     if insert_at >= 0:
         new = np.empty((m + 1, 2))
@@ -315,7 +323,9 @@ def adapt_path(
         new_fixed = fixed.copy()
         w = index
     mm = new.shape[0]
-    inv_s2 = 1.0 / (sigma * sigma)
+    s2 = sigma * sigma
+    # Late in a long run sigma^2 underflows; the neighbourhood is then empty (f = 0 for l > 0).
+    inv_s2 = 1.0 / s2 if s2 > 0.0 else np.inf
     for i in range(mm):
         if new_fixed[i]:
             continue
@@ -358,3 +368,17 @@ def path_length(path: np.ndarray, closed: bool) -> float:
     if closed and m >= 2:
         total += np.hypot(path[0, 0] - path[m - 1, 0], path[0, 1] - path[m - 1, 1])
     return total
+
+
+@njit(cache=True)
+def nearest_in_regions(px: float, py: float, verts: np.ndarray, offsets: np.ndarray):
+    """Nearest point of every region to p: points (N, 2) and distances (N,)."""
+    n = offsets.shape[0] - 1
+    pts = np.empty((n, 2))
+    dist = np.empty(n)
+    for k in range(n):
+        qx, qy, d = region_nearest(px, py, verts, offsets[k], offsets[k + 1])
+        pts[k, 0] = qx
+        pts[k, 1] = qy
+        dist[k] = d
+    return pts, dist

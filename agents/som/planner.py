@@ -256,25 +256,21 @@ class _Run:
             i, end = self.virtual[-1 - pid]
             idx = 0 if end == 0 else paths[i].shape[0] - 1
             pt = (float(paths[i][idx, 0]), float(paths[i][idx, 1]))
-            robots = [i]
+            winners: list[tuple[int, Winner]] = [(i, (False, idx, *pt, *pt))]
         else:
-            robots = range(len(paths))
-        best = -1
+            winner, closed, eps = self.geo.winner, self.closed, self.eps
+            winners = [(i, winner(p, closed[i], pid, eps)) for i, p in enumerate(paths)]
         best_ratio = np.inf
-        best_w = None
-        for i in robots:
-            if pid < 0:
-                w: Winner = (False, idx, *pt, *pt)
-            else:
-                w = self.geo.winner(paths[i], self.closed[i], pid, self.eps)
+        best_args = None
+        for i, w in winners:
             args = (paths[i], fixed[i], self.closed[i], *w, sigma, self.cfg.mu)
             speed, limit = self._speed_limit[i]
             ratio = kernels.adapted_length(*args) / speed / limit
             if ratio <= 1.0 and ratio < best_ratio:
-                best, best_ratio, best_w = i, ratio, args
-        if best < 0:
+                best, best_ratio, best_args = i, ratio, args
+        if best_args is None:
             return False
-        paths[best], fixed[best], _ = kernels.adapt_path(*best_w)
+        paths[best], fixed[best], _ = kernels.adapt_path(*best_args)
         return True
 
     def regenerate(self, paths, fixed) -> np.ndarray:
@@ -343,7 +339,7 @@ class _Run:
                 if callback
                 else None
             )
-            frozen = math.exp(-1.0 / (sigma * sigma)) == 0.0
+            frozen = sigma * sigma == 0.0 or math.exp(-1.0 / (sigma * sigma)) == 0.0
             unchanged = all(
                 a.shape == b.shape and np.array_equal(a, b)
                 for a, b in zip(before, paths, strict=True)

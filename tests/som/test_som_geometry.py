@@ -69,9 +69,7 @@ def test_backends_agree_on_winner_and_coverage(polys, seed, m, closed):
     eps = 1e-3
     for k in range(len(polys)):
         a, b = fast.winner(path, closed, k, eps), ref.winner(path, closed, k, eps)
-        assert a[0] == b[0]
-        if not (closed and m == 2):  # a 2-waypoint loop has the same edge twice: a tie
-            assert a[1] == b[1]
+        assert a[:2] == b[:2]
         assert np.allclose(a[2:], b[2:], atol=1e-6)
         sp = shapely.Polygon(polys[k])
         assert sp.distance(shapely.Point(a[2], a[3])) <= 1e-9  # target inside the region
