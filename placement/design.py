@@ -1,0 +1,201 @@
+"""Design files: which depth cameras a robot carries, on which links, in which poses.
+
+A design file is JSON (schema version 1)::
+
+    {
+      "schema_version": 1,
+      "name": "handmade-20",
+      "robot": "warec_like",
+      "intrinsics": {...DepthCameraIntrinsics fields...},        # optional, pico flexx default
+      "sensors": [
+        {"name": "trunk_front", "link": "trunk",
+         "position": [x, y, z],                                   # metres, link frame
+         "quaternion": [qx, qy, qz, qw]}                          # camera optical frame → link
+      ],
+      "metadata": {...}                                           # free-form provenance
+    }
+
+The camera's optical frame follows :mod:`envs.camera` (z forward, x right, y down). ``robot`` is
+the name of a shipped robot or a path to a URDF. Files are validated on load; each error names
+the offending field.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+from collections.abc import Iterable, Mapping
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from envs.camera import DepthCameraIntrinsics
+from envs.geometry import quaternion_to_matrix
+
+SCHEMA_VERSION = 1
+
+
+@dataclass(frozen=True)
+class SensorMount:
+    """One camera fixed to a robot link.
+
+    Attributes:
+        name: unique sensor name.
+        link: robot link the camera is attached to.
+        position: (3,) optical centre in the link frame, metres.
+        quaternion: (4,) rotation optical frame → link frame, (x, y, z, w), unit norm.
+    """
+
+    name: str
+    link: str
+    position: tuple[float, float, float]
+    quaternion: tuple[float, float, float, float]
+
+    @property
+    def rotation(self) -> NDArray[np.float64]:
+        """(3, 3) rotation matrix optical frame → link frame."""
+        return quaternion_to_matrix(self.quaternion)
+
+    @classmethod
+    def from_dict(cls, entry: Any, where: str) -> SensorMount:
+        if not isinstance(entry, Mapping):
+            raise ValueError(f"{where} must be an object, got {type(entry).__name__}")
+        for key in ("name", "link"):
+            if not isinstance(entry.get(key), str) or not entry[key]:
+                raise ValueError(
+                    f"{where}.{key} must be a non-empty string, got {entry.get(key)!r}"
+                )
+        position = _numbers(entry, "position", 3, where)
+        quaternion = _numbers(entry, "quaternion", 4, where)
+        norm = float(np.linalg.norm(quaternion))
+        if abs(norm - 1.0) > 1e-6:
+            raise ValueError(f"{where}.quaternion must have unit norm, got norm {norm:.6g}")
+        return cls(entry["name"], entry["link"], tuple(position), tuple(quaternion))
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "name": self.name,
+            "link": self.link,
+            "position": [float(v) for v in self.position],
+            "quaternion": [float(v) for v in self.quaternion],
+        }
+
+
+def _numbers(entry: Mapping[str, Any], key: str, n: int, where: str) -> NDArray[np.float64]:
+    if key not in entry:
+        raise ValueError(f"{where}: missing field '{key}'")
+    try:
+        value = np.asarray(entry[key], dtype=np.float64)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(
+            f"{where}.{key} must be a list of {n} numbers, got {entry[key]!r}"
+        ) from exc
+    if value.shape != (n,) or not np.all(np.isfinite(value)):
+        raise ValueError(f"{where}.{key} must be a list of {n} finite numbers, got {entry[key]!r}")
+    return value
+
+
+@dataclass(frozen=True)
+class Design:
+    """A many-camera design: the robot, shared camera intrinsics and the mounted sensors."""
+
+    name: str
+    robot: str
+    sensors: tuple[SensorMount, ...]
+    intrinsics: DepthCameraIntrinsics = field(default_factory=DepthCameraIntrinsics)
+    metadata: Mapping[str, Any] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        if not self.sensors:
+            raise ValueError("sensors must list at least one sensor")
+        names = [s.name for s in self.sensors]
+        duplicates = sorted({n for n in names if names.count(n) > 1})
+        if duplicates:
+            raise ValueError(f"sensors: names must be unique, repeated: {duplicates}")
+
+    @property
+    def n_sensors(self) -> int:
+        return len(self.sensors)
+
+    def check_links(self, link_names: Iterable[str]) -> None:
+        """Raise ``ValueError`` if a sensor sits on a link the robot does not have."""
+        valid = set(link_names)
+        for i, sensor in enumerate(self.sensors):
+            if sensor.link not in valid:
+                raise ValueError(
+                    f"sensors[{i}].link: unknown link {sensor.link!r}; valid links: {sorted(valid)}"
+                )
+
+    @classmethod
+    def from_dict(cls, data: Any) -> Design:
+        """Validated design from the parsed JSON of a design file."""
+        if not isinstance(data, Mapping):
+            raise ValueError(f"a design must be a JSON object, got {type(data).__name__}")
+        version = data.get("schema_version")
+        if version != SCHEMA_VERSION:
+            raise ValueError(f"schema_version must be {SCHEMA_VERSION}, got {version!r}")
+        for key in ("name", "robot"):
+            if not isinstance(data.get(key), str) or not data[key]:
+                raise ValueError(f"{key} must be a non-empty string, got {data.get(key)!r}")
+        sensors = data.get("sensors")
+        if not isinstance(sensors, list):
+            raise ValueError(f"sensors must be a list, got {type(sensors).__name__}")
+        intrinsics_entry = data.get("intrinsics", {})
+        if not isinstance(intrinsics_entry, Mapping):
+            raise ValueError("intrinsics must be an object of DepthCameraIntrinsics fields")
+        try:
+            # JSON has no tuples; the dataclass's vector fields are tuples.
+            intrinsics = DepthCameraIntrinsics(
+                **{k: tuple(v) if isinstance(v, list) else v for k, v in intrinsics_entry.items()}
+            )
+        except TypeError as exc:
+            raise ValueError(f"intrinsics: {exc}") from exc
+        metadata = data.get("metadata", {})
+        if not isinstance(metadata, Mapping):
+            raise ValueError("metadata must be an object")
+        return cls(
+            name=data["name"],
+            robot=data["robot"],
+            sensors=tuple(SensorMount.from_dict(s, f"sensors[{i}]") for i, s in enumerate(sensors)),
+            intrinsics=intrinsics,
+            metadata=dict(metadata),
+        )
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "schema_version": SCHEMA_VERSION,
+            "name": self.name,
+            "robot": self.robot,
+            "intrinsics": asdict(self.intrinsics),
+            "sensors": [s.to_dict() for s in self.sensors],
+            "metadata": dict(self.metadata),
+        }
+
+
+def load_design(path: str | os.PathLike[str]) -> Design:
+    """Read and validate a design file; errors name the file and the bad field."""
+    source = Path(path)
+    try:
+        data = json.loads(source.read_text())
+    except json.JSONDecodeError as exc:
+        raise ValueError(f"{source}: not valid JSON ({exc})") from exc
+    try:
+        return Design.from_dict(data)
+    except ValueError as exc:
+        raise ValueError(f"{source}: {exc}") from exc
+
+
+def save_design(design: Design, path: str | os.PathLike[str]) -> Path:
+    """Write ``design`` as JSON atomically (temporary file, then rename)."""
+    target = Path(path)
+    target.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(suffix=".json", dir=target.parent)
+    with os.fdopen(fd, "w") as handle:
+        json.dump(design.to_dict(), handle, indent=2)
+        handle.write("\n")
+    os.replace(tmp, target)
+    return target
