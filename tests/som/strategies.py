@@ -1,11 +1,15 @@
-"""Hypothesis strategies shared by the SOM tests: small random problems in all path modes."""
+"""Shared test helpers: random problems in all path modes and plan invariants checked with
+shapely only."""
 
 from __future__ import annotations
 
 import numpy as np
+import pytest
+import shapely
 from hypothesis import strategies as st
 
 from agents.som.generator import EnvConfig, random_environment
+from agents.som.plan import Plan
 from agents.som.problem import PathMode, Problem, Robot
 
 
@@ -40,3 +44,29 @@ def problems(draw: st.DrawFn) -> Problem:
             )
         robots.append(Robot(speed, budget, mode, start, end))
     return base.with_robots(robots)
+
+
+def shapely_reward(problem: Problem, paths) -> float:
+    """Reward recomputed from scratch with shapely only."""
+    pts = shapely.points(np.concatenate([p for p in paths if len(p)]))
+    seen = [shapely.Polygon(n.polygon).distance(pts).min() <= 1e-9 for n in problem.nodes]
+    return float(sum(n.reward for n, s in zip(problem.nodes, seen, strict=True) if s))
+
+
+def shapely_cost(path, robot: Robot) -> float:
+    if len(path) < 2:
+        return 0.0
+    ring = np.vstack([path, path[:1]]) if robot.mode.closed else path
+    return shapely.LineString(ring).length / robot.speed
+
+
+def check_invariants(problem: Problem, plan: Plan) -> None:
+    assert plan.reward == pytest.approx(shapely_reward(problem, plan.paths), abs=1e-9)
+    for robot, path, cost in zip(problem.robots, plan.paths, plan.costs, strict=True):
+        assert cost <= robot.budget
+        assert shapely_cost(path, robot) <= robot.budget * (1 + 1e-12)
+        if robot.start is not None:
+            assert tuple(path[0]) == robot.start
+        if robot.end is not None:
+            assert tuple(path[-1]) == robot.end
+            assert len(path) >= 2

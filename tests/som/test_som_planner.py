@@ -6,42 +6,15 @@ import math
 
 import numpy as np
 import pytest
-import shapely
 from hypothesis import HealthCheck, given, settings
 
 from agents.som.generator import EnvConfig, random_environment
 from agents.som.plan import Plan
 from agents.som.planner import SOMConfig, SOMPlanner, duplication_counts
-from agents.som.problem import PathMode, Problem, Robot
-from tests.som.strategies import problems
+from agents.som.problem import PathMode, Robot
+from tests.som.strategies import check_invariants, problems
 
 FAST = SOMConfig(delta=0.04, sigma0=2.0)  # 1 / delta = 25 epochs keeps each run short
-
-
-def shapely_reward(problem: Problem, paths) -> float:
-    """Reward recomputed from scratch with shapely only."""
-    pts = shapely.points(np.concatenate([p for p in paths if len(p)]))
-    seen = [shapely.Polygon(n.polygon).distance(pts).min() <= 1e-9 for n in problem.nodes]
-    return float(sum(n.reward for n, s in zip(problem.nodes, seen, strict=True) if s))
-
-
-def shapely_cost(path, robot: Robot) -> float:
-    if len(path) < 2:
-        return 0.0
-    ring = np.vstack([path, path[:1]]) if robot.mode.closed else path
-    return shapely.LineString(ring).length / robot.speed
-
-
-def check_invariants(problem: Problem, plan) -> None:
-    assert plan.reward == pytest.approx(shapely_reward(problem, plan.paths), abs=1e-9)
-    for robot, path, cost in zip(problem.robots, plan.paths, plan.costs, strict=True):
-        assert cost <= robot.budget
-        assert shapely_cost(path, robot) <= robot.budget * (1 + 1e-12)
-        if robot.start is not None:
-            assert tuple(path[0]) == robot.start
-        if robot.end is not None:
-            assert tuple(path[-1]) == robot.end
-            assert len(path) >= 2
 
 
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])

@@ -1,0 +1,110 @@
+"""[S] Fig. 5: convergence and anytime behaviour of the best solution over epochs for 10 trials
+(planner seeds) on one random [S] §5.2 environment.
+
+Reports, per trial, the epoch after which the best reward never changes again, the epoch the
+planner declared convergence, and 1 / delta (the guaranteed bound of [S] Lemma 2).
+
+    python -m experiments.som_convergence [--quick] [--backend ray]
+"""
+
+from __future__ import annotations
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from agents.som.generator import random_environment  # noqa: E402
+from agents.som.planner import SOMConfig, SOMPlanner  # noqa: E402
+from experiments.som_common import (  # noqa: E402
+    Row,
+    RunOptions,
+    Task,
+    markdown_table,
+    run_tasks,
+    write_text_atomic,
+)
+
+NAME = "som_convergence"
+ENV_SEED = 0
+
+
+def run_task(task: Task) -> list[Row]:
+    problem = random_environment(ENV_SEED)
+    cfg = SOMConfig(sigma0=task["sigma0"], delta=task["delta"], seed=task["trial"])
+    times: list[float] = []
+    result = SOMPlanner(cfg).plan(problem, callback=lambda info: times.append(info.elapsed))
+    rows = []
+    for e, (best, cur) in enumerate(zip(result.best_history, result.reward_history, strict=True)):
+        rows.append(
+            {
+                "key": task["key"],
+                "trial": task["trial"],
+                "epoch": e + 1,
+                "best": best,
+                "reward": cur,
+                "elapsed_s": times[e],
+                "total": problem.total_reward,
+                "stop": result.stop_reason,
+            }
+        )
+    return rows
+
+
+def main(argv: list[str] | None = None) -> None:
+    opt = RunOptions.parse(NAME, __doc__, argv)
+    n_trials = 3 if opt.quick else 10
+    SOMPlanner(SOMConfig(delta=0.2)).plan(random_environment(1))  # load compiled kernels first
+    tasks = [
+        {"key": f"t{t}", "trial": t, "sigma0": opt.sigma0, "delta": opt.delta}
+        for t in range(n_trials)
+    ]
+    rows = run_tasks(opt.out / "rows.csv", tasks, run_task, opt.backend)
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4))
+    summary = []
+    for t in range(n_trials):
+        sel = sorted((r for r in rows if int(r["trial"]) == t), key=lambda r: int(r["epoch"]))
+        epochs = np.array([int(r["epoch"]) for r in sel])
+        best = np.array([float(r["best"]) for r in sel])
+        elapsed = np.array([float(r["elapsed_s"]) for r in sel])
+        total = float(sel[0]["total"])
+        changes = np.flatnonzero(np.diff(best) != 0)
+        settled = int(epochs[changes[-1] + 1]) if changes.size else int(epochs[0])
+        ax1.step(epochs, best / total, where="post", lw=1)
+        ax2.step(elapsed * 1000, best / total, where="post", lw=1)
+        summary.append(
+            {
+                "trial": t,
+                "final_ratio": best[-1] / total,
+                "best_settled_epoch": settled,
+                "stopped_epoch": int(epochs[-1]),
+                "stop": sel[-1]["stop"],
+                "wall_time_s": float(elapsed[-1]),
+                "one_over_delta": 1.0 / opt.delta,
+            }
+        )
+    ax1.set_xlabel("epoch")
+    ax2.set_xlabel("wall time (ms)")
+    for ax in (ax1, ax2):
+        ax.set_ylabel("best reward / total reward")
+        ax.grid(alpha=0.3)
+    fig.suptitle(f"Best solution over {n_trials} trials, one environment ({opt.settings})")
+    fig.tight_layout()
+    opt.out.mkdir(parents=True, exist_ok=True)
+    fig.savefig(opt.out / "convergence.png", dpi=120)
+    plt.close(fig)
+    settled = [s["best_settled_epoch"] for s in summary]
+    text = (
+        f"# Convergence of the SOM ([S] Fig. 5)\n\nEnvironment seed {ENV_SEED}, {n_trials} "
+        f"trials, {opt.settings}. The best reward stops changing by epoch {max(settled)} at the "
+        f"latest (median {int(np.median(settled))}), against the bound 1/delta = "
+        f"{1 / opt.delta:g}.\n\n![convergence](convergence.png)\n\n" + markdown_table(summary)
+    )
+    write_text_atomic(opt.out / "summary.md", text)
+    print(text)
+
+
+if __name__ == "__main__":
+    main()
