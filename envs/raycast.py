@@ -1,14 +1,18 @@
 """Ray casting against the robot and a static scene: one interface, two back ends.
 
-:class:`RayScene` (Embree through ``embreex``) is the one to use; :class:`PyBulletRayScene` answers
-the same queries with ``pybullet.rayTestBatch`` and exists for cross-checks and benchmarks.
+:class:`RayScene` (Embree through ``embreex``) is the one to use;
+:class:`envs.raycast_pybullet.PyBulletRayScene` answers the same queries with
+``pybullet.rayTestBatch`` and exists for cross-checks and benchmarks.
 
-Back-end choice, measured by ``python -m experiments.bench.bench_raycast`` (2 CPU cores): Embree
-called directly (``embreex.rtcore_scene``) asking only for the hit triangle, with the distance
-recomputed in float64 from that triangle's plane, is faster than trimesh's ``ray_pyembree``
-intersector, which returns more per ray and needs the robot and scene in one mesh (so the whole
-scene would be rebuilt whenever the robot moves). Here the static scene and the robot are two Embree
-scenes; :meth:`RayScene.update_robot` rebuilds only the robot's.
+Back-end choice, measured by ``python -m experiments.bench.bench_raycast`` (200k rays, robot
+standing in a small scene, 2 shared CPU cores): this class reaches 2.3-3.7 M rays/s, trimesh's
+``ray_pyembree`` ``intersects_id`` with hit locations 0.7-1.1 M rays/s (its triangle-only
+``intersects_first`` is as fast as ours but gives no distance), ``pybullet.rayTestBatch``
+0.1-0.3 M rays/s. Embree is called directly (``embreex.rtcore_scene``) asking only for the hit
+triangle, and the distance is recomputed in float64 from that triangle's plane. The static scene
+and the robot are two Embree scenes, so :meth:`RayScene.update_robot` rebuilds only the robot's
+(about 2 ms); a single combined scene would trace about 10 % faster but must be rebuilt whole
+whenever the robot moves. ``embreex`` holds the GIL, so Embree runs on one core.
 
 Conventions: world frame, metres. Ray directions need not be unit length; they are normalised, and
 distances are Euclidean distances from the ray origin. Embree works in float32, so every query skips
@@ -23,7 +27,6 @@ from dataclasses import dataclass
 from typing import Literal
 
 import numpy as np
-import pybullet
 import trimesh
 from embreex import mesh_construction, rtcore_scene
 from numba import njit, prange
@@ -32,15 +35,12 @@ from numpy.typing import ArrayLike, NDArray
 from envs.geometry import as_finite_array
 from envs.robot import Robot
 
-__all__ = ["PyBulletRayScene", "RayHits", "RayScene"]
+__all__ = ["RayHits", "RayScene", "Target", "check_target", "prepare_rays", "prepare_segments"]
 
 Target = Literal["all", "robot", "scene"]
 _TARGETS = ("all", "robot", "scene")
 _FLOAT32_FAR = 1e30  # Embree's "no limit" in float32
 _PRUNE_MARGIN = 1e-3  # m; float32 rounding of Embree distances is far below this
-PYBULLET_BATCH = 16_383  # rayTestBatch returns nothing for exactly 16,384 rays
-# Bodies accept every ray group: rays carry Bullet's default group 1 and select by their mask.
-_ALL_GROUPS = 0xFFFF
 
 
 @dataclass(frozen=True)
@@ -69,27 +69,39 @@ class RayHits:
 
 @njit(parallel=True, cache=True)
 def _prepare_rays(
-    origins: NDArray[np.float64], directions: NDArray[np.float64], eps: float
-) -> tuple[NDArray[np.float64], NDArray[np.float32], NDArray[np.float32], float]:
-    """Unit directions (N, 3), float32 origins moved ``eps`` along them and float32 directions.
-
-    Also returns the smallest input direction norm, so the caller can reject zero vectors.
-    """
+    origins: NDArray[np.float64],
+    directions: NDArray[np.float64],
+    limit: NDArray[np.float64],
+    eps: float,
+) -> tuple[NDArray, NDArray, NDArray, NDArray, int]:
+    """Unit directions (N, 3), float32 origins moved ``eps`` along them, float32 directions and
+    float32 Embree ``tfar`` (N,), plus a status: 0 ok, 1 non-finite input, 2 zero direction,
+    3 bad limit. One fused pass, because this runs on every ray of the hot path."""
     n = len(origins)
     unit = np.empty((n, 3))
     start32 = np.empty((n, 3), dtype=np.float32)
     dir32 = np.empty((n, 3), dtype=np.float32)
-    norms = np.empty(n)
+    tfar = np.empty(n, dtype=np.float32)
+    code = np.zeros(n, dtype=np.int8)
     for i in prange(n):
-        norm = np.sqrt(directions[i, 0] ** 2 + directions[i, 1] ** 2 + directions[i, 2] ** 2)
-        norms[i] = norm
-        inv = 1.0 / norm if norm > 0 else 0.0
+        norm2 = directions[i, 0] ** 2 + directions[i, 1] ** 2 + directions[i, 2] ** 2
+        finite = np.isfinite(norm2)
+        for k in range(3):
+            finite = finite and np.isfinite(origins[i, k])
+        if not finite:
+            code[i] = 1
+        elif norm2 < 1e-24:
+            code[i] = 2
+        elif not limit[i] > 0:  # also catches NaN
+            code[i] = 3
+        inv = 1.0 / np.sqrt(norm2) if code[i] == 0 else 0.0
         for k in range(3):
             u = directions[i, k] * inv
             unit[i, k] = u
             dir32[i, k] = u
             start32[i, k] = origins[i, k] + eps * u
-    return unit, start32, dir32, norms.min() if n else 1.0
+        tfar[i] = min(limit[i] - eps, _FLOAT32_FAR)
+    return unit, start32, dir32, tfar, code.max() if n else 0
 
 
 @njit(parallel=True, cache=True)
@@ -100,14 +112,18 @@ def _keep_closer(
     v0: NDArray[np.float64],
     normal: NDArray[np.float64],
     centroid: NDArray[np.float64],
+    triangle_label: NDArray[np.int64],
     limit: NDArray[np.float64],
     distance: NDArray[np.float64],
-    triangle: NDArray[np.int64],
+    label: NDArray[np.int64],
+    tfar: NDArray[np.float32],
+    eps: float,
 ) -> None:
     """Recompute Embree's hits in float64 and keep those closer than ``distance``.
 
-    Where ray i hit triangle ``primitive[i]``, its distance comes from that triangle's plane; if
-    within ``limit[i]`` and below ``distance[i]``, it is stored there and in ``triangle[i]``.
+    Where ray i hit triangle ``p = primitive[i]``, its distance comes from that triangle's plane;
+    if within ``limit[i]`` and below ``distance[i]``, it is stored there, ``label[i]`` becomes
+    ``triangle_label[p]`` and ``tfar[i]`` shrinks so later meshes skip what lies behind.
     """
     for i in prange(len(primitive)):
         p = primitive[i]
@@ -131,27 +147,42 @@ def _keep_closer(
         t = max(t, 0.0)
         if t <= limit[i] and t < distance[i]:
             distance[i] = t
-            triangle[i] = p
+            label[i] = triangle_label[p]
+            tfar[i] = min(tfar[i], t - eps + _PRUNE_MARGIN)
 
 
-def _rays(
+_RAY_ERRORS = {
+    1: "origins or directions contain NaN or infinite values",
+    2: "directions contain zero-length vectors",
+    3: "max_distance must be positive (inf allowed), scalar or shape (N,)",
+}
+
+
+def prepare_rays(
     origins: ArrayLike, directions: ArrayLike, max_distance: float | ArrayLike, eps: float
-) -> tuple[
-    NDArray[np.float64], NDArray[np.float64], NDArray[np.float32], NDArray[np.float32], NDArray
-]:
-    """Validated origins, unit directions, float32 shifted origins and directions, limits (N,)."""
-    o = np.ascontiguousarray(as_finite_array(origins, (None, 3), "origins"))
-    d = np.ascontiguousarray(as_finite_array(directions, (len(o), 3), "directions"))
-    unit, start32, dir32, smallest = _prepare_rays(o, d, eps)
-    if smallest < 1e-12:
-        raise ValueError("directions contain zero-length vectors")
-    limit = np.broadcast_to(np.asarray(max_distance, dtype=np.float64), (len(o),))
-    if np.any(np.isnan(limit)) or np.any(limit <= 0):
-        raise ValueError("max_distance must be positive (inf allowed), scalar or shape (N,)")
-    return o, unit, start32, dir32, np.ascontiguousarray(limit)
+) -> tuple[NDArray, NDArray, NDArray, NDArray, NDArray, NDArray]:
+    """Validate a ray batch for the back ends; ``ValueError`` on bad shapes or values.
+
+    Returns origins (N, 3), unit directions (N, 3), float32 origins moved ``eps`` along the rays
+    (N, 3), float32 directions (N, 3), float32 Embree far limits (N,) and max distances (N,).
+    """
+    o = np.ascontiguousarray(origins, dtype=np.float64)
+    d = np.ascontiguousarray(directions, dtype=np.float64)
+    if o.ndim != 2 or o.shape[1] != 3:
+        raise ValueError(f"origins must have shape (N, 3), got {o.shape}")
+    if d.shape != o.shape:
+        raise ValueError(f"directions must have shape {o.shape}, got {d.shape}")
+    limit = np.asarray(max_distance, dtype=np.float64)
+    if limit.shape not in ((), (len(o),)):
+        raise ValueError(_RAY_ERRORS[3])
+    limit = np.ascontiguousarray(np.broadcast_to(limit, (len(o),)))
+    unit, start32, dir32, tfar, status = _prepare_rays(o, d, limit, eps)
+    if status:
+        raise ValueError(_RAY_ERRORS[status])
+    return o, unit, start32, dir32, tfar, limit
 
 
-def _segments(
+def prepare_segments(
     starts: ArrayLike, ends: ArrayLike
 ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
     """Validated starts (N, 3), unit directions (N, 3) (zero where degenerate) and lengths (N,)."""
@@ -163,7 +194,8 @@ def _segments(
     return s, delta / safe[:, None], length
 
 
-def _check_target(target: str) -> None:
+def check_target(target: str) -> None:
+    """Raise ``ValueError`` unless ``target`` is one of ``"all"``, ``"robot"``, ``"scene"``."""
     if target not in _TARGETS:
         raise ValueError(f"target must be one of {_TARGETS}, got {target!r}")
 
@@ -184,19 +216,28 @@ class _EmbreeMesh:
 
     def keep_closer(
         self,
-        origins: NDArray[np.float64],
-        unit: NDArray[np.float64],
-        start32: NDArray[np.float32],
-        dir32: NDArray[np.float32],
-        tfar: NDArray[np.float32],
-        limit: NDArray[np.float64],
+        rays: tuple[NDArray, NDArray, NDArray, NDArray, NDArray, NDArray],
+        triangle_label: NDArray[np.int64],
         distance: NDArray[np.float64],
-        triangle: NDArray[np.int64],
+        label: NDArray[np.int64],
+        eps: float,
     ) -> None:
-        """Cast the rays; update ``distance`` and ``triangle`` (N,) where this mesh is closer."""
+        """Cast ``rays`` (from :func:`prepare_rays`); see :func:`_keep_closer` for the updates."""
+        o, unit, start32, dir32, tfar, limit = rays
         primitive = self.scene.run(start32, dir32, dists=tfar)
         _keep_closer(
-            primitive, origins, unit, self.v0, self.normal, self.centroid, limit, distance, triangle
+            primitive,
+            o,
+            unit,
+            self.v0,
+            self.normal,
+            self.centroid,
+            triangle_label,
+            limit,
+            distance,
+            label,
+            tfar,
+            eps,
         )
 
     def occluded(
@@ -234,6 +275,7 @@ class RayScene:
         if static_mesh is not None and len(static_mesh.faces):
             vertices = as_finite_array(static_mesh.vertices, (None, 3), "static_mesh.vertices")
             self._static = _EmbreeMesh(vertices, np.asarray(static_mesh.faces, dtype=np.int64))
+            self._static_label = np.full(len(static_mesh.faces), -1, dtype=np.int64)
         self._robot_mesh: _EmbreeMesh | None = None
         self._face_link = np.zeros(0, dtype=np.int64)
         self.update_robot()
@@ -243,7 +285,7 @@ class RayScene:
         if self.robot is None or len(self.robot.collision_faces) == 0:
             return
         self._robot_mesh = _EmbreeMesh(self.robot.collision_vertices(), self.robot.collision_faces)
-        self._face_link = np.asarray(self.robot.face_link)
+        self._face_link = np.ascontiguousarray(self.robot.face_link)
 
     def first_hit(
         self, origins: ArrayLike, directions: ArrayLike, max_distance: float | ArrayLike = np.inf
@@ -253,25 +295,16 @@ class RayScene:
         ``origins`` and ``directions`` are (N, 3) in the world frame; directions are normalised.
         """
         eps = self.min_distance
-        o, unit, start32, dir32, limit = _rays(origins, directions, max_distance, eps)
-        tfar = np.minimum(limit - eps, _FLOAT32_FAR).astype(np.float32)
-        distance = np.full(len(o), np.inf)
-        static_triangle = np.full(len(o), -1, dtype=np.int64)
-        robot_triangle = np.full(len(o), -1, dtype=np.int64)
+        rays = prepare_rays(origins, directions, max_distance, eps)
+        n = len(rays[0])
+        distance = np.full(n, np.inf)
+        # -1 marks the static scene (and misses), robot triangles carry their link index.
+        label = np.full(n, -1, dtype=np.int64)
         if self._static is not None:
-            self._static.keep_closer(
-                o, unit, start32, dir32, tfar, limit, distance, static_triangle
-            )
-            # Nothing behind the static hit can be first; the margin covers float32 rounding.
-            np.minimum(tfar, (distance - eps + _PRUNE_MARGIN).astype(np.float32), out=tfar)
+            self._static.keep_closer(rays, self._static_label, distance, label, eps)
         if self._robot_mesh is not None:
-            self._robot_mesh.keep_closer(
-                o, unit, start32, dir32, tfar, limit, distance, robot_triangle
-            )
-        hit_robot = robot_triangle >= 0
-        link_index = np.full(len(o), -1, dtype=np.int64)
-        link_index[hit_robot] = self._face_link[robot_triangle[hit_robot]]
-        return RayHits(distance, hit_robot, link_index)
+            self._robot_mesh.keep_closer(rays, self._face_link, distance, label, eps)
+        return RayHits(distance, label >= 0, label)
 
     def any_hit(
         self, starts: ArrayLike, ends: ArrayLike, target: Target = "all"
@@ -281,8 +314,8 @@ class RayScene:
         ``target`` restricts the test to ``"robot"`` or ``"scene"`` geometry. Segments shorter
         than ``2 * min_distance`` are never blocked.
         """
-        _check_target(target)
-        s, d, length = _segments(starts, ends)
+        check_target(target)
+        s, d, length = prepare_segments(starts, ends)
         eps = self.min_distance
         start32 = (s + eps * d).astype(np.float32)
         dir32 = d.astype(np.float32)
@@ -301,125 +334,3 @@ class RayScene:
             blocked[todo[hit]] = True
             todo = todo[~hit]
         return blocked
-
-
-class PyBulletRayScene:
-    """The same queries as :class:`RayScene`, answered by ``pybullet.rayTestBatch``.
-
-    It loads a twin of ``robot`` (same URDF, exact primitives) and the static mesh as a concave
-    triangle mesh into the twin's PyBullet client. Differences from :class:`RayScene`: infinite
-    rays are cut at ``far`` metres, hit fractions are float32, and a ray that starts inside a
-    robot shape does not see that shape (PyBullet's behaviour). Close with :meth:`close`.
-    """
-
-    def __init__(
-        self,
-        static_mesh: trimesh.Trimesh | None = None,
-        robot: Robot | None = None,
-        min_distance: float = 1e-4,
-        far: float = 100.0,
-        num_threads: int = 0,
-    ) -> None:
-        self.min_distance = float(min_distance)
-        self.far = float(far)
-        self.num_threads = int(num_threads)
-        self.robot = robot
-        # The twin owns the client; without a robot an empty URDF-less client is used.
-        self._twin = Robot(robot.urdf_path) if robot is not None else None
-        self._client = (
-            self._twin.physics_client if self._twin else pybullet.connect(pybullet.DIRECT)
-        )
-        if self._twin is not None:
-            for link in range(-1, len(self._twin.link_names) - 1):
-                pybullet.setCollisionFilterGroupMask(
-                    self._twin.body_id, link, 1, _ALL_GROUPS, physicsClientId=self._client
-                )
-        self._static_body = -2
-        if static_mesh is not None and len(static_mesh.faces):
-            shape = pybullet.createCollisionShape(
-                pybullet.GEOM_MESH,
-                vertices=np.asarray(static_mesh.vertices, dtype=np.float64).tolist(),
-                indices=np.asarray(static_mesh.faces, dtype=np.int64).ravel().tolist(),
-                flags=pybullet.GEOM_FORCE_CONCAVE_TRIMESH,
-                physicsClientId=self._client,
-            )
-            self._static_body = pybullet.createMultiBody(0.0, shape, physicsClientId=self._client)
-            pybullet.setCollisionFilterGroupMask(
-                self._static_body, -1, 2, _ALL_GROUPS, physicsClientId=self._client
-            )
-        self.update_robot()
-
-    @property
-    def physics_client(self) -> int:
-        """Id of the PyBullet client holding the twin robot and the static mesh."""
-        if self._client is None:
-            raise RuntimeError("PyBulletRayScene is closed")
-        return self._client
-
-    def update_robot(self) -> None:
-        """Copy the robot's current configuration into the twin."""
-        if self._twin is not None and self.robot is not None:
-            self._twin.set_configuration(
-                self.robot.base_position, self.robot.base_orientation, self.robot.joint_angles
-            )
-
-    def _cast(
-        self, starts: NDArray[np.float64], ends: NDArray[np.float64], mask: int
-    ) -> tuple[NDArray[np.float64], NDArray[np.int64], NDArray[np.int64]]:
-        """Hit fraction (N,) (inf if none), body id (N,) and PyBullet link index (N,)."""
-        fraction = np.full(len(starts), np.inf)
-        body = np.full(len(starts), -1, dtype=np.int64)
-        link = np.full(len(starts), -1, dtype=np.int64)
-        for lo in range(0, len(starts), PYBULLET_BATCH):
-            hi = min(lo + PYBULLET_BATCH, len(starts))
-            results = pybullet.rayTestBatch(
-                starts[lo:hi],
-                ends[lo:hi],
-                numThreads=self.num_threads,
-                collisionFilterMask=mask,
-                physicsClientId=self._client,
-            )
-            if len(results) != hi - lo:
-                raise RuntimeError(
-                    f"rayTestBatch returned {len(results)} results for {hi - lo} rays"
-                )
-            for k, (uid, index, frac, _, _) in enumerate(results, start=lo):
-                if uid >= 0:
-                    fraction[k], body[k], link[k] = frac, uid, index
-        return fraction, body, link
-
-    def first_hit(
-        self, origins: ArrayLike, directions: ArrayLike, max_distance: float | ArrayLike = np.inf
-    ) -> RayHits:
-        """As :meth:`RayScene.first_hit`."""
-        o, d, _, _, limit = _rays(origins, directions, max_distance, 0.0)
-        length = np.minimum(limit, self.far) - self.min_distance
-        starts = o + self.min_distance * d
-        fraction, body, link = self._cast(starts, starts + length[:, None] * d, 3)
-        distance = fraction * length + self.min_distance
-        hit_robot = (body >= 0) & (body == (self._twin.body_id if self._twin else -3))
-        return RayHits(distance, hit_robot, np.where(hit_robot, link + 1, -1))
-
-    def any_hit(
-        self, starts: ArrayLike, ends: ArrayLike, target: Target = "all"
-    ) -> NDArray[np.bool_]:
-        """As :meth:`RayScene.any_hit`."""
-        _check_target(target)
-        s, d, length = _segments(starts, ends)
-        inner = length - 2 * self.min_distance
-        todo = np.flatnonzero(inner > 0)
-        blocked = np.zeros(len(s), dtype=bool)
-        if len(todo):
-            a = s[todo] + self.min_distance * d[todo]
-            mask = {"all": 3, "robot": 1, "scene": 2}[target]
-            fraction, _, _ = self._cast(a, a + inner[todo, None] * d[todo], mask)
-            blocked[todo] = np.isfinite(fraction)
-        return blocked
-
-    def close(self) -> None:
-        """Release the PyBullet client."""
-        if self._twin is not None:
-            self._twin.close()
-        elif self._client is not None:
-            pybullet.disconnect(self._client)
-        self._client = None

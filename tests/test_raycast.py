@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 import trimesh
 
-from envs.raycast import PyBulletRayScene, RayScene
+from envs.raycast import RayScene
+from envs.raycast_pybullet import PyBulletRayScene
 from envs.robot import POSTURES, Robot
 
 HALF = np.array([0.3, 0.5, 0.2])  # half extents of the analytic test box (m)

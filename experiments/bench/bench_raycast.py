@@ -19,7 +19,8 @@ import pybullet
 import trimesh
 from trimesh.ray.ray_pyembree import RayMeshIntersector
 
-from envs.raycast import PYBULLET_BATCH, PyBulletRayScene, RayScene
+from envs.raycast import RayScene
+from envs.raycast_pybullet import PYBULLET_BATCH, PyBulletRayScene
 from envs.robot import POSTURES, Robot
 
 
