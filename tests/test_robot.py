@@ -199,3 +199,20 @@ def test_closed_robot_raises() -> None:
     r.close()
     with pytest.raises(RuntimeError, match="closed"):
         r.link_pose("trunk")
+
+
+def test_base_with_inertial_offset() -> None:
+    """a1's trunk has its centre of mass off the link origin: poses must use the URDF frames."""
+    with Robot(Path(pybullet_data.getDataPath()) / "a1/a1.urdf") as a1:
+        yaw = 0.6
+        a1.set_configuration((1.0, 2.0, 0.5), (0, 0, np.sin(yaw / 2), np.cos(yaw / 2)))
+        position, rotation = a1.link_pose("FR_hip")
+        base_rotation = axis_angle_matrix((0, 0, 1), yaw)
+        # URDF: FR_hip_joint origin xyz="0.183 -0.047 0" in the trunk frame.
+        np.testing.assert_allclose(
+            position, [1.0, 2.0, 0.5] + base_rotation @ [0.183, -0.047, 0], atol=1e-6
+        )
+        # The trunk's collision box is centred on the trunk frame, not on its centre of mass.
+        trunk = a1.link_meshes()["trunk"]
+        np.testing.assert_allclose(trunk.bounds.mean(axis=0), 0.0, atol=1e-9)
+        np.testing.assert_allclose(trunk.extents, [0.267, 0.194, 0.114], atol=1e-9)
