@@ -99,6 +99,7 @@ class Robot:
         self._urdf_path = path.resolve()
         self._client: int | None = pybullet.connect(pybullet.DIRECT)
         try:
+            # Implicit cylinders stay cylinders (not convex meshes) for shape data and ray tests.
             self._body = pybullet.loadURDF(
                 str(self._urdf_path),
                 flags=pybullet.URDF_USE_IMPLICIT_CYLINDER,

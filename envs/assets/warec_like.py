@@ -31,8 +31,10 @@ Run ``python -m envs.assets.warec_like`` to rewrite ``warec_like.urdf`` from thi
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
+from types import MappingProxyType
 
 LIMBS = ("FL", "FR", "RL", "RR")
 JOINTS = (
@@ -190,15 +192,20 @@ def mirror_sign(limb: str, joint: str) -> int:
     return (fy, fx, fx * fy)[axis]
 
 
-def mirrored_angles(rl_angles_deg: tuple[float, ...]) -> dict[str, float]:
-    """Joint angles (radians) of all limbs from RL's 7 angles (degrees, in JOINTS order)."""
+def mirrored_angles(rl_angles_deg: tuple[float, ...]) -> Mapping[str, float]:
+    """Joint angles (radians) of all limbs from RL's 7 angles (degrees, in JOINTS order).
+
+    The result is read-only, so named postures cannot be changed by accident.
+    """
     if len(rl_angles_deg) != len(JOINTS):
         raise ValueError(f"expected {len(JOINTS)} angles, got {len(rl_angles_deg)}")
-    return {
-        f"{limb}_{joint}": math.radians(mirror_sign(limb, joint) * angle)
-        for limb in LIMBS
-        for joint, angle in zip(JOINTS, rl_angles_deg, strict=True)
-    }
+    return MappingProxyType(
+        {
+            f"{limb}_{joint}": math.radians(mirror_sign(limb, joint) * angle)
+            for limb in LIMBS
+            for joint, angle in zip(JOINTS, rl_angles_deg, strict=True)
+        }
+    )
 
 
 @dataclass(frozen=True)
@@ -210,7 +217,7 @@ class Posture:
     """
 
     base_height: float
-    joint_angles: dict[str, float]
+    joint_angles: Mapping[str, float]
 
 
 # The standing pose is the reference model's standardPose (roll signs follow our +z roll axis);
