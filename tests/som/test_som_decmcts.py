@@ -1,0 +1,67 @@
+import numpy as np
+import pytest
+import shapely
+
+from agents.som.decmcts import DecMCTS, DecMCTSConfig
+from agents.som.generator import EnvConfig, random_environment
+from agents.som.prm import build_roadmap
+from agents.som.problem import PathMode, Robot
+from tests.som.strategies import check_invariants
+
+SMALL = DecMCTSConfig(rounds=4, iterations=30, n_paths=4, n_samples=3)
+
+
+def fixed_start_problem(n_nodes: int = 30, budget: float = 400.0):
+    robots = tuple(
+        Robot(1.0, budget, PathMode.FIXED_START, start=s) for s in ((400, 500), (600, 500))
+    )
+    return random_environment(7, EnvConfig(n_nodes=n_nodes)).with_robots(robots)
+
+
+def test_roadmap_vertices_lie_in_regions_and_edges_are_symmetric():
+    problem = fixed_start_problem()
+    rm = build_roadmap(problem, 60, seed=1, k_neighbours=5)
+    assert rm.points.shape == (62, 2) and rm.n_starts == 2
+    assert np.array_equal(rm.points[:2], [[400, 500], [600, 500]])
+    polys = [shapely.Polygon(n.polygon) for n in problem.nodes]
+    for p in rm.points[2:]:
+        assert any(poly.distance(shapely.Point(p)) <= 1e-9 for poly in polys)
+    for v, nb in enumerate(rm.neighbours):
+        assert len(nb) >= 5 and v not in nb
+        for u in nb:
+            assert v in rm.neighbours[u]
+        assert np.allclose(rm.lengths[v], np.hypot(*(rm.points[nb] - rm.points[v]).T))
+    assert np.array_equal(rm.coverage[2:].any(axis=1), np.ones(60, dtype=bool))
+
+
+def test_roadmap_needs_fixed_starts():
+    with pytest.raises(ValueError, match="fixed start"):
+        build_roadmap(random_environment(0), 20, seed=0)
+
+
+def test_decmcts_plan_is_feasible_starts_at_the_start_and_is_seeded():
+    problem = fixed_start_problem()
+    rm = build_roadmap(problem, 80, seed=2)
+    a = DecMCTS(problem, rm, SMALL).solve()
+    b = DecMCTS(problem, rm, SMALL).solve()
+    check_invariants(problem, a)
+    assert a.reward == b.reward > 0
+    assert all(np.array_equal(x, y) for x, y in zip(a.paths, b.paths, strict=True))
+    # Waypoints are roadmap vertices.
+    for path in a.paths:
+        assert all(np.any(np.all(rm.points == p, axis=1)) for p in path)
+
+
+def test_decmcts_improves_with_more_search():
+    problem = fixed_start_problem()
+    rm = build_roadmap(problem, 80, seed=2)
+    tiny = DecMCTS(problem, rm, DecMCTSConfig(rounds=1, iterations=1, n_paths=1)).solve()
+    more = DecMCTS(problem, rm, DecMCTSConfig(rounds=6, iterations=60)).solve()
+    assert more.reward > tiny.reward
+
+
+def test_decmcts_config_validation():
+    with pytest.raises(ValueError, match="gamma"):
+        DecMCTSConfig(gamma=0.0)
+    with pytest.raises(ValueError, match="rounds"):
+        DecMCTSConfig(rounds=0)
