@@ -1,1 +1,33 @@
-"""Simulated world: robot model, depth cameras, ray casting, occupancy map and Gymnasium environments."""
+"""Simulated world: robot, depth cameras, ray casting, occupancy map, Gymnasium environments.
+
+Importing this package registers the sensor-scheduling environments::
+
+    import gymnasium as gym
+    import envs  # noqa: F401
+
+    env = gym.make("ManySensor/LadderScan-v0", k_max=1)
+"""
+
+import os
+
+import numba
+from gymnasium.envs.registration import register
+
+# Vector environments fork worker processes; GNU OpenMP, numba's default threading layer here,
+# crashes a forked child once the parent has run a parallel kernel. Choose a fork-safe layer
+# unless the user picked one.
+if "NUMBA_THREADING_LAYER" not in os.environ:
+    numba.config.THREADING_LAYER = "forksafe"
+
+SCHEDULING_SCENES = {
+    "LadderScan": "ladder_scan",
+    "SurpriseValve": "surprise_valve",
+    "StairClimb": "stair_climb",
+}
+
+for _name, _scene in SCHEDULING_SCENES.items():
+    register(
+        id=f"ManySensor/{_name}-v0",
+        entry_point="envs.scheduling.env:SensorSchedulingEnv",
+        kwargs={"scene": _scene},
+    )

@@ -29,7 +29,7 @@ from typing import Literal
 import numpy as np
 import trimesh
 from embreex import mesh_construction, rtcore_scene
-from numba import njit, prange
+from numba import njit
 from numpy.typing import ArrayLike, NDArray
 
 from envs.geometry import as_finite_array
@@ -67,7 +67,9 @@ class RayHits:
         return np.isfinite(self.distance)
 
 
-@njit(parallel=True, cache=True)
+# The per-ray kernels below are a few tens of ns per ray: threads would cost more in start-up
+# and, on a busy machine, in waiting for a descheduled worker than they save.
+@njit(cache=True)
 def _prepare_rays(
     origins: NDArray[np.float64],
     directions: NDArray[np.float64],
@@ -83,7 +85,7 @@ def _prepare_rays(
     dir32 = np.empty((n, 3), dtype=np.float32)
     tfar = np.empty(n, dtype=np.float32)
     code = np.zeros(n, dtype=np.int8)
-    for i in prange(n):
+    for i in range(n):
         norm2 = directions[i, 0] ** 2 + directions[i, 1] ** 2 + directions[i, 2] ** 2
         finite = np.isfinite(norm2)
         for k in range(3):
@@ -104,7 +106,7 @@ def _prepare_rays(
     return unit, start32, dir32, tfar, code.max() if n else 0
 
 
-@njit(parallel=True, cache=True)
+@njit(cache=True)
 def _keep_closer(
     primitive: NDArray[np.int32],
     origins: NDArray[np.float64],
@@ -125,7 +127,7 @@ def _keep_closer(
     if within ``limit[i]`` and below ``distance[i]``, it is stored there, ``label[i]`` becomes
     ``triangle_label[p]`` and ``tfar[i]`` shrinks so later meshes skip what lies behind.
     """
-    for i in prange(len(primitive)):
+    for i in range(len(primitive)):
         p = primitive[i]
         if p < 0:
             continue
@@ -288,21 +290,27 @@ class RayScene:
         self._face_link = np.ascontiguousarray(self.robot.face_link)
 
     def first_hit(
-        self, origins: ArrayLike, directions: ArrayLike, max_distance: float | ArrayLike = np.inf
+        self,
+        origins: ArrayLike,
+        directions: ArrayLike,
+        max_distance: float | ArrayLike = np.inf,
+        target: Target = "all",
     ) -> RayHits:
         """First hit along each ray within ``max_distance`` (m, scalar or (N,)).
 
         ``origins`` and ``directions`` are (N, 3) in the world frame; directions are normalised.
+        ``target`` restricts the query to ``"robot"`` or ``"scene"`` geometry.
         """
+        check_target(target)
         eps = self.min_distance
         rays = prepare_rays(origins, directions, max_distance, eps)
         n = len(rays[0])
         distance = np.full(n, np.inf)
         # -1 marks the static scene (and misses), robot triangles carry their link index.
         label = np.full(n, -1, dtype=np.int64)
-        if self._static is not None:
+        if self._static is not None and target != "robot":
             self._static.keep_closer(rays, self._static_label, distance, label, eps)
-        if self._robot_mesh is not None:
+        if self._robot_mesh is not None and target != "scene":
             self._robot_mesh.keep_closer(rays, self._face_link, distance, label, eps)
         return RayHits(distance, label >= 0, label)
 

@@ -80,8 +80,11 @@ class CameraRig:
 
     def camera_poses(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         """World optical centres (K, 3) and rotations (K, 3, 3) of all cameras."""
-        poses = [self.camera_pose(k) for k in range(self.n_cameras)]
-        return np.stack([p for p, _ in poses]), np.stack([r for _, r in poses])
+        links = self.robot.link_poses()
+        link_positions = np.stack([links[s.link][0] for s in self.design.sensors])
+        link_rotations = np.stack([links[s.link][1] for s in self.design.sensors])
+        positions = link_positions + np.einsum("kij,kj->ki", link_rotations, self._mount_positions)
+        return positions, link_rotations @ self._mount_rotations
 
     def render(
         self,

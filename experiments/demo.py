@@ -81,10 +81,10 @@ def run(scene_name: str, design: str | None, seed: int, out: Path) -> dict[str, 
     scene = load_scene(scene_name)
     rig = CameraRig(design)
     try:
-        scene.robot.apply(rig.robot)
+        scene.apply(rig.robot)
         static_mesh, _ = scene.mesh()
         rays = RayScene(static_mesh, rig.robot)
-        grid = OccupancyMap(center=scene.robot.base_position, size=15.0, sensor_model=SensorModel())
+        grid = OccupancyMap(center=scene.configuration(0.0).base_position, size=15.0, sensor_model=SensorModel())
         rng = np.random.default_rng(seed)
         # Compile the kernels once outside the timed loop (numba caches them on disk after).
         warm_up = rig.render(0, rays, noise=False)

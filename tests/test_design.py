@@ -86,7 +86,7 @@ def test_rig_cameras_follow_their_links_and_render() -> None:
     scene = load_scene("demo_stairs")
     rig = CameraRig()
     try:
-        scene.robot.apply(rig.robot)
+        scene.apply(rig.robot)
         positions, rotations = rig.camera_poses()
         assert positions.shape == (20, 3) and rotations.shape == (20, 3, 3)
         k = rig.names.index("trunk_left")

@@ -7,11 +7,15 @@ A scene file holds::
       "name": "demo_stairs",
       "description": "...",
       "geometry": [...primitives, see envs.scenes.geometry...],
-      "robot": {"base_position": [x, y, z], "base_yaw": 0.0, "posture": "stand"}
+      "robot": {"base_position": [x, y, z], "base_yaw": 0.0, "posture": "stand"},
+      "trajectory": {...see envs.scenes.trajectory...},
+      "object_of_interest": "valve"
     }
 
-``robot.posture`` names one of the shipped robot's postures (:data:`envs.robot.POSTURES`) or maps
-joint names to angles in radians. Shipped scenes live next to this module and are found by name;
+A scene gives either ``robot`` (a static placement; ``posture`` names one of the shipped robot's
+:data:`envs.robot.POSTURES` or maps joint names to angles in radians) or ``trajectory`` (the
+robot's motion over the episode). ``object_of_interest`` optionally names a geometry label whose
+first observation is reported. Shipped scenes live next to this module and are found by name;
 any other path to a JSON file works too.
 """
 
@@ -31,13 +35,14 @@ from numpy.typing import NDArray
 
 from envs.robot import POSTURES, Robot
 from envs.scenes.geometry import Primitive, parse_geometry, scene_mesh
+from envs.scenes.trajectory import Configuration, Trajectory
 
 SCHEMA_VERSION = 1
 
 
 @dataclass(frozen=True)
 class RobotPlacement:
-    """Base pose and joint angles of the robot in a scene (world frame; metres, radians)."""
+    """Static base pose and joint angles of the robot (world frame; metres, radians)."""
 
     base_position: tuple[float, float, float]
     base_yaw: float
@@ -71,25 +76,28 @@ class RobotPlacement:
             raise ValueError(f"{where}.posture must be a posture name or a joint-angle map")
         return cls(tuple(float(v) for v in position), float(yaw), angles)
 
-    @property
-    def base_quaternion(self) -> NDArray[np.float64]:
-        """(4,) base orientation (x, y, z, w): a yaw about world z."""
-        half = 0.5 * self.base_yaw
-        return np.array([0.0, 0.0, np.sin(half), np.cos(half)])
-
-    def apply(self, robot: Robot) -> None:
-        """Put ``robot`` in this placement."""
-        robot.set_configuration(self.base_position, self.base_quaternion, self.joint_angles)
+    def trajectory(self) -> Trajectory:
+        """This placement as a one-keyframe trajectory."""
+        names = tuple(self.joint_angles)
+        return Trajectory(
+            names,
+            np.zeros(1),
+            np.asarray([self.base_position]),
+            np.array([self.base_yaw]),
+            np.asarray([[self.joint_angles[n] for n in names]]),
+            cyclic=False,
+        )
 
 
 @dataclass(frozen=True)
 class Scene:
-    """A named static scene and the robot's placement in it."""
+    """A named static scene, the robot's motion in it and its object of interest (if any)."""
 
     name: str
     description: str
     primitives: tuple[Primitive, ...]
-    robot: RobotPlacement
+    trajectory: Trajectory
+    object_of_interest: str | None = None
 
     def mesh(self) -> tuple[trimesh.Trimesh, NDArray[np.int64]]:
         """World-frame mesh of the static geometry and each face's primitive index."""
@@ -98,6 +106,23 @@ class Scene:
     def labels(self) -> tuple[str, ...]:
         """Distinct object labels in file order."""
         return tuple(dict.fromkeys(p.label for p in self.primitives))
+
+    def object_primitives(self, label: str) -> tuple[Primitive, ...]:
+        """The primitives that make up the object ``label``."""
+        found = tuple(p for p in self.primitives if p.label == label)
+        if not found:
+            raise ValueError(f"no object labelled {label!r}; labels: {self.labels()}")
+        return found
+
+    def configuration(self, time: float) -> Configuration:
+        """The robot's configuration ``time`` seconds into the scene."""
+        return self.trajectory.at(time)
+
+    def apply(self, robot: Robot, time: float = 0.0) -> None:
+        """Put ``robot`` in its configuration at ``time`` seconds."""
+        c = self.configuration(time)
+        joints = dict(zip(self.trajectory.joint_names, c.joint_angles, strict=True))
+        robot.set_configuration(c.base_position, c.base_quaternion, joints)
 
     @classmethod
     def from_dict(cls, data: Any) -> Scene:
@@ -110,14 +135,37 @@ class Scene:
         name = data.get("name")
         if not isinstance(name, str) or not name:
             raise ValueError(f"name must be a non-empty string, got {name!r}")
-        if "robot" not in data:
-            raise ValueError("missing field 'robot'")
-        return cls(
+        if ("robot" in data) == ("trajectory" in data):
+            raise ValueError("a scene needs exactly one of the fields 'robot' and 'trajectory'")
+        if "trajectory" in data:
+            trajectory = Trajectory.from_dict(data["trajectory"])
+        else:
+            trajectory = RobotPlacement.from_dict(data["robot"]).trajectory()
+        scene = cls(
             name=name,
             description=str(data.get("description", "")),
             primitives=parse_geometry(data.get("geometry")),
-            robot=RobotPlacement.from_dict(data["robot"]),
+            trajectory=trajectory,
+            object_of_interest=data.get("object_of_interest"),
         )
+        if scene.object_of_interest is not None and scene.object_of_interest not in scene.labels():
+            raise ValueError(
+                f"object_of_interest {scene.object_of_interest!r} is not a geometry label; "
+                f"labels: {scene.labels()}"
+            )
+        return scene
+
+    def to_dict(self) -> dict[str, Any]:
+        data: dict[str, Any] = {
+            "schema_version": SCHEMA_VERSION,
+            "name": self.name,
+            "description": self.description,
+            "geometry": [p.to_dict() for p in self.primitives],
+            "trajectory": self.trajectory.to_dict(),
+        }
+        if self.object_of_interest is not None:
+            data["object_of_interest"] = self.object_of_interest
+        return data
 
 
 def shipped_scene_names() -> tuple[str, ...]:

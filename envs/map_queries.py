@@ -1,0 +1,129 @@
+"""Read-only queries of an :class:`~envs.occupancy.OccupancyMap` used by observations and agents.
+
+- :func:`ray_entropy_summary`: mean entropy and unknown fraction of the voxels each ray crosses
+  until it reaches a voxel believed occupied (P ≥ P_occ, included) or its end point;
+- :func:`block_mean_entropy`: mean entropy of blocks of voxels around a point (a coarse,
+  down-sampled entropy grid); voxels outside the map count as unknown (1 bit).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+from numpy.typing import ArrayLike, NDArray
+
+from envs.occupancy import OccupancyMap
+from envs.sensor_model import log_odds_entropy_bits
+from envs.voxel_kernels import traverse_segment
+
+
+@njit(cache=True)
+def _ray_summaries(
+    log_odds: np.ndarray,
+    starts: np.ndarray,
+    ends: np.ndarray,
+    grid_origin: np.ndarray,
+    resolution: float,
+    shape: np.ndarray,
+    occupied_threshold: float,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    n = starts.shape[0]
+    mean_entropy = np.zeros(n)
+    unknown_fraction = np.zeros(n)
+    n_voxels = np.zeros(n, np.int64)
+    threshold32 = np.float32(occupied_threshold)
+    buf = np.empty(int(shape[0] + shape[1] + shape[2]) + 3, np.int64)
+    for r in range(n):
+        count, _ = traverse_segment(starts[r], ends[r], grid_origin, resolution, shape, buf)
+        total = 0.0
+        unknown = 0
+        visited = 0
+        for v in range(count):
+            value = log_odds[buf[v]]
+            visited += 1
+            if value == 0.0:
+                total += 1.0
+                unknown += 1
+            else:
+                total += log_odds_entropy_bits(np.float64(value))
+            if value >= threshold32:
+                break
+        if visited > 0:
+            mean_entropy[r] = total / visited
+            unknown_fraction[r] = unknown / visited
+        n_voxels[r] = visited
+    return mean_entropy, unknown_fraction, n_voxels
+
+
+def ray_entropy_summary(
+    grid: OccupancyMap, starts: ArrayLike, ends: ArrayLike
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.int64]]:
+    """Per ray: mean entropy (bits), fraction of unknown voxels, and voxels crossed.
+
+    Args:
+        grid: the map.
+        starts, ends: (R, 3) world segment end points, metres. Each ray stops at the first
+            voxel with P ≥ P_occ (counted). Rays that miss the grid report zeros.
+    """
+    s = np.ascontiguousarray(starts, dtype=np.float64).reshape(-1, 3)
+    e = np.ascontiguousarray(ends, dtype=np.float64).reshape(-1, 3)
+    if s.shape != e.shape:
+        raise ValueError(f"starts {s.shape} and ends {e.shape} must have the same shape")
+    return _ray_summaries(
+        grid.log_odds.reshape(-1),
+        s,
+        e,
+        grid.grid_origin,
+        grid.resolution,
+        np.asarray(grid.shape, dtype=np.int64),
+        grid.sensor_model.occupied_threshold_log_odds,
+    )
+
+
+@njit(cache=True)
+def _block_entropy(
+    log_odds: np.ndarray, shape: np.ndarray, first: np.ndarray, block: np.ndarray, cells: np.ndarray
+) -> np.ndarray:
+    out = np.empty((cells[0], cells[1], cells[2]))
+    ny, nz = shape[1], shape[2]
+    n_block = block[0] * block[1] * block[2]
+    for ci in range(cells[0]):
+        for cj in range(cells[1]):
+            for ck in range(cells[2]):
+                total = 0.0
+                for di in range(block[0]):
+                    i = first[0] + ci * block[0] + di
+                    for dj in range(block[1]):
+                        j = first[1] + cj * block[1] + dj
+                        for dk in range(block[2]):
+                            k = first[2] + ck * block[2] + dk
+                            if 0 <= i < shape[0] and 0 <= j < ny and 0 <= k < nz:
+                                value = log_odds[(i * ny + j) * nz + k]
+                                total += (
+                                    1.0
+                                    if value == 0.0
+                                    else log_odds_entropy_bits(np.float64(value))
+                                )
+                            else:
+                                total += 1.0
+                out[ci, cj, ck] = total / n_block
+    return out
+
+
+def block_mean_entropy(
+    grid: OccupancyMap, center: ArrayLike, cells: tuple[int, int, int], extent: ArrayLike
+) -> NDArray[np.float64]:
+    """(cx, cy, cz) mean voxel entropy (bits) of a world-axis box of ``extent`` metres.
+
+    The box is centred on ``center`` (3,) and split into ``cells`` blocks of whole voxels.
+    """
+    cells_arr = np.asarray(cells, dtype=np.int64)
+    extent_arr = np.asarray(extent, dtype=np.float64)
+    if cells_arr.shape != (3,) or np.any(cells_arr < 1):
+        raise ValueError(f"cells must be 3 positive integers, got {cells}")
+    block = np.maximum(np.round(extent_arr / cells_arr / grid.resolution).astype(np.int64), 1)
+    low_corner = np.asarray(center, dtype=np.float64) - 0.5 * cells_arr * block * grid.resolution
+    first = np.floor((low_corner - grid.grid_origin) / grid.resolution).astype(np.int64)
+    return _block_entropy(
+        grid.log_odds.reshape(-1), np.asarray(grid.shape, dtype=np.int64), first, block, cells_arr
+    )

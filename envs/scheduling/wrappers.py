@@ -1,0 +1,122 @@
+"""Action wrappers of the scheduling environment for agents that want other action spaces.
+
+- :class:`DiscreteCamera`: ``Discrete(K)`` (one camera per step; needs ``k_max == 1``), e.g. DQN.
+- :class:`TopKScores`: ``Box(K)`` scores, the ``k_max`` highest are acquired, e.g. PPO/A2C with a
+  Gaussian policy.
+- :class:`CameraSlots`: ``MultiDiscrete([K + 1] * k_max)``, each slot names a camera or "none"
+  (value K); repeated cameras count once, so no action exceeds ``k_max``. Its
+  ``action_masks()`` serves sb3-contrib's MaskablePPO.
+
+:class:`DiscreteCamera` and :class:`CameraSlots` take ``forbidden`` camera indices that their
+``action_masks()`` rule out (and that the wrappers reject), e.g. to model broken cameras.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+from numpy.typing import NDArray
+
+
+def _scheduling_env(env: gym.Env) -> Any:
+    inner = env.unwrapped
+    if not hasattr(inner, "validate_action") or not hasattr(inner, "k_max"):
+        raise TypeError(f"expects a SensorSchedulingEnv, got {type(inner).__name__}")
+    return inner
+
+
+def _forbidden_set(forbidden: Sequence[int], n_cameras: int) -> frozenset[int]:
+    bad = [k for k in forbidden if not 0 <= int(k) < n_cameras]
+    if bad:
+        raise ValueError(f"forbidden camera indices must be in [0, {n_cameras - 1}], got {bad}")
+    return frozenset(int(k) for k in forbidden)
+
+
+class DiscreteCamera(gym.ActionWrapper):
+    """``Discrete(K)``: the action is the index of the one camera to acquire."""
+
+    def __init__(self, env: gym.Env, forbidden: Sequence[int] = ()) -> None:
+        super().__init__(env)
+        inner = _scheduling_env(env)
+        if inner.k_max != 1:
+            raise ValueError(f"DiscreteCamera needs k_max = 1, the env has k_max = {inner.k_max}")
+        self.n_cameras: int = inner.n_cameras
+        self.forbidden = _forbidden_set(forbidden, self.n_cameras)
+        self.action_space = spaces.Discrete(self.n_cameras)
+
+    def action(self, action: Any) -> NDArray[np.int8]:
+        k = int(np.asarray(action).item())
+        if not 0 <= k < self.n_cameras:
+            raise ValueError(f"action must be a camera index in [0, {self.n_cameras - 1}], got {k}")
+        if k in self.forbidden:
+            raise ValueError(f"camera {k} is forbidden by this wrapper")
+        mask = np.zeros(self.n_cameras, dtype=np.int8)
+        mask[k] = 1
+        return mask
+
+    def action_masks(self) -> NDArray[np.bool_]:
+        """(K,) True for every camera that may be chosen."""
+        allowed = np.ones(self.n_cameras, dtype=bool)
+        allowed[list(self.forbidden)] = False
+        return allowed
+
+
+class TopKScores(gym.ActionWrapper):
+    """``Box(-1, 1, (K,))`` scores; the ``k_max`` highest-scoring cameras are acquired.
+
+    Ties go to the lower camera index, so the mapping is deterministic.
+    """
+
+    def __init__(self, env: gym.Env) -> None:
+        super().__init__(env)
+        inner = _scheduling_env(env)
+        self.n_cameras: int = inner.n_cameras
+        self.k_max: int = inner.k_max
+        self.action_space = spaces.Box(-1.0, 1.0, (self.n_cameras,), dtype=np.float32)
+
+    def action(self, action: Any) -> NDArray[np.int8]:
+        scores = np.asarray(action, dtype=np.float64)
+        if scores.shape != (self.n_cameras,) or not np.all(np.isfinite(scores)):
+            raise ValueError(
+                f"action must be {self.n_cameras} finite scores, got shape {scores.shape}"
+            )
+        chosen = np.argsort(-scores, kind="stable")[: self.k_max]
+        mask = np.zeros(self.n_cameras, dtype=np.int8)
+        mask[chosen] = 1
+        return mask
+
+
+class CameraSlots(gym.ActionWrapper):
+    """``MultiDiscrete([K + 1] * k_max)``: each slot picks a camera, or K for none."""
+
+    def __init__(self, env: gym.Env, forbidden: Sequence[int] = ()) -> None:
+        super().__init__(env)
+        inner = _scheduling_env(env)
+        self.n_cameras: int = inner.n_cameras
+        self.k_max: int = inner.k_max
+        self.forbidden = _forbidden_set(forbidden, self.n_cameras)
+        self.action_space = spaces.MultiDiscrete([self.n_cameras + 1] * self.k_max)
+
+    def action(self, action: Any) -> NDArray[np.int8]:
+        slots = np.asarray(action, dtype=np.int64).reshape(-1)
+        if slots.shape != (self.k_max,) or np.any((slots < 0) | (slots > self.n_cameras)):
+            raise ValueError(
+                f"action must be {self.k_max} slot values in [0, {self.n_cameras}] "
+                f"({self.n_cameras} = none), got {np.asarray(action).tolist()}"
+            )
+        chosen = {int(k) for k in slots if k < self.n_cameras}
+        if chosen & self.forbidden:
+            raise ValueError(f"cameras {sorted(chosen & self.forbidden)} are forbidden")
+        mask = np.zeros(self.n_cameras, dtype=np.int8)
+        mask[sorted(chosen)] = 1
+        return mask
+
+    def action_masks(self) -> NDArray[np.bool_]:
+        """(k_max·(K + 1),) per slot: True for allowed cameras and for "none"."""
+        slot = np.ones(self.n_cameras + 1, dtype=bool)
+        slot[list(self.forbidden)] = False
+        return np.tile(slot, self.k_max)

@@ -1,0 +1,193 @@
+"""The sensor-scheduling environment: API checks, determinism, reward, physics sanity, errors."""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env as gym_check_env
+from stable_baselines3.common.env_checker import check_env as sb3_check_env
+
+import envs
+from envs.scheduling import SensorSchedulingEnv
+from envs.scheduling.wrappers import CameraSlots, DiscreteCamera, TopKScores
+
+ENV_IDS = [f"ManySensor/{name}-v0" for name in envs.SCHEDULING_SCENES]
+# Fewer pixels and coarser voxels keep multi-step tests fast; physics and API are the same.
+FAST = {"image_scale": 0.4, "resolution": 0.1}
+
+
+def _rollout(env: gym.Env, actions: list[np.ndarray], seed: int) -> tuple[list, list, list]:
+    obs, info = env.reset(seed=seed)
+    observations, rewards, infos = [obs], [], [info]
+    for action in actions:
+        obs, reward, terminated, truncated, info = env.step(action)
+        observations.append(obs)
+        rewards.append(reward)
+        infos.append(info)
+        if terminated or truncated:
+            break
+    return observations, rewards, infos
+
+
+def _one_hot(k: int, n: int = 20) -> np.ndarray:
+    a = np.zeros(n, dtype=np.int8)
+    a[k] = 1
+    return a
+
+
+@pytest.mark.parametrize("env_id", ENV_IDS)
+def test_gymnasium_and_sb3_env_checkers_pass(env_id: str) -> None:
+    env = gym.make(env_id)
+    try:
+        gym_check_env(env.unwrapped, skip_render_check=True)
+        sb3_check_env(env.unwrapped, warn=True)
+    finally:
+        env.close()
+
+
+def test_async_vector_env_steps() -> None:
+    vec = gym.make_vec("ManySensor/LadderScan-v0", num_envs=2, vectorization_mode="async", **FAST)
+    try:
+        obs, _ = vec.reset(seed=3)
+        assert obs["camera_summaries"].shape == (2, 20, 4)
+        actions = np.zeros((2, 20), dtype=np.int8)
+        actions[:, [0, 4]] = np.eye(2, dtype=np.int8)
+        obs, rewards, terminated, truncated, infos = vec.step(actions)
+        assert rewards.shape == (2,) and np.all(rewards >= 0)
+    finally:
+        vec.close()
+
+
+def test_same_seed_same_episode_and_seeds_differ_with_noise() -> None:
+    env = gym.make("ManySensor/SurpriseValve-v0", episode_length=12, **FAST)
+    actions = [_one_hot(t % 20) for t in range(12)]
+    try:
+        obs_a, rew_a, info_a = _rollout(env, actions, seed=5)
+        obs_b, rew_b, info_b = _rollout(env, actions, seed=5)
+        obs_c, rew_c, _ = _rollout(env, actions, seed=6)
+    finally:
+        env.close()
+    assert rew_a == rew_b
+    for a, b in zip(obs_a, obs_b, strict=True):
+        for key in a:
+            np.testing.assert_array_equal(a[key], b[key])
+    assert info_a == info_b
+    assert rew_a != rew_c
+    assert "episode_summary" in info_a[-1]
+
+
+def test_reward_equals_recomputed_entropy_loss() -> None:
+    env = gym.make("ManySensor/StairClimb-v0", map_size=6.0, k_max=2, **FAST)
+    try:
+        env.reset(seed=0)
+        grid = env.unwrapped.model.grid
+        before, _ = grid.recompute_metrics()
+        for t in range(8):
+            action = np.zeros(20, dtype=np.int8)
+            action[[t, 19 - t]] = 1
+            _, reward, _, _, info = env.step(action)
+            after, surface = grid.recompute_metrics()
+            assert reward == pytest.approx(before - after, abs=1e-3)
+            assert info["map_entropy"] == pytest.approx(after, abs=1e-3)
+            assert info["surface_count"] == surface
+            before = after
+    finally:
+        env.close()
+
+
+def test_all_cameras_every_step_beat_round_robin() -> None:
+    steps = 15
+    totals = {}
+    for name, k_max in (("all", 20), ("round_robin", 1)):
+        env = gym.make("ManySensor/LadderScan-v0", k_max=k_max, episode_length=steps, **FAST)
+        try:
+            if name == "all":
+                actions = [np.ones(20, dtype=np.int8)] * steps
+            else:
+                actions = [_one_hot(t % 20) for t in range(steps)]
+            _, rewards, _ = _rollout(env, actions, seed=1)
+        finally:
+            env.close()
+        totals[name] = sum(rewards)
+    assert totals["all"] > totals["round_robin"] > 0
+
+
+def test_invalid_actions_name_the_problem() -> None:
+    env = gym.make("ManySensor/LadderScan-v0", k_max=2)
+    try:
+        env.reset(seed=0)
+        with pytest.raises(ValueError, match=r"shape \(20,\)"):
+            env.step(np.zeros(19, dtype=np.int8))
+        with pytest.raises(ValueError, match="0 or 1"):
+            env.step(np.full(20, 2, dtype=np.int8))
+        with pytest.raises(ValueError, match="selects 3 cameras but k_max = 2"):
+            env.step(np.r_[np.ones(3), np.zeros(17)].astype(np.int8))
+        entropy = env.unwrapped.model.grid.entropy
+        _, reward, _, _, info = env.step(np.zeros(20, dtype=np.int8))
+        assert reward == 0.0 and info["cameras"] == () and info["sim_time"] > 0
+        assert env.unwrapped.model.grid.entropy == entropy
+    finally:
+        env.close()
+
+
+def test_bad_config_names_the_key() -> None:
+    with pytest.raises(ValueError, match="k_max"):
+        SensorSchedulingEnv(scene="ladder_scan", k_max=0)
+    with pytest.raises(ValueError, match="time_mode"):
+        SensorSchedulingEnv(scene="ladder_scan", time_mode="realtime")
+    with pytest.raises(ValueError, match="unknown config key 'kmax'"):
+        SensorSchedulingEnv(scene="ladder_scan", kmax=1)
+
+
+def test_compute_time_mode_uses_declared_planning_time() -> None:
+    env = SensorSchedulingEnv(scene="ladder_scan", time_mode="compute", k_max=2, **FAST)
+    try:
+        env.reset(seed=0)
+        env.model.declare_planning_time(0.2)
+        action = np.zeros(20, dtype=np.int8)
+        action[[0, 5]] = 1
+        _, _, _, _, info = env.step(action)
+        assert info["planning_time"] == 0.2
+        assert info["step_time"] == pytest.approx(0.2 + 2 * 0.45)
+        assert info["sim_time"] == pytest.approx(info["step_time"])
+    finally:
+        env.close()
+
+
+def test_wrappers_map_actions_and_masks() -> None:
+    discrete = DiscreteCamera(gym.make("ManySensor/LadderScan-v0", **FAST), forbidden=[3])
+    try:
+        assert discrete.action_space == gym.spaces.Discrete(20)
+        np.testing.assert_array_equal(discrete.action(7), _one_hot(7))
+        assert discrete.action_masks().sum() == 19 and not discrete.action_masks()[3]
+        with pytest.raises(ValueError, match="forbidden"):
+            discrete.action(3)
+        discrete.reset(seed=0)
+        _, _, _, _, info = discrete.step(7)
+        assert info["cameras"] == (7,)
+    finally:
+        discrete.close()
+    base = gym.make("ManySensor/LadderScan-v0", k_max=3, **FAST)
+    with pytest.raises(ValueError, match="k_max = 1"):
+        DiscreteCamera(base)
+    top = TopKScores(base)
+    scores = np.linspace(-1, 1, 20)
+    assert set(np.flatnonzero(top.action(scores))) == {17, 18, 19}
+    slots = CameraSlots(base)
+    assert slots.action_space == gym.spaces.MultiDiscrete([21, 21, 21])
+    np.testing.assert_array_equal(np.flatnonzero(slots.action([4, 4, 20])), [4])
+    assert slots.action_masks().shape == (63,)
+    base.close()
+
+
+def test_render_returns_an_image() -> None:
+    env = gym.make("ManySensor/LadderScan-v0", render_mode="rgb_array", **FAST)
+    try:
+        env.reset(seed=0)
+        env.step(_one_hot(0))
+        image = env.render()
+        assert image.dtype == np.uint8 and image.ndim == 3 and image.shape[2] == 3
+        assert image.std() > 0
+    finally:
+        env.close()
