@@ -69,7 +69,7 @@ def main(argv: list[str] | None = None) -> list[Row]:
     opt = RunOptions.parse(NAME, __doc__, argv)
     n_trials = opt.n_envs or (3 if opt.quick else 10)
     sizes = (50, 200) if opt.quick else (50, 100, 200, 400, 800)
-    mcts = {"rounds": 10, "iterations": 60} if opt.quick else {"rounds": 30, "iterations": 100}
+    mcts = {"rounds": 10, "iterations": 60} if opt.quick else {"rounds": 60, "iterations": 200}
     base = {"sigma0": opt.sigma0, "delta": opt.delta, "mcts": mcts}
     tasks = [
         {"key": f"som_t{t}", "method": "som", "prm": 0, "trial": t, **base} for t in range(n_trials)
