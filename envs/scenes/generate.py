@@ -6,7 +6,7 @@
   see; its front-right leg waves up and down (a 1.5 s cycle) so the leg cameras glimpse the treads
   from above. No walls or ceiling: most cameras see nothing in range most of the time.
 - ``surprise_valve``: the robot walks past a wall; a valve behind the wall's far end comes into
-  view only after about 7 s.
+  view only after about 6.5 s.
 - ``stair_climb``: the robot walks up five steps onto a platform strewn with rubble.
 """
 
@@ -61,11 +61,11 @@ def ladder_scan() -> Scene:
 def surprise_valve() -> Scene:
     parts = [
         GROUND,
-        _box((4.0, 0.2, 2.0), (1.0, 1.2, 1.0), "wall"),
-        Primitive("cylinder", (0.15, 0.08), (4.0, 2.0, 0.8), (np.pi / 2, 0.0, 0.0), "valve"),
-        _box((0.34, 0.04, 0.04), (4.0, 1.96, 0.8), "valve"),
-        _box((0.04, 0.04, 0.34), (4.0, 1.96, 0.8), "valve"),
-        _box((0.1, 0.1, 0.8), (4.0, 2.1, 0.4), "post"),
+        _box((4.6, 0.2, 1.2), (1.3, 1.2, 0.6), "wall"),
+        Primitive("cylinder", (0.15, 0.08), (4.4, 1.8, 0.35), (np.pi / 2, 0.0, 0.0), "valve"),
+        _box((0.34, 0.04, 0.04), (4.4, 1.76, 0.35), "valve"),
+        _box((0.04, 0.04, 0.34), (4.4, 1.76, 0.35), "valve"),
+        _box((0.1, 0.1, 0.35), (4.4, 1.9, 0.175), "post"),
     ]
     return _scene(
         "surprise_valve",

@@ -1,0 +1,57 @@
+"""Save a short animation of a scheduling episode (occupied voxels, robot, active frusta).
+
+    python -m experiments.render_episode --env ManySensor/LadderScan-v0 --steps 30
+        [--k-max 1] [--seed 0] [--out results/render_episode/LadderScan.gif]
+
+Cameras are chosen round-robin (K_max per step). Writes a GIF (Pillow) frame per step.
+"""
+
+from __future__ import annotations
+
+import argparse
+from collections.abc import Sequence
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+from PIL import Image
+
+import envs  # noqa: F401  (registers the environments)
+from experiments.results import results_dir
+
+
+def record(env_id: str, steps: int, k_max: int, seed: int, out: Path) -> Path:
+    env = gym.make(env_id, render_mode="rgb_array", k_max=k_max, episode_length=steps)
+    try:
+        env.reset(seed=seed)
+        n = env.unwrapped.n_cameras
+        frames = []
+        for t in range(steps):
+            action = np.zeros(n, dtype=np.int8)
+            action[[(t * k_max + i) % n for i in range(k_max)]] = 1
+            env.step(action)
+            frames.append(Image.fromarray(env.render()))
+    finally:
+        env.close()
+    out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = out.with_name(f".{out.name}.tmp")
+    frames[0].save(tmp, format="GIF", save_all=True, append_images=frames[1:], duration=150, loop=0)
+    tmp.replace(out)
+    return out
+
+
+def main(argv: Sequence[str] | None = None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--env", default="ManySensor/LadderScan-v0")
+    parser.add_argument("--steps", type=int, default=30)
+    parser.add_argument("--k-max", type=int, default=1)
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--out", type=Path, default=None)
+    args = parser.parse_args(argv)
+    name = args.env.split("/")[-1].split("-")[0]
+    out = args.out or results_dir("render_episode") / f"{name}.gif"
+    print(f"wrote {record(args.env, args.steps, args.k_max, args.seed, out)}")
+
+
+if __name__ == "__main__":
+    main()
