@@ -33,7 +33,14 @@ ENV_SEED = 0
 
 def run_task(task: Task) -> list[Row]:
     problem = random_environment(ENV_SEED)
-    cfg = SOMConfig(sigma0=task["sigma0"], delta=task["delta"], seed=task["trial"])
+    # Run on to 1 / delta (no early stop) so the curves show that nothing changes afterwards.
+    cfg = SOMConfig(
+        sigma0=task["sigma0"],
+        delta=task["delta"],
+        seed=task["trial"],
+        max_epochs=task["max_epochs"],
+        stop_on_convergence=False,
+    )
     times: list[float] = []
     result = SOMPlanner(cfg).plan(problem, callback=lambda info: times.append(info.elapsed))
     rows = []
@@ -48,6 +55,7 @@ def run_task(task: Task) -> list[Row]:
                 "elapsed_s": times[e],
                 "total": problem.total_reward,
                 "stop": result.stop_reason,
+                "converged_epoch": result.converged_epoch or "",
             }
         )
     return rows
@@ -58,7 +66,13 @@ def main(argv: list[str] | None = None) -> None:
     n_trials = 3 if opt.quick else 10
     SOMPlanner(SOMConfig(delta=0.2)).plan(random_environment(1))  # load compiled kernels first
     tasks = [
-        {"key": f"t{t}", "trial": t, "sigma0": opt.sigma0, "delta": opt.delta}
+        {
+            "key": f"t{t}",
+            "trial": t,
+            "sigma0": opt.sigma0,
+            "delta": opt.delta,
+            "max_epochs": 200 if opt.quick else None,
+        }
         for t in range(n_trials)
     ]
     rows = run_tasks(opt.out / "rows.csv", tasks, run_task, opt.backend)
@@ -70,8 +84,10 @@ def main(argv: list[str] | None = None) -> None:
         best = np.array([float(r["best"]) for r in sel])
         elapsed = np.array([float(r["elapsed_s"]) for r in sel])
         total = float(sel[0]["total"])
+        network = np.array([float(r["reward"]) for r in sel])
         changes = np.flatnonzero(np.diff(best) != 0)
         settled = int(epochs[changes[-1] + 1]) if changes.size else int(epochs[0])
+        conv = int(sel[0]["converged_epoch"]) if sel[0]["converged_epoch"] else None
         ax1.step(epochs, best / total, where="post", lw=1)
         ax2.step(elapsed * 1000, best / total, where="post", lw=1)
         summary.append(
@@ -79,14 +95,19 @@ def main(argv: list[str] | None = None) -> None:
                 "trial": t,
                 "final_ratio": best[-1] / total,
                 "best_settled_epoch": settled,
-                "stopped_epoch": int(epochs[-1]),
-                "stop": sel[-1]["stop"],
-                "wall_time_s": float(elapsed[-1]),
+                "converged_epoch": conv if conv is not None else "never",
+                "network_changes_after": "-"
+                if conv is None
+                else int(np.sum(np.diff(network[conv - 1 :]) != 0)),
+                "epochs_run": int(epochs[-1]),
+                "wall_s_to_convergence": float(elapsed[conv - 1]) if conv else float("nan"),
                 "one_over_delta": 1.0 / opt.delta,
             }
         )
-    ax1.set_xlabel("epoch")
-    ax2.set_xlabel("wall time (ms)")
+    ax1.set_xlabel("epoch (log scale)")
+    ax1.set_xscale("log")
+    ax2.set_xscale("log")
+    ax2.set_xlabel("wall time (ms, log scale)")
     for ax in (ax1, ax2):
         ax.set_ylabel("best reward / total reward")
         ax.grid(alpha=0.3)
@@ -100,7 +121,10 @@ def main(argv: list[str] | None = None) -> None:
         f"# Convergence of the SOM ([S] Fig. 5)\n\nEnvironment seed {ENV_SEED}, {n_trials} "
         f"trials, {opt.settings}. The best reward stops changing by epoch {max(settled)} at the "
         f"latest (median {int(np.median(settled))}), against the bound 1/delta = "
-        f"{1 / opt.delta:g}.\n\n![convergence](convergence.png)\n\n" + markdown_table(summary)
+        f"{1 / opt.delta:g}. Runs continue to 1/delta without early stopping; "
+        "network_changes_after counts changes of the network's reward after the epoch the "
+        "convergence test first held.\n\n![convergence](convergence.png)\n\n"
+        + markdown_table(summary)
     )
     write_text_atomic(opt.out / "summary.md", text)
     print(text)

@@ -33,6 +33,8 @@ class SOMConfig:
     time_limit: wall-clock limit in seconds (``None``: none); the best plan so far is returned.
     patience: converged once the neighbours no longer move (f(sigma, 1) == 0) and the network
         has not changed for this many consecutive epochs.
+    stop_on_convergence: stop there (default); ``False`` runs on to 1 / delta or ``max_epochs``
+        (to verify that nothing changes after convergence).
     geometry: geometry back end, ``numba`` or ``shapely``.
     seed: seed of every random choice (initial nodes, permutations, regeneration).
     """
@@ -46,6 +48,7 @@ class SOMConfig:
     max_epochs: int | None = None
     time_limit: float | None = None
     patience: int = 3
+    stop_on_convergence: bool = True
     geometry: str = "numba"
     seed: int = 0
 
@@ -83,13 +86,18 @@ class EpochInfo:
 
 @dataclass(frozen=True)
 class SOMResult:
-    """Best feasible plan and the run's history (one entry per epoch, index 0 = epoch 1)."""
+    """Best feasible plan and the run's history (one entry per epoch, index 0 = epoch 1).
+
+    ``best_epoch``: last epoch that improved the best reward (0: the initial network);
+    ``converged_epoch``: first epoch at which the convergence test held (``None``: never).
+    """
 
     plan: Plan
     best_history: tuple[float, ...]
     reward_history: tuple[float, ...]
     epochs: int
     best_epoch: int
+    converged_epoch: int | None
     stop_reason: str
     wall_time: float
 
@@ -322,6 +330,7 @@ class _Run:
         cur_hist: list[float] = []
         still = 0
         reason = "max_epochs"
+        converged_epoch = None
         epoch = 0
         for epoch in range(1, limit + 1):
             before = [p.copy() for p in paths]
@@ -346,7 +355,9 @@ class _Run:
             )
             still = still + 1 if (frozen and unchanged) else 0
             sigma *= 1.0 - epoch * cfg.delta
-            if still >= cfg.patience:
+            if still >= cfg.patience and converged_epoch is None:
+                converged_epoch = epoch
+            if converged_epoch is not None and cfg.stop_on_convergence:
                 reason = "converged"
                 break
             if stop:
@@ -366,6 +377,7 @@ class _Run:
             reward_history=tuple(cur_hist),
             epochs=epoch,
             best_epoch=best_epoch,
+            converged_epoch=converged_epoch,
             stop_reason=reason,
             wall_time=time.perf_counter() - t0,
         )

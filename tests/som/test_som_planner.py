@@ -61,10 +61,21 @@ def test_shapely_backend_gives_the_same_plan():
 def test_default_run_converges_long_before_one_over_delta():
     problem = random_environment(0)
     result = SOMPlanner(SOMConfig(seed=0)).plan(problem)
-    assert result.stop_reason == "converged"
+    assert result.stop_reason == "converged" and result.converged_epoch == result.epochs
     assert result.epochs < 0.2 / SOMConfig().delta
     assert result.best_epoch <= result.epochs
     check_invariants(problem, result.plan)
+
+
+def test_nothing_improves_after_convergence():
+    problem = random_environment(0, EnvConfig(n_nodes=40))
+    cfg = SOMConfig(seed=2, delta=0.004, stop_on_convergence=False)  # 1 / delta = 250 epochs
+    result = SOMPlanner(cfg).plan(problem)
+    assert result.stop_reason == "max_epochs" and result.epochs == 249
+    assert result.converged_epoch is not None and result.best_epoch <= result.converged_epoch
+    # The network itself stays put once converged.
+    tail = result.reward_history[result.converged_epoch - 1 :]
+    assert len(set(tail)) == 1
 
 
 def test_callback_sees_every_epoch_and_can_stop():
