@@ -1,0 +1,5 @@
+"""``python -m placement``: see :mod:`placement.cli`."""
+
+from placement.cli import main
+
+main()

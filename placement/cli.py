@@ -1,0 +1,127 @@
+"""Command line: ``python -m placement {candidates,optimize,select} ...``.
+
+- ``candidates``: print the candidate and parent counts, save a picture of them on the robot and
+  of each optimisation task's configurations ([P] Figs. 2-3).
+- ``optimize``: NSGA-II on objective (2), checkpointed; ``--resume`` continues a killed run.
+- ``select``: pick the design with ``--sensors`` (default 20) from a run's front, write it.
+"""
+
+from __future__ import annotations
+
+import argparse
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+
+from envs.robot import POSTURES
+from experiments.results import results_dir, save_figure
+from placement.config import load_config
+from placement.design import save_design
+from placement.optimize import RunSettings
+from placement.pipeline import build, design_from_solution
+from placement.plotting import candidate_figure, configurations_figure, world_poses
+from placement.runs import RunSpec, execute, load_run
+from placement.select import pick_by_count
+from placement.tasks import load_task
+
+
+def _candidates(args: argparse.Namespace) -> None:
+    config = load_config(args.config)
+    pipeline = build(config)
+    try:
+        out = results_dir("placement_candidates")
+        c = pipeline.candidates
+        stand = POSTURES["stand"]
+        pipeline.robot.set_configuration(
+            (0, 0, stand.base_height), (0, 0, 0, 1), stand.joint_angles
+        )
+        positions, directions = world_poses(
+            pipeline.robot,
+            [x.link for x in c],
+            np.array([x.position for x in c]),
+            np.array([x.base_rotation for x in c]),
+        )
+        save_figure(candidate_figure(pipeline.robot, positions, directions), out / "candidates.png")
+        for name in config.optimisation_tasks:
+            figure = configurations_figure(pipeline.robot, load_task(name))
+            save_figure(figure, out / f"task_{name}.png")
+        print(f"candidates={len(c)} parents={pipeline.symmetry.n_parents} -> {out}")
+    finally:
+        pipeline.close()
+
+
+def _optimize(args: argparse.Namespace) -> None:
+    spec = RunSpec(
+        settings=RunSettings(args.pop, args.generations, args.seed, args.checkpoint_every),
+        config_path=args.config,
+        tasks=tuple(args.tasks) if args.tasks else None,
+        symmetric=not args.no_symmetry,
+    )
+    result = execute(spec, args.out, resume=args.resume)
+    print(f"generations={result.generations} wall_seconds={result.seconds:.1f} -> {args.out}")
+
+
+def _select(args: argparse.Namespace) -> None:
+    spec, info, populations = load_run(args.run)
+    pipeline = spec.pipeline()
+    try:
+        index = pick_by_count(populations["f"], args.sensors)
+        x = populations["x"][index]
+        counts, coverage = pipeline.problem.coverage(x[None])
+        metadata = {
+            "source": "placement NSGA-II front, picked by sensor count",
+            "command": info["command"],
+            "select_command": (
+                f"python -m placement select --run {args.run} --sensors {args.sensors}"
+            ),
+            "seed": info["settings"]["seed"],
+            "settings": info["settings"],
+            "tasks": list(pipeline.model.task_names),
+            "sphere_coverage": float(coverage.sphere[0]),
+            "task_coverage": float(coverage.task[0]),
+            "sphere_per_task": coverage.sphere_per_task[0].tolist(),
+            "task_per_task": [None if np.isnan(v) else float(v) for v in coverage.task_per_task[0]],
+        }
+        design = design_from_solution(pipeline, x, f"nsga2-{int(counts[0])}", metadata)
+        path = save_design(design, args.output)
+        print(
+            f"sensors={design.n_sensors} sphere={coverage.sphere[0]:.4f} "
+            f"task={coverage.task[0]:.4f} -> {path}"
+        )
+    finally:
+        pipeline.close()
+
+
+def parser() -> argparse.ArgumentParser:
+    top = argparse.ArgumentParser(prog="python -m placement", description=__doc__.splitlines()[0])
+    sub = top.add_subparsers(dest="command", required=True)
+    candidates = sub.add_parser("candidates", help="count and draw the candidate sensors")
+    candidates.add_argument("--config", help="placement config JSON (default: shipped)")
+    candidates.set_defaults(handler=_candidates)
+    optimize = sub.add_parser("optimize", help="run NSGA-II")
+    optimize.add_argument("--config", help="placement config JSON (default: shipped)")
+    optimize.add_argument("--pop", type=int, default=300)
+    optimize.add_argument("--generations", type=int, default=1500)
+    optimize.add_argument("--seed", type=int, default=1)
+    optimize.add_argument("--checkpoint-every", type=int, default=50)
+    optimize.add_argument("--tasks", nargs="+", help="task names (default: optimisation tasks)")
+    optimize.add_argument("--no-symmetry", action="store_true")
+    optimize.add_argument("--resume", action="store_true", help="continue from the checkpoint")
+    optimize.add_argument("--out", type=Path, default=Path("results/placement_run"))
+    optimize.set_defaults(handler=_optimize)
+    select = sub.add_parser("select", help="write the design with a given sensor count")
+    select.add_argument("--run", type=Path, default=Path("results/placement_run"))
+    select.add_argument("--sensors", type=int, default=20)
+    select.add_argument("--output", type=Path, default=Path("results/placement_run/design.json"))
+    select.set_defaults(handler=_select)
+    return top
+
+
+def main(argv: Sequence[str] | None = None) -> None:
+    args = parser().parse_args(argv)
+    args.handler(args)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,241 @@
+"""Placement configuration: candidate generation, variable bounds, coverage and optimiser settings.
+
+A configuration is JSON (see ``placement/default_config.json``, the shipped robot's designer
+choices). :func:`load_config` validates every field and names the bad one. Angles are in degrees
+in the file and radians in the dataclasses; lengths are metres.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+FACES = ("+x", "-x", "+y", "-y", "+z", "-z")
+PLANES = ("x", "y", "z")
+DEFAULT_CONFIG_PATH = Path(__file__).with_name("default_config.json")
+
+
+@dataclass(frozen=True)
+class ManualCandidate:
+    """A designer-added mount: link, point (3,) in the link frame (m), outward normal (3,)."""
+
+    link: str
+    position: tuple[float, float, float]
+    normal: tuple[float, float, float]
+
+
+@dataclass(frozen=True)
+class CandidateConfig:
+    """How candidate mounts are generated.
+
+    Attributes:
+        excluded_links: ``fnmatch`` patterns of links that carry no sensors.
+        excluded_faces: (link pattern, face) pairs; face is one of :data:`FACES` (link frame).
+        manual: designer-added candidates (they bypass the exclusions).
+        spacing: grid spacing on a face (m); ``None`` uses the sensor body's largest
+            centre-to-edge distance.
+        clearance: the optical centre sits this far (m) outside the link surface, so rays
+            leaving the sensor do not start on the surface they are mounted on.
+    """
+
+    excluded_links: tuple[str, ...] = ()
+    excluded_faces: tuple[tuple[str, str], ...] = ()
+    manual: tuple[ManualCandidate, ...] = ()
+    spacing: float | None = None
+    clearance: float = 0.005
+
+
+@dataclass(frozen=True)
+class EndEffector:
+    """An end-effector whose contact point is a task point: name, link, point (3,) in link frame."""
+
+    name: str
+    link: str
+    point: tuple[float, float, float]
+
+
+@dataclass(frozen=True)
+class PlacementConfig:
+    """Everything the placement pipeline needs besides the robot and the tasks.
+
+    Attributes:
+        candidates: candidate generation settings.
+        angle_bounds: (roll, pitch, yaw) bounds (rad) relative to the face orientation; a bound
+            of zero width fixes that angle (it is then not an optimisation variable).
+        symmetry_planes: base-frame planes (``"x"`` is the plane x = 0) the design mirrors in.
+        reference_posture: name of a symmetric posture in ``envs.robot.POSTURES``.
+        end_effectors: task-point definitions.
+        sphere_points, sphere_radius, sphere_seed: the spherical coverage sample.
+        alpha: penalty weight of task coverage in objective (2).
+        self_hit_tolerance: hits on an end-effector's own link this close (m) to its task point
+            do not occlude it.
+        move_tolerance: an end-effector moved between configurations if its point moved more (m).
+        optimisation_tasks, evaluation_tasks: task names (files under ``placement/tasks``).
+    """
+
+    candidates: CandidateConfig = field(default_factory=CandidateConfig)
+    angle_bounds: tuple[tuple[float, float], ...] = (
+        (0.0, 0.0),
+        (math.radians(-65.0), math.radians(65.0)),
+        (math.radians(-10.0), math.radians(10.0)),
+    )
+    symmetry_planes: tuple[str, ...] = ("x", "y")
+    reference_posture: str = "zero"
+    end_effectors: tuple[EndEffector, ...] = ()
+    sphere_points: int = 2000
+    sphere_radius: float = 10.0
+    sphere_seed: int = 0
+    alpha: float = 1.0e4
+    self_hit_tolerance: float = 0.03
+    move_tolerance: float = 0.01
+    optimisation_tasks: tuple[str, ...] = ("wheeled", "manipulation", "crawl", "ladder")
+    evaluation_tasks: tuple[str, ...] = ()
+
+
+def _require(data: Mapping[str, Any], key: str, kind: type | tuple[type, ...], where: str) -> Any:
+    if key not in data:
+        raise ValueError(f"{where}: missing field '{key}'")
+    value = data[key]
+    if not isinstance(value, kind) or isinstance(value, bool) and bool not in _tuple(kind):
+        names = "/".join(k.__name__ for k in _tuple(kind))
+        raise ValueError(f"{where}.{key} must be {names}, got {value!r}")
+    return value
+
+
+def _tuple(kind: type | tuple[type, ...]) -> tuple[type, ...]:
+    return kind if isinstance(kind, tuple) else (kind,)
+
+
+def _vector(value: Any, n: int, where: str) -> tuple[float, ...]:
+    ok = isinstance(value, list) and len(value) == n
+    ok = ok and all(isinstance(v, int | float) and not isinstance(v, bool) for v in value)
+    if not ok or not all(math.isfinite(v) for v in value):
+        raise ValueError(f"{where} must be a list of {n} finite numbers, got {value!r}")
+    return tuple(float(v) for v in value)
+
+
+def _strings(value: Any, where: str) -> tuple[str, ...]:
+    if not isinstance(value, list) or not all(isinstance(v, str) and v for v in value):
+        raise ValueError(f"{where} must be a list of non-empty strings, got {value!r}")
+    return tuple(value)
+
+
+def _candidates(data: Any) -> CandidateConfig:
+    where = "candidates"
+    if not isinstance(data, Mapping):
+        raise ValueError(f"{where} must be an object")
+    faces = []
+    for i, entry in enumerate(data.get("excluded_faces", [])):
+        at = f"{where}.excluded_faces[{i}]"
+        if not isinstance(entry, Mapping):
+            raise ValueError(f"{at} must be an object with 'link' and 'face'")
+        link = _require(entry, "link", str, at)
+        face = _require(entry, "face", str, at)
+        if face not in FACES:
+            raise ValueError(f"{at}.face must be one of {FACES}, got {face!r}")
+        faces.append((link, face))
+    manual = []
+    for i, entry in enumerate(data.get("manual", [])):
+        at = f"{where}.manual[{i}]"
+        if not isinstance(entry, Mapping):
+            raise ValueError(f"{at} must be an object with 'link', 'position', 'normal'")
+        normal = _vector(entry.get("normal"), 3, f"{at}.normal")
+        if math.hypot(*normal) < 1e-9:
+            raise ValueError(f"{at}.normal must be non-zero")
+        position = _vector(entry.get("position"), 3, f"{at}.position")
+        manual.append(ManualCandidate(_require(entry, "link", str, at), position, normal))
+    spacing = data.get("spacing")
+    if spacing is not None and not (isinstance(spacing, int | float) and spacing > 0):
+        raise ValueError(f"{where}.spacing must be a positive number (m) or null, got {spacing!r}")
+    clearance = data.get("clearance", 0.005)
+    if not (isinstance(clearance, int | float) and 0 <= clearance < 0.1):
+        raise ValueError(f"{where}.clearance must be a number in [0, 0.1) m, got {clearance!r}")
+    return CandidateConfig(
+        excluded_links=_strings(data.get("excluded_links", []), f"{where}.excluded_links"),
+        excluded_faces=tuple(faces),
+        manual=tuple(manual),
+        spacing=None if spacing is None else float(spacing),
+        clearance=float(clearance),
+    )
+
+
+def config_from_dict(data: Any) -> PlacementConfig:
+    """Validated :class:`PlacementConfig` from parsed JSON; errors name the bad field."""
+    if not isinstance(data, Mapping):
+        raise ValueError("a placement config must be a JSON object")
+    known = set(PlacementConfig.__dataclass_fields__) | {"angle_bounds_deg"}
+    unknown = sorted(set(data) - known - {"angle_bounds"})
+    if unknown:
+        raise ValueError(f"unknown config fields {unknown}; allowed: {sorted(known)}")
+    bounds_deg = data.get(
+        "angle_bounds_deg", {"roll": [0, 0], "pitch": [-65, 65], "yaw": [-10, 10]}
+    )
+    if not isinstance(bounds_deg, Mapping) or set(bounds_deg) != {"roll", "pitch", "yaw"}:
+        raise ValueError("angle_bounds_deg must be an object with keys roll, pitch, yaw")
+    bounds = []
+    for name in ("roll", "pitch", "yaw"):
+        low, high = _vector(bounds_deg[name], 2, f"angle_bounds_deg.{name}")
+        if not -180 <= low <= high <= 180:
+            raise ValueError(f"angle_bounds_deg.{name} must satisfy -180 <= low <= high <= 180")
+        bounds.append((math.radians(low), math.radians(high)))
+    planes = _strings(data.get("symmetry_planes", ["x", "y"]), "symmetry_planes")
+    for plane in planes:
+        if plane not in PLANES:
+            raise ValueError(f"symmetry_planes entries must be one of {PLANES}, got {plane!r}")
+    effectors = []
+    for i, entry in enumerate(data.get("end_effectors", [])):
+        at = f"end_effectors[{i}]"
+        if not isinstance(entry, Mapping):
+            raise ValueError(f"{at} must be an object with 'name', 'link', 'point'")
+        effectors.append(
+            EndEffector(
+                _require(entry, "name", str, at),
+                _require(entry, "link", str, at),
+                _vector(entry.get("point"), 3, f"{at}.point"),
+            )
+        )
+    numbers = {}
+    for key, kind, low in (
+        ("sphere_points", int, 1),
+        ("sphere_radius", (int, float), 1e-9),
+        ("sphere_seed", int, 0),
+        ("alpha", (int, float), 1.0),
+        ("self_hit_tolerance", (int, float), 0.0),
+        ("move_tolerance", (int, float), 1e-9),
+    ):
+        if key in data:
+            value = _require(data, key, kind, "config")
+            if not value >= low:
+                raise ValueError(f"config.{key} must be >= {low}, got {value!r}")
+            numbers[key] = value
+    return PlacementConfig(
+        candidates=_candidates(data.get("candidates", {})),
+        angle_bounds=tuple(bounds),
+        symmetry_planes=planes,
+        reference_posture=data.get("reference_posture", "zero"),
+        end_effectors=tuple(effectors),
+        optimisation_tasks=_strings(
+            data.get("optimisation_tasks", list(PlacementConfig.optimisation_tasks)),
+            "optimisation_tasks",
+        ),
+        evaluation_tasks=_strings(data.get("evaluation_tasks", []), "evaluation_tasks"),
+        **numbers,
+    )
+
+
+def load_config(path: str | os.PathLike[str] | None = None) -> PlacementConfig:
+    """Read and validate a placement config (default: the shipped robot's)."""
+    source = Path(path) if path is not None else DEFAULT_CONFIG_PATH
+    try:
+        data = json.loads(source.read_text())
+    except json.JSONDecodeError as exc:
+        raise ValueError(f"{source}: not valid JSON ({exc})") from exc
+    try:
+        return config_from_dict(data)
+    except ValueError as exc:
+        raise ValueError(f"{source}: {exc}") from exc

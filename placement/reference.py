@@ -1,0 +1,63 @@
+"""Naive coverage evaluation: ray-casts every sensor-point pair of every individual.
+
+This is the straightforward reading of [P] Algorithm 1 (no precomputed occlusion, no angular
+windows). It exists to cross-check :class:`placement.coverage.CoverageModel` and as the baseline of
+``experiments.bench.bench_coverage``; use the model for real work.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+from numpy.typing import NDArray
+
+from envs.camera import DepthCameraIntrinsics
+from envs.raycast import RayScene
+from envs.robot import Robot
+from placement.config import PlacementConfig
+from placement.coverage import Mount, sphere_directions
+from placement.symmetry import sensor_rotation
+from placement.tasks import Task
+
+
+def naive_sphere_coverage(
+    robot: Robot,
+    mounts: Sequence[Mount],
+    tasks: Sequence[Task],
+    config: PlacementConfig,
+    active: NDArray[np.bool_],
+    theta: NDArray[np.float64],
+    intrinsics: DepthCameraIntrinsics | None = None,
+) -> NDArray[np.float64]:
+    """Sphere coverage (N, C) of N designs at every configuration of ``tasks`` (task order)."""
+    k = intrinsics or DepthCameraIntrinsics()
+    tan_h, tan_v = math.tan(k.fov_horizontal / 2), math.tan(k.fov_vertical / 2)
+    directions = sphere_directions(config.sphere_points, config.sphere_seed)
+    configurations = [c for task in tasks for c in task.configurations]
+    out = np.zeros((len(active), len(configurations)))
+    scene = RayScene(None, robot)
+    for i in range(len(active)):
+        rotations = sensor_rotation(theta[i])
+        for c, configuration in enumerate(configurations):
+            configuration.apply(robot)
+            scene.update_robot()
+            sphere = np.asarray(configuration.base_position) + config.sphere_radius * directions
+            seen = np.zeros(len(sphere), dtype=bool)
+            for m in np.flatnonzero(active[i]):
+                origin, link_rotation = robot.link_pose(mounts[m].link)
+                position = origin + link_rotation @ mounts[m].position
+                camera = link_rotation @ mounts[m].base_rotation @ rotations[m]
+                local = (sphere - position) @ camera
+                in_fov = (
+                    (local[:, 2] > 0)
+                    & (np.abs(local[:, 0]) <= tan_h * local[:, 2])
+                    & (np.abs(local[:, 1]) <= tan_v * local[:, 2])
+                )
+                blocked = scene.any_hit(
+                    np.broadcast_to(position, sphere.shape), sphere, target="robot"
+                )
+                seen |= in_fov & ~blocked
+            out[i, c] = seen.mean()
+    return out

@@ -1,0 +1,112 @@
+"""Optimisation runs on disk: ``run.json`` (inputs, wall time, machine load), ``population.npz``
+(initial and final populations), ``front.csv`` and the checkpoint, all written atomically."""
+
+from __future__ import annotations
+
+import io
+import json
+import os
+import sys
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from experiments.results import write_csv, write_text
+from placement.config import load_config
+from placement.optimize import RunResult, RunSettings, run_nsga2
+from placement.pipeline import Pipeline, build
+from placement.select import pareto_indices
+
+FRONT_COLUMNS = ("n_sensors", "sphere", "task", "objective")
+
+
+@dataclass(frozen=True)
+class RunSpec:
+    """Inputs of a run: config file (None: shipped), tasks (None: optimisation tasks), symmetry."""
+
+    settings: RunSettings
+    config_path: str | None = None
+    tasks: tuple[str, ...] | None = None
+    symmetric: bool = True
+
+    def pipeline(self) -> Pipeline:
+        return build(load_config(self.config_path), self.tasks, self.symmetric)
+
+
+def execute(
+    spec: RunSpec, folder: str | os.PathLike[str], resume: bool, progress: bool = True
+) -> RunResult:
+    """Run (or resume) ``spec`` and store it under ``folder``; returns the result."""
+    out = Path(folder)
+    pipeline = spec.pipeline()
+    try:
+        load_before = os.getloadavg()
+        result = run_nsga2(
+            pipeline.problem,
+            spec.settings,
+            out / "checkpoint.pkl",
+            resume=resume,
+            progress=progress,
+        )
+        store(out, spec, pipeline, result, load_before)
+    finally:
+        pipeline.close()
+    return result
+
+
+def store(
+    out: Path, spec: RunSpec, pipeline: Pipeline, result: RunResult, load_before: tuple
+) -> None:
+    buffer = io.BytesIO()
+    np.savez(buffer, x=result.x, f=result.f, initial_x=result.initial_x, initial_f=result.initial_f)
+    out.mkdir(parents=True, exist_ok=True)
+    tmp = out / ".population.npz.tmp"
+    tmp.write_bytes(buffer.getvalue())
+    os.replace(tmp, out / "population.npz")
+    front = pareto_indices(result.f)
+    counts, coverage = pipeline.problem.coverage(result.x[front])
+    rows = [
+        {"n_sensors": int(n), "sphere": float(s), "task": float(t), "objective": float(o)}
+        for n, s, t, o in zip(
+            counts, coverage.sphere, coverage.task, result.f[front, 1], strict=True
+        )
+    ]
+    write_csv(out / "front.csv", rows, FRONT_COLUMNS)
+    info: dict[str, Any] = {
+        "command": " ".join(["python", "-m", "placement", *sys.argv[1:]]) if sys.argv else "",
+        "settings": asdict(spec.settings),
+        "config_path": spec.config_path,
+        "tasks": list(spec.tasks) if spec.tasks else None,
+        "symmetric": spec.symmetric,
+        "n_candidates": len(pipeline.candidates),
+        "n_parents": pipeline.symmetry.n_parents,
+        "n_var": pipeline.problem.n_var,
+        "generations": result.generations,
+        "wall_seconds": result.seconds,
+        "load_average_before": list(load_before),
+        "load_average_after": list(os.getloadavg()),
+        "cpu_count": os.cpu_count(),
+    }
+    write_text(out / "run.json", json.dumps(info, indent=2) + "\n")
+
+
+def load_run(
+    folder: str | os.PathLike[str],
+) -> tuple[RunSpec, dict[str, Any], dict[str, np.ndarray]]:
+    """Spec, ``run.json`` content and populations of a stored run; clear error if incomplete."""
+    out = Path(folder)
+    for name in ("run.json", "population.npz"):
+        if not (out / name).is_file():
+            raise ValueError(f"{out} is not a finished run: {name} is missing")
+    info = json.loads((out / "run.json").read_text())
+    spec = RunSpec(
+        settings=RunSettings(**info["settings"]),
+        config_path=info["config_path"],
+        tasks=tuple(info["tasks"]) if info["tasks"] else None,
+        symmetric=info["symmetric"],
+    )
+    with np.load(out / "population.npz") as data:
+        populations = {key: data[key] for key in data.files}
+    return spec, info, populations

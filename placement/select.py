@@ -1,0 +1,31 @@
+"""Pareto fronts of (sensor count, coverage) and picking a design from a front by sensor count."""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+from pymoo.util.nds.non_dominated_sorting import NonDominatedSorting
+
+
+def pareto_indices(f: NDArray[np.float64]) -> NDArray[np.int64]:
+    """Indices of the non-dominated rows of objectives ``f`` (N, 2), one per distinct row,
+    sorted by the first objective."""
+    front = NonDominatedSorting().do(np.asarray(f, dtype=np.float64), only_non_dominated_front=True)
+    _, unique = np.unique(f[front], axis=0, return_index=True)
+    front = front[unique]
+    return front[np.argsort(f[front, 0], kind="stable")]
+
+
+def pick_by_count(f: NDArray[np.float64], count: int) -> int:
+    """Index of the front member with exactly ``count`` sensors (``f[:, 0]``).
+
+    ``ValueError`` lists the counts the front offers if ``count`` is not among them.
+    """
+    front = pareto_indices(f)
+    counts = f[front, 0].astype(int)
+    matches = front[counts == count]
+    if len(matches) == 0:
+        raise ValueError(
+            f"no design with {count} sensors on the front; available: {counts.tolist()}"
+        )
+    return int(matches[np.argmin(f[matches, 1])])

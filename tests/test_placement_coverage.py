@@ -1,0 +1,123 @@
+"""Coverage: closed-form cases on toy robots, the shipped tasks' task points, naive cross-check."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from envs.camera import DepthCameraIntrinsics
+from envs.robot import Robot
+from placement.config import PlacementConfig, load_config
+from placement.coverage import CoverageModel, Mount, sphere_directions
+from placement.pipeline import build, candidate_mounts
+from placement.reference import naive_sphere_coverage
+from placement.tasks import Configuration, Task
+
+LOOK_X = np.array([[0.0, 0.0, 1.0], [-1.0, 0.0, 0.0], [0.0, -1.0, 0.0]])  # optical z -> world +x
+
+
+def toy_robot(tmp_path, boxes: list[tuple[tuple[float, ...], tuple[float, ...]]]) -> Robot:
+    """A one-link robot whose link holds ``boxes`` (centre, size); no boxes: no geometry."""
+    shapes = "".join(
+        f'<collision><origin xyz="{" ".join(map(str, c))}"/>'
+        f'<geometry><box size="{" ".join(map(str, s))}"/></geometry></collision>'
+        for c, s in boxes
+    )
+    path = tmp_path / "toy.urdf"
+    path.write_text(
+        '<?xml version="1.0"?><robot name="toy"><link name="base"><inertial><mass value="1"/>'
+        '<inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>'
+        f"{shapes}</link></robot>"
+    )
+    return Robot(path)
+
+
+def still_task() -> Task:
+    return Task("still", "toy", (), (), (Configuration((0, 0, 0), (0, 0, 0, 1), (), ()),))
+
+
+def one_sensor_coverage(robot: Robot, config: PlacementConfig) -> float:
+    mount = Mount("base", np.zeros(3), LOOK_X)
+    model = CoverageModel(robot, [mount], [still_task()], config)
+    result = model.evaluate(np.ones((1, 1), bool), np.zeros((1, 1, 3)))
+    assert np.isnan(result.task[0]) and np.isnan(result.task_per_task[0, 0])  # no task points
+    return float(result.sphere[0])
+
+
+def test_single_sensor_matches_the_solid_angle_of_its_pyramid(tmp_path) -> None:
+    config = PlacementConfig(sphere_points=40_000, sphere_seed=3)
+    k = DepthCameraIntrinsics()
+    a, b = k.fov_horizontal / 2, k.fov_vertical / 2
+    expected = 4 * math.asin(math.sin(a) * math.sin(b)) / (4 * math.pi)
+    with toy_robot(tmp_path, []) as robot:
+        measured = one_sensor_coverage(robot, config)
+    sigma = math.sqrt(expected * (1 - expected) / config.sphere_points)
+    assert abs(measured - expected) < 4 * sigma
+
+
+def test_a_box_blocking_half_the_view_halves_the_coverage(tmp_path) -> None:
+    config = PlacementConfig(sphere_points=20_000, sphere_seed=5)
+    with toy_robot(tmp_path, []) as robot:
+        free = one_sensor_coverage(robot, config)
+    # The box fills x in [0.5, 1.5] for world y < 0: it hides exactly the right half of the image.
+    with toy_robot(tmp_path, [((1.0, -1.5, 0.0), (1.0, 3.0, 6.0))]) as robot:
+        blocked = one_sensor_coverage(robot, config)
+    d = sphere_directions(config.sphere_points, config.sphere_seed)
+    k = DepthCameraIntrinsics()
+    in_view = (
+        (d[:, 0] > 0)
+        & (np.abs(d[:, 1]) <= math.tan(k.fov_horizontal / 2) * d[:, 0])
+        & (np.abs(d[:, 2]) <= math.tan(k.fov_vertical / 2) * d[:, 0])
+    )
+    assert free == pytest.approx(in_view.mean())
+    assert blocked == pytest.approx((in_view & (d[:, 1] > 0)).mean())
+    assert blocked == pytest.approx(free / 2, abs=0.01)
+
+
+def test_rotating_a_sensor_within_bounds_only_moves_its_view(tmp_path) -> None:
+    config = PlacementConfig(sphere_points=20_000)
+    with toy_robot(tmp_path, []) as robot:
+        model = CoverageModel(robot, [Mount("base", np.zeros(3), LOOK_X)], [still_task()], config)
+        theta = np.zeros((3, 1, 3))
+        theta[1, 0, 1], theta[2, 0, 2] = math.radians(60), math.radians(-10)
+        result = model.evaluate(np.ones((3, 1), bool), theta)
+        with pytest.raises(ValueError, match="pitch must lie in"):
+            model.evaluate(np.ones((1, 1), bool), np.full((1, 1, 3), [0.0, 2.0, 0.0]))
+    assert np.allclose(result.sphere, result.sphere[0], atol=0.01)
+
+
+@pytest.fixture(scope="module")
+def shipped():
+    pipeline = build(replace(load_config(), sphere_points=300))
+    yield pipeline
+    pipeline.close()
+
+
+def test_optimisation_tasks_have_nine_task_points(shipped) -> None:
+    # [P] Table 2: 0 (wheeled), 1 (manipulation), 4 (crawl), 4 (ladder) contact points.
+    counts = np.bincount(shipped.model.point_task, minlength=4)
+    assert counts.tolist() == [0, 1, 4, 4]
+    result = shipped.model.evaluate(
+        np.ones((1, shipped.model.n_mounts), bool), np.zeros((1, shipped.model.n_mounts, 3))
+    )
+    assert np.isnan(result.task_per_task[0, 0])
+    assert result.task[0] == pytest.approx(result.task_seen[0].mean())
+
+
+def test_vectorised_model_equals_naive_ray_casting(shipped) -> None:
+    rng = np.random.default_rng(4)
+    x = rng.uniform(shipped.problem.xl, shipped.problem.xu, (3, shipped.problem.n_var))
+    active, theta = shipped.problem.decode(x)
+    result = shipped.model.evaluate(active, theta)
+    naive = naive_sphere_coverage(
+        shipped.robot,
+        candidate_mounts(shipped.candidates),
+        shipped.tasks,
+        shipped.config,
+        active,
+        theta,
+    )
+    np.testing.assert_allclose(result.sphere_per_config, naive, atol=1e-12)

@@ -1,0 +1,70 @@
+"""NSGA-II runs: seeded; a killed run resumed from its checkpoint equals an uninterrupted one."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from placement.config import load_config
+from placement.optimize import RunSettings, run_nsga2
+from placement.pipeline import build
+from placement.problem import PlacementProblem
+
+SETTINGS = RunSettings(pop_size=16, generations=9, seed=7, checkpoint_every=3)
+
+
+class Killed(Exception):
+    """Stands in for the process being killed mid-run."""
+
+
+class DiesAfter(PlacementProblem):
+    """The same problem, raising :class:`Killed` on its n-th population evaluation."""
+
+    def __init__(self, base: PlacementProblem, evaluations: int) -> None:
+        super().__init__(base.model, base.symmetry, base.alpha)
+        self.left = evaluations
+
+    def _evaluate(self, x, out, *args, **kwargs) -> None:
+        self.left -= 1
+        if self.left < 0:
+            raise Killed
+        super()._evaluate(x, out, *args, **kwargs)
+
+
+@pytest.fixture(scope="module")
+def problem():
+    pipeline = build(replace(load_config(), sphere_points=150))
+    yield pipeline.problem
+    pipeline.close()
+
+
+def test_resume_after_a_kill_equals_an_uninterrupted_run(problem, tmp_path) -> None:
+    whole = run_nsga2(problem, SETTINGS, tmp_path / "whole.pkl", progress=False)
+    checkpoint = tmp_path / "killed.pkl"
+    with pytest.raises(Killed):
+        run_nsga2(DiesAfter(problem, 7), SETTINGS, checkpoint, progress=False)
+    assert checkpoint.is_file()  # written at generation 6
+    resumed = run_nsga2(problem, SETTINGS, checkpoint, resume=True, progress=False)
+    assert resumed.generations == whole.generations == SETTINGS.generations
+    np.testing.assert_array_equal(resumed.x, whole.x)
+    np.testing.assert_array_equal(resumed.f, whole.f)
+    np.testing.assert_array_equal(resumed.initial_f, whole.initial_f)
+
+
+def test_same_seed_same_result_other_seed_other_result(problem) -> None:
+    a = run_nsga2(problem, SETTINGS, progress=False)
+    b = run_nsga2(problem, SETTINGS, progress=False)
+    c = run_nsga2(problem, replace(SETTINGS, seed=8), progress=False)
+    np.testing.assert_array_equal(a.x, b.x)
+    assert not np.array_equal(a.x, c.x)
+
+
+def test_resume_refuses_other_settings_or_missing_checkpoint(problem, tmp_path) -> None:
+    checkpoint = tmp_path / "run.pkl"
+    run_nsga2(problem, replace(SETTINGS, generations=3), checkpoint, progress=False)
+    with pytest.raises(ValueError, match="another problem or other settings"):
+        run_nsga2(problem, SETTINGS, checkpoint, resume=True, progress=False)
+    with pytest.raises(ValueError, match="existing checkpoint"):
+        run_nsga2(problem, SETTINGS, tmp_path / "none.pkl", resume=True, progress=False)
