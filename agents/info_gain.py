@@ -1,0 +1,230 @@
+"""Per-ray information of candidate views, computed in the current occupancy map (numba).
+
+Rays run from a camera's optical centre through sampled pixels up to the range limit. Metrics:
+
+- ``entropy`` (Kriegel et al. 2015): entropy H(v) of each traversed voxel, the ray stopping at the
+  first voxel believed occupied (P ≥ P_occ, included);
+- ``expected_entropy_loss`` ([P] eqs. 10–13, SPEC §6): ``H(p_v) − H(L⁻¹(L_v + E[ΔL_v]))`` with
+  ``E[ΔL_v] = p_v·logit(p_hit(d_v)) + (1 − p_v)·logit(P_free)``, clamped as the map clamps, times
+  the self-occlusion indicator (0 beyond the robot along the ray); same stopping rule;
+- the volumetric metrics of Isler et al. 2016 / Delmerico et al. 2018, which run the whole ray and
+  weight each voxel by its visibility ``p_vis(v) = Π_{u before v} (1 − P(u))``:
+  ``occlusion_aware`` (p_vis·H), ``unobserved_voxel`` (p_vis for unknown voxels),
+  ``rear_side_voxel`` (p_vis for unknown voxels behind a voxel believed occupied),
+  ``rear_side_entropy`` (p_vis·H behind such a voxel) and ``proximity_count`` (p_vis for unknown
+  voxels with a face neighbour believed occupied).
+
+Each ray returns the sum of its voxel values and its voxel count; :func:`camera_scores` turns them
+into one score per camera.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit, prange
+from numpy.typing import NDArray
+
+from envs.occupancy import OccupancyMap
+from envs.sensor_model import endpoint_hit_probability, log_odds_entropy_bits
+from envs.voxel_kernels import traverse_segment
+
+METRICS = (
+    "entropy",
+    "expected_entropy_loss",
+    "occlusion_aware",
+    "unobserved_voxel",
+    "rear_side_voxel",
+    "rear_side_entropy",
+    "proximity_count",
+)
+STOPPING_METRICS = ("entropy", "expected_entropy_loss")
+
+
+@njit(cache=True)
+def expected_entropy_loss(
+    log_odds: float,
+    distance: float,
+    resolution: float,
+    axial_noise: float,
+    gaussian: bool,
+    fixed_hit: float,
+    free_log_odds: float,
+    clamp_min: float,
+    clamp_max: float,
+    clamp_max_probability: float,
+) -> float:
+    """[P] eq. 13 for one voxel at ``distance`` m with log-odds ``log_odds`` (bits)."""
+    lo = min(max(log_odds, clamp_min), clamp_max)
+    p = 1.0 / (1.0 + math.exp(-lo))
+    p_hit = endpoint_hit_probability(
+        distance, resolution, axial_noise, gaussian, fixed_hit, clamp_max_probability
+    )
+    delta = p * math.log(p_hit / (1.0 - p_hit)) + (1.0 - p) * free_log_odds
+    after = min(max(lo + delta, clamp_min), clamp_max)
+    return log_odds_entropy_bits(lo) - log_odds_entropy_bits(after)
+
+
+@njit(cache=True, inline="always")
+def _has_occupied_neighbour(
+    log_odds: np.ndarray, flat: int, shape: np.ndarray, threshold: np.float32
+) -> bool:
+    nz = shape[2]
+    nyz = shape[1] * nz
+    i = flat // nyz
+    j = (flat // nz) % shape[1]
+    k = flat % nz
+    if i > 0 and log_odds[flat - nyz] >= threshold:
+        return True
+    if i < shape[0] - 1 and log_odds[flat + nyz] >= threshold:
+        return True
+    if j > 0 and log_odds[flat - nz] >= threshold:
+        return True
+    if j < shape[1] - 1 and log_odds[flat + nz] >= threshold:
+        return True
+    if k > 0 and log_odds[flat - 1] >= threshold:
+        return True
+    return k < nz - 1 and log_odds[flat + 1] >= threshold
+
+
+@njit(cache=True, parallel=True)
+def ray_information(
+    log_odds: np.ndarray,
+    starts: np.ndarray,
+    ends: np.ndarray,
+    occluded_from: np.ndarray,
+    grid_origin: np.ndarray,
+    resolution: float,
+    shape: np.ndarray,
+    metric: int,
+    occupied_threshold: float,
+    axial_noise: float,
+    gaussian: bool,
+    fixed_hit: float,
+    free_log_odds: float,
+    clamp_min: float,
+    clamp_max: float,
+    clamp_max_probability: float,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Per ray (R,): sum of voxel values of ``METRICS[metric]`` and number of voxels visited.
+
+    ``occluded_from`` (R,) is the distance (m) along each ray beyond which the robot hides the
+    voxels (inf if it does not); only ``expected_entropy_loss`` uses it.
+    """
+    n = starts.shape[0]
+    sums = np.zeros(n)
+    counts = np.zeros(n, np.int64)
+    threshold32 = np.float32(occupied_threshold)
+    stops = metric <= 1
+    max_len = int(shape[0] + shape[1] + shape[2]) + 3
+    n_chunks = min(n, 32)
+    ny, nz = shape[1], shape[2]
+    for chunk in prange(n_chunks):
+        buf = np.empty(max_len, np.int64)
+        for r in range(chunk * n // n_chunks, (chunk + 1) * n // n_chunks):
+            count, _ = traverse_segment(starts[r], ends[r], grid_origin, resolution, shape, buf)
+            total = 0.0
+            visibility = 1.0
+            behind_surface = False
+            visited = 0
+            for c in range(count):
+                flat = buf[c]
+                value = log_odds[flat]
+                unknown = value == 0.0
+                occupied = value >= threshold32
+                visited += 1
+                if metric == 0:
+                    total += 1.0 if unknown else log_odds_entropy_bits(np.float64(value))
+                elif metric == 1:
+                    i = flat // (ny * nz)
+                    j = (flat // nz) % ny
+                    k = flat % nz
+                    dx = grid_origin[0] + (i + 0.5) * resolution - starts[r, 0]
+                    dy = grid_origin[1] + (j + 0.5) * resolution - starts[r, 1]
+                    dz = grid_origin[2] + (k + 0.5) * resolution - starts[r, 2]
+                    distance = math.sqrt(dx * dx + dy * dy + dz * dz)
+                    if distance <= occluded_from[r]:
+                        total += expected_entropy_loss(
+                            np.float64(value),
+                            distance,
+                            resolution,
+                            axial_noise,
+                            gaussian,
+                            fixed_hit,
+                            free_log_odds,
+                            clamp_min,
+                            clamp_max,
+                            clamp_max_probability,
+                        )
+                else:
+                    h = 1.0 if unknown else log_odds_entropy_bits(np.float64(value))
+                    if metric == 2:
+                        total += visibility * h
+                    elif metric == 3:
+                        total += visibility if unknown else 0.0
+                    elif metric == 4:
+                        total += visibility if (unknown and behind_surface) else 0.0
+                    elif metric == 5:
+                        total += visibility * h if behind_surface else 0.0
+                    elif unknown and _has_occupied_neighbour(log_odds, flat, shape, threshold32):
+                        total += visibility
+                    visibility *= 1.0 - 1.0 / (1.0 + math.exp(-np.float64(value)))
+                    behind_surface = behind_surface or occupied
+                if stops and occupied:
+                    break
+            sums[r] = total
+            counts[r] = visited
+    return sums, counts
+
+
+def rays_information(
+    grid: OccupancyMap,
+    starts: NDArray[np.float64],
+    ends: NDArray[np.float64],
+    metric: str,
+    occluded_from: NDArray[np.float64] | None = None,
+) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
+    """:func:`ray_information` for world segments (R, 3) → (sums (R,), counts (R,))."""
+    if metric not in METRICS:
+        raise ValueError(f"metric must be one of {METRICS}, got {metric!r}")
+    model = grid.sensor_model
+    n = len(starts)
+    occluded = np.full(n, np.inf) if occluded_from is None else np.asarray(occluded_from, float)
+    return ray_information(
+        grid.log_odds.reshape(-1),
+        np.ascontiguousarray(starts, dtype=np.float64),
+        np.ascontiguousarray(ends, dtype=np.float64),
+        occluded,
+        grid.grid_origin,
+        grid.resolution,
+        np.asarray(grid.shape, dtype=np.int64),
+        METRICS.index(metric),
+        model.occupied_threshold_log_odds,
+        model.axial_noise_coefficient,
+        model.gaussian,
+        model.fixed_hit_probability,
+        model.free_log_odds,
+        model.clamp_min_log_odds,
+        model.clamp_max_log_odds,
+        model.clamp_max,
+    )
+
+
+def camera_scores(
+    sums: NDArray[np.float64], counts: NDArray[np.int64], rays_per_camera: int, metric: str
+) -> NDArray[np.float64]:
+    """One score per camera from per-ray results laid out camera after camera.
+
+    ``expected_entropy_loss``: mean over rays of the per-ray mean over voxels ([P] eq. 9);
+    ``entropy``: mean entropy over all voxels the camera's rays traverse (Kriegel et al.);
+    volumetric metrics: mean over rays of the per-ray sum.
+    """
+    s = sums.reshape(-1, rays_per_camera)
+    c = counts.reshape(-1, rays_per_camera)
+    if metric == "expected_entropy_loss":
+        return np.where(c > 0, s / np.maximum(c, 1), 0.0).mean(axis=1)
+    if metric == "entropy":
+        total = c.sum(axis=1)
+        return np.where(total > 0, s.sum(axis=1) / np.maximum(total, 1), 0.0)
+    return s.mean(axis=1)

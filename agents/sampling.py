@@ -1,0 +1,99 @@
+"""Sampling for the scheduler: weighted cameras without replacement and orientation priors.
+
+- :func:`a_expj_sample`: Efraimidis & Spirakis (2006) weighted random sampling without
+  replacement by reservoir with exponential jumps (A-ExpJ): each item i gets the key
+  ``u_i^(1 / w_i)`` and the M largest keys win, which draws items one after another with
+  probability proportional to weight among those not yet drawn.
+- :class:`OrientationPrior`: a Gaussian mixture over viewing directions in the base frame
+  ([P] eqs. 15–17). N_d unit directions are drawn from it; camera i's weight is
+  ``Σ_k max(0, d_k · c_i)`` (its optical axis c_i in the base frame) plus a small floor.
+"""
+
+from __future__ import annotations
+
+import heapq
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+PRIOR_NAMES = ("uniform", "ground", "bottom_front")
+WEIGHT_FLOOR = 1e-3  # share of the mean weight every camera keeps, so none is never sampled
+
+
+def a_expj_sample(weights: ArrayLike, m: int, rng: np.random.Generator) -> NDArray[np.int64]:
+    """Indices of ``m`` items drawn without replacement with probability ∝ ``weights``.
+
+    A-ExpJ: one pass over the items, drawing a random number only when the reservoir changes.
+    Returns the chosen indices in decreasing key order (the order of a sequential draw).
+    """
+    w = np.asarray(weights, dtype=np.float64)
+    if w.ndim != 1 or np.any(~np.isfinite(w)) or np.any(w <= 0):
+        raise ValueError("weights must be a 1-D array of positive finite numbers")
+    if not 0 < m <= len(w):
+        raise ValueError(f"m must be in [1, {len(w)}], got {m}")
+    # (key, index) min-heap of the current reservoir; keys live in (0, 1).
+    reservoir = [(rng.random() ** (1.0 / w[i]), i) for i in range(m)]
+    heapq.heapify(reservoir)
+    threshold = reservoir[0][0]
+    jump = math.log(rng.random()) / math.log(threshold)
+    for i in range(m, len(w)):
+        jump -= w[i]
+        if jump <= 0:
+            low = threshold ** w[i]
+            key = rng.uniform(low, 1.0) ** (1.0 / w[i])
+            heapq.heapreplace(reservoir, (key, i))
+            threshold = reservoir[0][0]
+            jump = math.log(rng.random()) / math.log(threshold)
+    return np.array([i for _, i in sorted(reservoir, reverse=True)], dtype=np.int64)
+
+
+@dataclass(frozen=True)
+class OrientationPrior:
+    """Gaussian mixture over directions in the base frame (x forward, y left, z up).
+
+    Attributes:
+        means: (N_g, 3) component means.
+        sigma: isotropic standard deviation of every component.
+        weights: (N_g,) mixture weights (normalised on use).
+        n_directions: N_d directions drawn per episode.
+    """
+
+    means: tuple[tuple[float, float, float], ...]
+    sigma: float = 1.0
+    weights: tuple[float, ...] | None = None
+    n_directions: int = 200
+
+    @classmethod
+    def named(cls, name: str) -> OrientationPrior:
+        """The priors of [P] Fig. 16: uniform, ground-biased, bottom-front-biased."""
+        if name == "uniform":
+            return cls(means=((0.0, 0.0, 0.0),))
+        if name == "ground":
+            return cls(means=((0.0, 0.0, -1.5),))
+        if name == "bottom_front":
+            return cls(means=((0.0, 0.0, -1.5), (1.5, 0.0, 0.0)))
+        raise ValueError(f"prior must be one of {PRIOR_NAMES}, got {name!r}")
+
+    def sample_directions(self, rng: np.random.Generator) -> NDArray[np.float64]:
+        """(N_d, 3) unit directions drawn from the mixture ([P] eq. 16)."""
+        means = np.asarray(self.means, dtype=np.float64)
+        mix = np.ones(len(means)) if self.weights is None else np.asarray(self.weights, float)
+        component = rng.choice(len(means), size=self.n_directions, p=mix / mix.sum())
+        v = means[component] + self.sigma * rng.standard_normal((self.n_directions, 3))
+        return v / np.linalg.norm(v, axis=1, keepdims=True)
+
+    @staticmethod
+    def camera_weights(directions: ArrayLike, axes: ArrayLike) -> NDArray[np.float64]:
+        """(K,) sampling weights of cameras with optical axes (K, 3) in the base frame."""
+        score = np.maximum(0.0, np.asarray(axes) @ np.asarray(directions).T).sum(axis=1)
+        return score + WEIGHT_FLOOR * max(score.mean(), 1e-12)
+
+
+def sample_pixels(n_pixels: int, fraction: float, rng: np.random.Generator) -> NDArray[np.int64]:
+    """Flat indices of ``max(1, round(fraction · n_pixels))`` distinct pixels, uniformly."""
+    if not 0 < fraction <= 1:
+        raise ValueError(f"pixel fraction F must be in (0, 1], got {fraction}")
+    count = max(1, round(fraction * n_pixels))
+    return rng.choice(n_pixels, size=count, replace=False)

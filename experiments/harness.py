@@ -1,0 +1,190 @@
+"""Evaluation harness: schedulers × scenes × seeds on the scheduling environment.
+
+Each run is one episode of one scheduler on one environment id with one seed; its result (the
+paper's metrics and per-step curves) is written atomically to ``<out>/runs/<key>.json``, so an
+interrupted sweep resumes where it stopped, and runs can be fanned out over a Ray cluster
+(``backend="ray"``). The same seeds give identical results.
+
+Metrics per run: IG/S (mean map entropy per step, bits; lower is better), the entropy reduction
+per step ``H_0 − IG/S`` (bits; higher is better), SC/S (mean surface voxels per step), the time
+the object of interest was first seen, and the mean planning time per step.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from collections.abc import Callable, Iterable, Mapping
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+from tqdm import tqdm
+
+import envs  # noqa: F401  (registers the environments)
+from agents import make_scheduler
+from agents.base import Scheduler
+from experiments.results import write_text
+
+BACKENDS = ("local", "ray")
+
+
+@dataclass(frozen=True)
+class AgentSpec:
+    """A scheduler by registry name (:data:`agents.SCHEDULERS`) with settings, under a label."""
+
+    label: str
+    scheduler: str
+    settings: Mapping[str, Any] = field(default_factory=dict)
+
+    def build(self) -> Scheduler:
+        return make_scheduler(self.scheduler, **dict(self.settings))
+
+
+@dataclass(frozen=True)
+class RunSpec:
+    """One episode: agent × environment id × seed, with environment overrides."""
+
+    agent: AgentSpec
+    env_id: str
+    seed: int
+    env_kwargs: Mapping[str, Any] = field(default_factory=dict)
+
+    @property
+    def key(self) -> str:
+        scene = self.env_id.split("/")[-1]
+        return f"{self.agent.label}__{scene}__seed{self.seed}"
+
+
+@dataclass
+class RunResult:
+    """Metrics and per-step curves of one episode."""
+
+    agent: str
+    env_id: str
+    seed: int
+    ig_per_step: float
+    entropy_reduction_per_step: float
+    sc_per_step: float
+    object_first_seen_time: float | None
+    planning_time_per_step: float
+    map_entropy: list[float]
+    surface_count: list[float]
+    sim_time: list[float]
+    cameras: list[list[int]]
+
+
+def run_episode(spec: RunSpec, agent_factory: Callable[[], Scheduler] | None = None) -> RunResult:
+    """Run one episode; the agent's planning time is measured and declared to the env."""
+    env = gym.make(spec.env_id, **dict(spec.env_kwargs))
+    try:
+        agent = agent_factory() if agent_factory is not None else spec.agent.build()
+        observation, info = env.reset(seed=spec.seed)
+        model = env.unwrapped.model
+        agent.reset(model, seed=spec.seed)
+        initial_entropy = info["map_entropy"]
+        planning, sim_time, cameras = [], [], []
+        terminated = truncated = False
+        while not (terminated or truncated):
+            start = time.perf_counter()
+            action = agent.act(observation, model)
+            measured = time.perf_counter() - start
+            declared = agent.declared_planning_time()
+            planning.append(measured)
+            model.declare_planning_time(measured if declared is None else declared)
+            observation, _, terminated, truncated, info = env.step(action)
+            sim_time.append(info["sim_time"])
+            cameras.append(list(info["cameras"]))
+        summary = info["episode_summary"]
+        history = env.unwrapped.history
+    finally:
+        env.close()
+    return RunResult(
+        agent=spec.agent.label,
+        env_id=spec.env_id,
+        seed=spec.seed,
+        ig_per_step=summary["ig_per_step"],
+        entropy_reduction_per_step=initial_entropy - summary["ig_per_step"],
+        sc_per_step=summary["sc_per_step"],
+        object_first_seen_time=summary["object_first_seen_time"],
+        planning_time_per_step=float(np.mean(planning)),
+        map_entropy=history["map_entropy"],
+        surface_count=history["surface_count"],
+        sim_time=sim_time,
+        cameras=cameras,
+    )
+
+
+def _load(path: Path) -> RunResult:
+    return RunResult(**json.loads(path.read_text()))
+
+
+def run_all(
+    specs: Iterable[RunSpec], out: Path, backend: str = "local", progress: bool = True
+) -> list[RunResult]:
+    """Run every spec not already stored under ``out/runs`` and return all results in order."""
+    if backend not in BACKENDS:
+        raise ValueError(f"backend must be one of {BACKENDS}, got {backend!r}")
+    specs = list(specs)
+    runs_dir = out / "runs"
+    runs_dir.mkdir(parents=True, exist_ok=True)
+    todo = [s for s in specs if not (runs_dir / f"{s.key}.json").exists()]
+
+    def store(spec: RunSpec, result: RunResult) -> None:
+        write_text(runs_dir / f"{spec.key}.json", json.dumps(asdict(result)))
+
+    bar = tqdm(total=len(todo), desc="episodes", disable=not progress or not todo)
+    if backend == "ray":
+        for spec, result in _run_on_ray(todo):
+            store(spec, result)
+            bar.update()
+    else:
+        for spec in todo:
+            bar.set_postfix_str(spec.key)
+            store(spec, run_episode(spec))
+            bar.update()
+    bar.close()
+    return [_load(runs_dir / f"{s.key}.json") for s in specs]
+
+
+def _run_on_ray(specs: list[RunSpec]) -> Iterable[tuple[RunSpec, RunResult]]:
+    try:
+        import ray
+    except ImportError as exc:
+        raise RuntimeError(
+            "backend='ray' needs Ray: pip install -e '.[ray]' (or pip install ray)"
+        ) from exc
+    if not ray.is_initialized():
+        ray.init()  # joins the cluster named by RAY_ADDRESS, else starts a local one
+    remote = ray.remote(run_episode)
+    pending = {remote.remote(spec): spec for spec in specs}
+    while pending:
+        done, _ = ray.wait(list(pending), num_returns=1)
+        spec = pending.pop(done[0])
+        yield spec, ray.get(done[0])
+
+
+def summarise(results: Iterable[RunResult]) -> list[dict[str, Any]]:
+    """Mean ± std over seeds per (agent, env id), in first-seen order."""
+    groups: dict[tuple[str, str], list[RunResult]] = {}
+    for r in results:
+        groups.setdefault((r.agent, r.env_id), []).append(r)
+    rows = []
+    for (agent, env_id), runs in groups.items():
+        row: dict[str, Any] = {"agent": agent, "scene": env_id.split("/")[-1], "seeds": len(runs)}
+        for metric in (
+            "ig_per_step",
+            "entropy_reduction_per_step",
+            "sc_per_step",
+            "planning_time_per_step",
+        ):
+            values = np.array([getattr(r, metric) for r in runs])
+            row[metric] = float(values.mean())
+            row[f"{metric}_std"] = float(values.std())
+        seen = [r.object_first_seen_time for r in runs if r.object_first_seen_time is not None]
+        row["object_first_seen_time"] = float(np.mean(seen)) if seen else None
+        row["object_seen_runs"] = len(seen)
+        rows.append(row)
+    return rows
