@@ -55,15 +55,20 @@ def expected_entropy_loss(
     clamp_max: float,
     clamp_max_probability: float,
 ) -> float:
-    """[P] eq. 13 for one voxel at ``distance`` m with log-odds ``log_odds`` (bits)."""
-    lo = min(max(log_odds, clamp_min), clamp_max)
-    p = 1.0 / (1.0 + math.exp(-lo))
+    """[P] eq. 13 for one voxel at ``distance`` m with log-odds ``log_odds`` (bits).
+
+    The expected posterior is clamped as the map clamps; a belief already beyond a clamping
+    threshold (P = 0 or 1 exactly) is not pulled back by the clamp, so its loss is 0.
+    """
+    if not math.isfinite(log_odds):
+        return 0.0
+    p = 1.0 / (1.0 + math.exp(-log_odds))
     p_hit = endpoint_hit_probability(
         distance, resolution, axial_noise, gaussian, fixed_hit, clamp_max_probability
     )
     delta = p * math.log(p_hit / (1.0 - p_hit)) + (1.0 - p) * free_log_odds
-    after = min(max(lo + delta, clamp_min), clamp_max)
-    return log_odds_entropy_bits(lo) - log_odds_entropy_bits(after)
+    after = min(max(log_odds + delta, min(clamp_min, log_odds)), max(clamp_max, log_odds))
+    return log_odds_entropy_bits(log_odds) - log_odds_entropy_bits(after)
 
 
 @njit(cache=True, inline="always")

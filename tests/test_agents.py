@@ -1,0 +1,219 @@
+"""Schedulers: sampling, information kernels, UCB behaviour, round-robin, harness determinism."""
+
+from __future__ import annotations
+
+import math
+from itertools import combinations
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from scipy import stats
+
+import envs  # noqa: F401
+from agents import KriegelScheduler, RoundRobin, UCBEntropyScheduler, make_scheduler
+from agents.info_gain import camera_scores, expected_entropy_loss, rays_information
+from agents.sampling import OrientationPrior, a_expj_sample
+from envs.occupancy import OccupancyMap
+from envs.sensor_model import SensorModel
+from experiments.harness import AgentSpec, RunSpec, run_episode
+
+FAST = {"image_scale": 0.4, "resolution": 0.1}
+
+
+def _exact_pair_probabilities(w: np.ndarray) -> dict[tuple[int, int], float]:
+    """P(unordered pair) for two successive draws without replacement, ∝ weight."""
+    total = w.sum()
+    return {
+        (i, j): w[i] / total * w[j] / (total - w[i]) + w[j] / total * w[i] / (total - w[j])
+        for i, j in combinations(range(len(w)), 2)
+    }
+
+
+def test_a_expj_matches_weighted_sampling_without_replacement() -> None:
+    weights = np.array([5.0, 1.0, 2.0, 0.5, 3.0, 1.5])
+    rng = np.random.default_rng(0)
+    draws = 20_000
+    counts: dict[tuple[int, int], int] = {}
+    for _ in range(draws):
+        pair = tuple(sorted(a_expj_sample(weights, 2, rng)))
+        counts[pair] = counts.get(pair, 0) + 1
+    expected = _exact_pair_probabilities(weights)
+    observed = np.array([counts.get(p, 0) for p in expected])
+    _, p_value = stats.chisquare(observed, np.array(list(expected.values())) * draws)
+    assert p_value > 1e-3
+
+
+def test_a_expj_rejects_bad_arguments() -> None:
+    rng = np.random.default_rng(0)
+    with pytest.raises(ValueError, match="positive"):
+        a_expj_sample([1.0, 0.0], 1, rng)
+    with pytest.raises(ValueError, match="m must be"):
+        a_expj_sample([1.0, 2.0], 3, rng)
+
+
+def test_orientation_prior_weights_favour_cameras_facing_it() -> None:
+    rng = np.random.default_rng(1)
+    directions = OrientationPrior.named("ground").sample_directions(rng)
+    axes = np.array([[0.0, 0.0, -1.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])
+    w = OrientationPrior.camera_weights(directions, axes)
+    assert w[0] > w[1] > w[2] > 0
+
+
+def _eel(log_odds: float, distance: float = 1.0) -> float:
+    model = SensorModel()
+    return expected_entropy_loss(
+        log_odds,
+        distance,
+        model.resolution,
+        model.axial_noise_coefficient,
+        True,
+        model.fixed_hit_probability,
+        model.free_log_odds,
+        model.clamp_min_log_odds,
+        model.clamp_max_log_odds,
+        model.clamp_max,
+    )
+
+
+def test_expected_entropy_loss_vanishes_when_certain_and_peaks_near_half() -> None:
+    model = SensorModel()
+    assert _eel(math.inf) == 0.0 and _eel(-math.inf) == 0.0  # P = 1 and P = 0
+    assert _eel(60.0) == pytest.approx(0.0, abs=1e-12)
+    assert _eel(-60.0) == pytest.approx(0.0, abs=1e-12)
+    # At the clamping threshold an occupied voxel expects a hit that the clamp absorbs.
+    assert _eel(model.clamp_max_log_odds) == pytest.approx(0.0, abs=1e-12)
+    # An unknown voxel near the camera promises more than well-known ones. (Eq. 13 peaks above
+    # P = 0.5 here, where the Gaussian hit update outweighs the free update.)
+    for p in (0.13, 0.2, 0.95):
+        assert _eel(0.0, distance=1.0) > abs(_eel(math.log(p / (1 - p)), distance=1.0))
+    assert _eel(0.0, distance=0.5) > _eel(0.0, distance=3.5) > 0  # weaker far away
+
+
+def test_self_occluded_voxels_contribute_nothing() -> None:
+    grid = OccupancyMap(size=4.0, sensor_model=SensorModel(resolution=0.1))
+    starts = np.zeros((3, 3))
+    ends = np.array([[1.5, 0.0, 0.0], [0.0, 1.5, 0.0], [0.0, 0.0, 1.5]])
+    open_sums, counts = rays_information(grid, starts, ends, "expected_entropy_loss")
+    hidden_sums, hidden_counts = rays_information(
+        grid, starts, ends, "expected_entropy_loss", np.array([np.inf, 0.0, 0.75])
+    )
+    assert np.all(open_sums > 0) and np.array_equal(counts, hidden_counts)
+    assert hidden_sums[0] == pytest.approx(open_sums[0])
+    assert hidden_sums[1] == 0.0
+    assert 0 < hidden_sums[2] < open_sums[2]
+
+
+def test_rays_stop_at_the_first_occupied_voxel() -> None:
+    grid = OccupancyMap(size=4.0, sensor_model=SensorModel(resolution=0.1, endpoint_model="fixed"))
+    for _ in range(3):
+        grid.insert_point_cloud((0.0, 0.0, 0.0), [[1.05, 0.05, 0.05]])
+    sums, counts = rays_information(
+        grid, np.array([[0.05, 0.05, 0.05]]), np.array([[1.95, 0.05, 0.05]]), "entropy"
+    )
+    assert counts[0] == 11  # x = 0.05 … 1.05 m, the occupied voxel included
+    full, full_counts = rays_information(
+        grid, np.array([[0.05, 0.05, 0.05]]), np.array([[1.95, 0.05, 0.05]]), "occlusion_aware"
+    )
+    assert full_counts[0] == 20  # volumetric metrics see through to x = 1.95 m
+
+
+def test_camera_scores_follow_their_definitions() -> None:
+    sums = np.array([2.0, 0.0, 3.0, 1.0])
+    counts = np.array([4, 0, 3, 1])
+    np.testing.assert_allclose(camera_scores(sums, counts, 2, "expected_entropy_loss"), [0.25, 1.0])
+    np.testing.assert_allclose(camera_scores(sums, counts, 2, "entropy"), [0.5, 1.0])
+    np.testing.assert_allclose(camera_scores(sums, counts, 2, "occlusion_aware"), [1.0, 2.0])
+
+
+def test_camera_with_nothing_to_learn_gets_zero_information_but_rising_ucb() -> None:
+    env = gym.make("ManySensor/LadderScan-v0", **FAST)
+    try:
+        obs, _ = env.reset(seed=0)
+        model = env.unwrapped.model
+        # Every voxel saturated occupied: no camera can reduce the entropy any more.
+        model.grid._log_odds.fill(np.float32(model.sensor_model.clamp_max_log_odds))
+        agent = UCBEntropyScheduler()
+        agent.reset(model, seed=0)
+        target = 19
+        info = agent.information(model, np.array([target]))
+        assert info[0] == pytest.approx(0.0, abs=1e-9)
+        # Unused cameras come first; after that sweep only the UCB term separates them, and the
+        # target's term grows with t until it is chosen again.
+        uses, bonuses = 0, []
+        for _ in range(60):
+            chosen = int(np.flatnonzero(agent.act(obs, model))[0])
+            if chosen == target:
+                uses += 1
+                if uses == 2:
+                    break
+            elif uses == 1:
+                bonuses.append(agent.last_scores[target])
+        assert uses == 2
+        assert len(bonuses) >= 10 and np.all(np.diff(bonuses) > 0)
+    finally:
+        env.close()
+
+
+def test_round_robin_visits_every_camera_once_per_cycle() -> None:
+    env = gym.make("ManySensor/LadderScan-v0", k_max=3, **FAST)
+    try:
+        obs, _ = env.reset(seed=0)
+        agent = RoundRobin()
+        agent.reset(env.unwrapped.model)
+        cycle = math.ceil(20 / 3)
+        seen = [np.flatnonzero(agent.act(obs, env.unwrapped.model)) for _ in range(cycle)]
+        counts = np.bincount(np.concatenate(seen), minlength=20)
+        assert np.all(counts >= 1) and counts.max() <= 2 and all(len(s) == 3 for s in seen)
+    finally:
+        env.close()
+
+
+@pytest.mark.parametrize("name", ["ours", "kriegel", "random", "round_robin"])
+def test_schedulers_respect_k_max_and_are_deterministic(name: str) -> None:
+    spec = RunSpec(
+        AgentSpec(name, name),
+        "ManySensor/StairClimb-v0",
+        4,
+        {"episode_length": 6, "k_max": 2, **FAST},
+    )
+    first, second = run_episode(spec), run_episode(spec)
+    assert all(len(c) <= 2 for c in first.cameras)
+    assert first.cameras == second.cameras
+    assert first.map_entropy == second.map_entropy
+    assert first.ig_per_step == second.ig_per_step and first.sc_per_step == second.sc_per_step
+
+
+def test_kriegel_defaults_are_the_papers() -> None:
+    s = KriegelScheduler().settings
+    assert (s.metric, s.n_sampled_cameras, s.pixel_fraction, s.ucb, s.self_occlusion) == (
+        "entropy",
+        15,
+        0.10,
+        False,
+        False,
+    )
+    with pytest.raises(ValueError, match="unknown scheduler"):
+        make_scheduler("oracle")
+    with pytest.raises(ValueError, match="metric"):
+        make_scheduler("ours", metric="magic")
+
+
+def test_harness_tables_are_identical_for_the_same_seeds(tmp_path) -> None:
+    from experiments.harness import run_all, summarise
+
+    specs = [
+        RunSpec(
+            AgentSpec(name, name), "ManySensor/LadderScan-v0", seed, {"episode_length": 5, **FAST}
+        )
+        for name in ("ours", "round_robin")
+        for seed in (0, 1)
+    ]
+    tables = []
+    for folder in ("a", "b"):
+        rows = summarise(run_all(specs, tmp_path / folder, progress=False))
+        tables.append([{k: v for k, v in r.items() if "planning" not in k} for r in rows])
+    assert tables[0] == tables[1] and len(tables[0]) == 2
+    # A second call finds every run on disk and recomputes nothing.
+    again = run_all(specs, tmp_path / "a", progress=False)
+    assert [r.map_entropy for r in again] == [r.map_entropy for r in run_all(specs, tmp_path / "a")]
