@@ -3,10 +3,11 @@
 Cameras are specified as "on this link, looking this way in the world when the robot stands":
 :func:`mount_looking` finds the link's bounding-box face that faces the view direction best,
 puts the optical centre just outside that face and converts the pose to the link frame. The
-hand-made design (8 trunk cameras, 2 per limb, 1 per foot) is the scheduling environment's
-default until an optimised design replaces it. Regenerate it with::
+hand-made design (8 trunk cameras, 2 per limb, 1 per foot) is a reference design by intent; the
+shipped default (``envs/assets/default_design.json``) is the optimised one of :mod:`placement`.
+Write it with::
 
-    python -m placement.handmade envs/assets/default_design.json
+    python -m placement.handmade results/handmade_design.json
 """
 
 from __future__ import annotations
@@ -126,7 +127,7 @@ def handmade_design(robot: Robot | None = None) -> Design:
             sensors=sensors,
             metadata={
                 "source": "placement.handmade: cameras mounted by intent at the 'stand' posture",
-                "command": "python -m placement.handmade envs/assets/default_design.json",
+                "command": "python -m placement.handmade results/handmade_design.json",
             },
         )
     finally:

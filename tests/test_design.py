@@ -10,9 +10,14 @@ import pytest
 
 from envs.raycast import RayScene
 from envs.rig import CameraRig, default_design_path
+from envs.robot import Robot
 from envs.scenes import load_scene
+from placement.baselines import evaluate_designs
+from placement.candidates import generate_candidates
+from placement.config import load_config
 from placement.design import Design, load_design, save_design
 from placement.handmade import handmade_design, optical_rotation
+from placement.tasks import load_task
 
 
 @pytest.fixture(scope="module")
@@ -27,13 +32,26 @@ def test_shipped_design_round_trips(tmp_path, shipped: Design) -> None:
     assert again == shipped
 
 
-def test_shipped_design_is_the_handmade_generator_output(shipped: Design) -> None:
-    regenerated = handmade_design()
-    assert [s.name for s in regenerated.sensors] == [s.name for s in shipped.sensors]
-    for a, b in zip(regenerated.sensors, shipped.sensors, strict=True):
-        assert a.link == b.link
-        np.testing.assert_allclose(a.position, b.position, atol=1e-9)
-        np.testing.assert_allclose(a.rotation, b.rotation, atol=1e-9)
+def test_shipped_design_is_the_optimised_20_sensor_design(shipped: Design) -> None:
+    # It names the run that made it, sits on candidate mounts, and its recorded coverage is what
+    # the placement pipeline measures now: 100 % contact coverage on every optimisation task.
+    assert shipped.name == "nsga2-20" and "--seed" in shipped.metadata["command"]
+    config = load_config()
+    with Robot() as robot:
+        candidates = generate_candidates(robot, config.candidates)
+        tasks = [load_task(name) for name in config.optimisation_tasks]
+        (result,) = evaluate_designs(robot, [shipped], tasks, config)
+    mounts = {(c.link, tuple(np.round(c.position, 9))) for c in candidates}
+    for sensor in shipped.sensors:
+        assert (sensor.link, tuple(np.round(sensor.position, 9))) in mounts
+    assert result.sphere[0] == pytest.approx(shipped.metadata["sphere_coverage"], abs=1e-12)
+    assert result.task[0] == 1.0
+    assert np.all(result.task_per_task[0, 1:] == 1.0) and np.isnan(result.task_per_task[0, 0])
+
+
+def test_handmade_generator_still_builds_twenty_cameras() -> None:
+    design = handmade_design()
+    assert design.n_sensors == 20 and design.name == "handmade-20"
 
 
 @pytest.mark.parametrize(
@@ -89,16 +107,21 @@ def test_rig_cameras_follow_their_links_and_render() -> None:
         scene.apply(rig.robot)
         positions, rotations = rig.camera_poses()
         assert positions.shape == (20, 3) and rotations.shape == (20, 3, 3)
-        k = rig.names.index("trunk_left")
-        trunk_position, _ = rig.robot.link_pose("trunk")
-        assert positions[k, 1] > trunk_position[1] + 0.2  # mounted on the left face
+        for k, sensor in enumerate(rig.design.sensors):
+            link_position, link_rotation = rig.robot.link_pose(sensor.link)
+            np.testing.assert_allclose(
+                positions[k], link_position + link_rotation @ sensor.position, atol=1e-12
+            )
+            np.testing.assert_allclose(rotations[k], link_rotation @ sensor.rotation, atol=1e-12)
+        # The camera looking most steeply down sees the ground plane z = 0 except where the
+        # robot is in the way.
+        k = int(np.argmin(rotations[:, 2, 2]))
+        assert rotations[k, 2, 2] < -0.5
         ground = scene.primitives[scene.labels().index("ground")].mesh()
         frame = rig.render(k, RayScene(ground, rig.robot), noise=False)
-        # Looking left and 30° down from trunk height, it sees the ground plane z = 0 except
-        # where the left legs are in the way.
         points = frame.points_world
         on_ground = np.abs(points[:, 2]) < 1e-6
-        assert len(points) > 30_000 and on_ground.mean() > 0.85
+        assert len(points) > 10_000 and on_ground.mean() > 0.5
         robot_mesh, _ = rig.robot.collision_mesh()
         low, high = robot_mesh.bounds
         assert np.all((points[~on_ground] >= low - 0.01) & (points[~on_ground] <= high + 0.01))
