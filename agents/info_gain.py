@@ -27,7 +27,7 @@ from numba import njit, prange
 from numpy.typing import NDArray
 
 from envs.occupancy import OccupancyMap
-from envs.sensor_model import endpoint_hit_probability, log_odds_entropy_bits
+from envs.sensor_model import SensorModel, endpoint_hit_probability, log_odds_entropy_bits
 from envs.voxel_kernels import traverse_segment
 
 METRICS = (
@@ -104,18 +104,19 @@ def ray_information(
     shape: np.ndarray,
     metric: int,
     occupied_threshold: float,
-    axial_noise: float,
-    gaussian: bool,
-    fixed_hit: float,
     free_log_odds: float,
     clamp_min: float,
     clamp_max: float,
-    clamp_max_probability: float,
+    hit_logit_table: np.ndarray,
+    unknown_loss_table: np.ndarray,
+    table_step: float,
 ) -> tuple[np.ndarray, np.ndarray]:
     """Per ray (R,): sum of voxel values of ``METRICS[metric]`` and number of voxels visited.
 
     ``occluded_from`` (R,) is the distance (m) along each ray beyond which the robot hides the
-    voxels (inf if it does not); only ``expected_entropy_loss`` uses it.
+    voxels (inf if it does not); only ``expected_entropy_loss`` uses it. The tables hold, every
+    ``table_step`` metres of range, the endpoint hit log-odds and the expected entropy loss of a
+    voxel at the prior (see :func:`sensor_tables`).
     """
     n = starts.shape[0]
     sums = np.zeros(n)
@@ -133,6 +134,7 @@ def ray_information(
             visibility = 1.0
             behind_surface = False
             visited = 0
+            i = j = k = 0
             for c in range(count):
                 flat = buf[c]
                 value = log_odds[flat]
@@ -142,26 +144,34 @@ def ray_information(
                 if metric == 0:
                     total += 1.0 if unknown else log_odds_entropy_bits(np.float64(value))
                 elif metric == 1:
-                    i = flat // (ny * nz)
-                    j = (flat // nz) % ny
-                    k = flat % nz
+                    # Consecutive voxels share a face, so the index changes by one stride;
+                    # tracking (i, j, k) that way avoids integer divisions per voxel.
+                    if c == 0:
+                        i = flat // (ny * nz)
+                        j = (flat // nz) % ny
+                        k = flat % nz
+                    else:
+                        step = flat - buf[c - 1]
+                        if step == 1 or step == -1:
+                            k += step
+                        elif step == nz or step == -nz:
+                            j += step // nz
+                        else:
+                            i += 1 if step > 0 else -1
                     dx = grid_origin[0] + (i + 0.5) * resolution - starts[r, 0]
                     dy = grid_origin[1] + (j + 0.5) * resolution - starts[r, 1]
                     dz = grid_origin[2] + (k + 0.5) * resolution - starts[r, 2]
                     distance = math.sqrt(dx * dx + dy * dy + dz * dz)
                     if distance <= occluded_from[r]:
-                        total += expected_entropy_loss(
-                            np.float64(value),
-                            distance,
-                            resolution,
-                            axial_noise,
-                            gaussian,
-                            fixed_hit,
-                            free_log_odds,
-                            clamp_min,
-                            clamp_max,
-                            clamp_max_probability,
-                        )
+                        row = min(int(distance / table_step), len(hit_logit_table) - 1)
+                        if unknown:
+                            total += unknown_loss_table[row]
+                        else:
+                            lo = np.float64(value)
+                            p = 1.0 / (1.0 + math.exp(-lo))
+                            delta = p * hit_logit_table[row] + (1.0 - p) * free_log_odds
+                            after = min(max(lo + delta, clamp_min), clamp_max)
+                            total += log_odds_entropy_bits(lo) - log_odds_entropy_bits(after)
                 else:
                     h = 1.0 if unknown else log_odds_entropy_bits(np.float64(value))
                     if metric == 2:
@@ -183,6 +193,44 @@ def ray_information(
     return sums, counts
 
 
+TABLE_STEP = 0.001  # m of range between entries of the sensor tables
+TABLE_RANGE = 12.0  # m covered by the sensor tables (beyond: the last entry)
+_TABLES: dict[SensorModel, tuple[NDArray[np.float64], NDArray[np.float64]]] = {}
+
+
+def sensor_tables(model: SensorModel) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Endpoint hit log-odds and prior-voxel expected entropy loss every ``TABLE_STEP`` m.
+
+    Tabulating the range-dependent parts keeps the error function and three logarithms out of
+    the per-voxel loop; a table step of 1 mm is far below the voxel size.
+    """
+    if model not in _TABLES:
+        distances = np.arange(0.0, TABLE_RANGE, TABLE_STEP) + 0.5 * TABLE_STEP
+        args = (
+            model.resolution,
+            model.axial_noise_coefficient,
+            model.gaussian,
+            model.fixed_hit_probability,
+        )
+        hit = np.array([endpoint_hit_probability(d, *args, model.clamp_max) for d in distances])
+        prior_loss = np.array(
+            [
+                expected_entropy_loss(
+                    0.0,
+                    d,
+                    *args,
+                    model.free_log_odds,
+                    model.clamp_min_log_odds,
+                    model.clamp_max_log_odds,
+                    model.clamp_max,
+                )
+                for d in distances
+            ]
+        )
+        _TABLES[model] = (np.log(hit / (1.0 - hit)), prior_loss)
+    return _TABLES[model]
+
+
 def rays_information(
     grid: OccupancyMap,
     starts: NDArray[np.float64],
@@ -196,6 +244,7 @@ def rays_information(
     model = grid.sensor_model
     n = len(starts)
     occluded = np.full(n, np.inf) if occluded_from is None else np.asarray(occluded_from, float)
+    hit_logit, prior_loss = sensor_tables(model)
     return ray_information(
         grid.log_odds.reshape(-1),
         np.ascontiguousarray(starts, dtype=np.float64),
@@ -206,13 +255,12 @@ def rays_information(
         np.asarray(grid.shape, dtype=np.int64),
         METRICS.index(metric),
         model.occupied_threshold_log_odds,
-        model.axial_noise_coefficient,
-        model.gaussian,
-        model.fixed_hit_probability,
         model.free_log_odds,
         model.clamp_min_log_odds,
         model.clamp_max_log_odds,
-        model.clamp_max,
+        hit_logit,
+        prior_loss,
+        TABLE_STEP,
     )
 
 

@@ -137,7 +137,7 @@ def test_camera_with_nothing_to_learn_gets_zero_information_but_rising_ucb() -> 
         agent.reset(model, seed=0)
         target = 19
         info = agent.information(model, np.array([target]))
-        assert info[0] == pytest.approx(0.0, abs=1e-9)
+        assert info[0] == pytest.approx(0.0, abs=1e-6)  # float32 storage of the clamp value
         # Unused cameras come first; after that sweep only the UCB term separates them, and the
         # target's term grows with t until it is chosen again.
         uses, bonuses = 0, []
