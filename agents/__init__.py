@@ -10,6 +10,7 @@ from typing import Any
 
 from agents.base import Scheduler
 from agents.kriegel import KriegelScheduler
+from agents.lookahead import LookaheadScheduler
 from agents.random import RandomScheduler
 from agents.round_robin import RoundRobin
 from agents.ucb_entropy import (
@@ -24,6 +25,7 @@ SCHEDULERS: dict[str, type[Scheduler]] = {
     "kriegel": KriegelScheduler,
     "random": RandomScheduler,
     "information_gain": InformationGainScheduler,
+    "lookahead": LookaheadScheduler,
 }
 
 

@@ -8,7 +8,11 @@ schedulers receive it (``env.unwrapped.model``) and may use exactly what is docu
 - ``sensor_model``, ``intrinsics``, ``pixel_directions()`` — the sensor,
 - ``camera_poses()`` — every camera's world pose at the current configuration,
 - ``robot_first_hit`` / ``self_occluded`` — self-occlusion queries against the robot only,
-- ``k_max``, ``n_cameras``, ``time``, ``step_index``, ``declare_planning_time``.
+- ``scene.configuration(t)``, ``camera_poses_at(t)``, ``base_pose_at(t)``,
+  ``robot_first_hit_at(t, ...)`` — the robot's own motion plan: where the robot, its cameras and
+  its body will be at a future time ``t`` (the current state is left untouched),
+- ``k_max``, ``n_cameras``, ``time``, ``step_index``, ``declare_planning_time``, and ``config``
+  (the resolved environment configuration, read only: e.g. ``time_mode``, ``step_time``).
 
 The true scene geometry is deliberately not exposed: schedulers know the robot and the map.
 """
@@ -16,6 +20,8 @@ The true scene geometry is deliberately not exposed: schedulers know the robot a
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Iterator
+from contextlib import contextmanager
 from typing import Any
 
 import numpy as np
@@ -100,6 +106,50 @@ class SchedulingModel:
     def self_occluded(self, starts: ArrayLike, ends: ArrayLike) -> NDArray[np.bool_]:
         """(N,) bool: does the robot block the segment ``starts → ends`` (N, 3)? ([P] eq. 12)."""
         return self._world.any_hit(starts, ends, target="robot")
+
+    def camera_poses_at(self, time: float) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """:meth:`camera_poses` at scene time ``time`` (s) of the robot's motion plan.
+
+        World optical centres (K, 3) in metres and rotations camera → world (K, 3, 3); the
+        robot's current configuration is restored before returning.
+        """
+        with self._posed_at(time, ray_world=False):
+            return self.rig.camera_poses()
+
+    def base_pose_at(self, time: float) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """:meth:`base_pose` at scene time ``time`` (s); the current state is restored."""
+        with self._posed_at(time, ray_world=False):
+            return self.base_pose()
+
+    def robot_first_hit_at(
+        self,
+        time: float,
+        origins: ArrayLike,
+        directions: ArrayLike,
+        max_distance: float | ArrayLike = np.inf,
+    ) -> RayHits:
+        """:meth:`robot_first_hit` against the robot's body as posed at scene time ``time`` (s).
+
+        Re-poses the ray-cast robot twice (there and back, a few ms each), so the current state
+        answers every later query exactly as before.
+        """
+        with self._posed_at(time, ray_world=True):
+            return self.robot_first_hit(origins, directions, max_distance)
+
+    @contextmanager
+    def _posed_at(self, time: float, ray_world: bool) -> Iterator[None]:
+        """Pose the robot (and with ``ray_world`` its ray-cast body) at ``time``, then restore."""
+        robot = self.robot
+        saved = (robot.base_position, robot.base_orientation, robot.joint_angles)
+        try:
+            self.scene.apply(robot, time)
+            if ray_world:
+                self._world.update_robot()
+            yield
+        finally:
+            robot.set_configuration(*saved)
+            if ray_world:
+                self._world.update_robot()
 
     def declare_planning_time(self, seconds: float) -> None:
         """Planning time of the coming step for ``time_mode="compute"`` (else ignored)."""

@@ -1,0 +1,279 @@
+"""Non-myopic scheduler: beam search over the next H steps of the robot's known motion.
+
+The paper's objective ([P] eq. 14) is a discounted sum of per-step rewards over a horizon T, but
+[P] only evaluates T = 1. :class:`LookaheadScheduler` plans T = H > 1 steps ahead:
+
+1. as the paper's planner, it draws M cameras by A-ExpJ with the orientation prior's weights and
+   F·N_p pixels of each (the same draws, in the same order, from the same generator);
+2. it predicts where those cameras will be at the next H acquisition times from the robot's own
+   motion plan (:meth:`~envs.scheduling.model.SchedulingModel.camera_poses_at`), assuming each
+   step lasts the environment's Δt (fixed time) or the last planning time plus ``k_max``
+   acquisitions (compute-aware time);
+3. it casts the pixel rays of every camera at every future pose through the *current* map
+   (:func:`agents.ray_voxels.ray_voxel_gains`) and keeps, per (step, camera), the voxels the
+   view would inform and their expected entropy loss (eq. 13), weighted as in eq. 9 (mean over
+   rays of the per-ray mean over voxels). Self-occlusion (eq. 12) is exact at every step: the
+   robot's body is ray-cast as posed at that step (``future_self_occlusion``; off = only the
+   current step is occlusion-tested and future views are taken as unoccluded);
+4. a beam search picks one set of ``k_max`` cameras per step maximising
+   ``Σ_h γ^h r_h`` + the UCB1 term of the first step (eq. 14), where ``r_h`` credits each voxel
+   only to the first view of it in the plan: a voxel informed by an earlier acquisition is taken
+   as informed (the map is not re-simulated, so its remaining, smaller expected loss is
+   dropped). This coupling is what lets it wait for a camera whose view gets better in a few
+   steps (the ladder scene's cyclic leg) and take a view now that will soon be gone;
+5. it acquires the first step of the best plan.
+
+With H = 1 the plan is the paper's greedy top-``k_max`` choice on the same samples.
+"""
+
+from __future__ import annotations
+
+import time as wallclock
+from dataclasses import dataclass
+from typing import Any, NamedTuple
+
+import numpy as np
+from numpy.typing import NDArray
+
+from agents.base import Scheduler
+from agents.ray_voxels import ray_voxel_gains
+from agents.sampling import a_expj_sample, sample_pixels
+from agents.ucb_entropy import InformationGainScheduler, InformationGainSettings
+from envs.scheduling.model import SchedulingModel
+
+
+@dataclass(frozen=True)
+class LookaheadSettings(InformationGainSettings):
+    """Settings of a :class:`LookaheadScheduler` (plus those of the paper's planner).
+
+    Attributes:
+        horizon: H, steps planned including the current one (1 = the greedy planner).
+        discount: γ in (0, 1], weight of step h's reward is γ^h.
+        beam_width: B, partial plans kept per step.
+        future_self_occlusion: ray-cast the robot's body at each future pose (else future views
+            are assumed unoccluded by the robot).
+    """
+
+    horizon: int = 4
+    discount: float = 0.9
+    beam_width: int = 4
+    future_self_occlusion: bool = True
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        if self.metric != "expected_entropy_loss":
+            raise ValueError(
+                f"the lookahead planner credits voxels once, which needs metric "
+                f"'expected_entropy_loss', got {self.metric!r}"
+            )
+        if not (isinstance(self.horizon, int) and self.horizon >= 1):
+            raise ValueError(f"horizon must be an integer >= 1, got {self.horizon!r}")
+        if not 0 < self.discount <= 1:
+            raise ValueError(f"discount must be in (0, 1], got {self.discount!r}")
+        if not (isinstance(self.beam_width, int) and self.beam_width >= 1):
+            raise ValueError(f"beam_width must be an integer >= 1, got {self.beam_width!r}")
+
+
+class _Views(NamedTuple):
+    """Every (step, camera) candidate's informed voxels, entries grouped by candidate.
+
+    ``voxel`` (N,) compressed voxel ids in [0, n_voxels); ``weight`` (N,) eq. 9 weights, bits;
+    ``camera`` (N,) sampled-camera position m of each entry; ``bounds`` (H, M + 1): the entries
+    of step h's camera m are ``bounds[h, m]:bounds[h, m + 1]``; ``scale`` (M,) factor on each
+    camera's reward (its realised-gain ratio, or 1).
+    """
+
+    voxel: NDArray[np.int64]
+    weight: NDArray[np.float64]
+    camera: NDArray[np.int64]
+    bounds: NDArray[np.int64]
+    scale: NDArray[np.float64]
+    n_voxels: int
+
+
+class _Node(NamedTuple):
+    """A partial plan: ranking key, discounted value (bits), covered voxels, chosen sets."""
+
+    key: tuple[int, float]
+    value: float
+    covered: NDArray[np.bool_]
+    plan: tuple[tuple[int, ...], ...]
+
+
+class LookaheadScheduler(InformationGainScheduler):
+    """Beam search over H steps of the known robot motion (see module docstring)."""
+
+    name = "lookahead"
+
+    def __init__(self, settings: LookaheadSettings | None = None, **overrides: Any) -> None:
+        Scheduler.__init__(self)
+        base = settings if settings is not None else LookaheadSettings()
+        self.settings: LookaheadSettings = LookaheadSettings(**{**base.__dict__, **overrides})
+        self.last_scores: NDArray[np.float64] = np.zeros(0)
+        #: Camera indices planned for each of the next H steps at the last call of :meth:`act`.
+        self.last_plan: tuple[tuple[int, ...], ...] = ()
+
+    def reset(self, model: SchedulingModel, seed: int | None = None) -> None:
+        super().reset(model, seed)
+        self._last_planning = 0.0
+        self.last_plan = ()
+
+    def step_duration(self, model: SchedulingModel) -> float:
+        """Predicted Δt (s) of each planned step: the env's fixed step, or, in compute-aware
+        time, this planner's last planning time plus ``k_max`` acquisitions."""
+        config = model.config
+        if config["time_mode"] == "fixed":
+            return float(config["step_time"])
+        return self._last_planning + self.k_max * float(config["acquisition_time"])
+
+    def act(self, observation: dict[str, Any], model: SchedulingModel) -> NDArray[np.int8]:
+        started = wallclock.perf_counter()
+        s = self.settings
+        self._learn_from_last_step(model)
+        self._step += 1
+        m = min(s.n_sampled_cameras, self.n_cameras)
+        cameras = a_expj_sample(self.sampling_weights(model), m, self.rng)
+        pixels = model.pixel_directions().reshape(-1, 3)
+        local = np.stack(
+            [pixels[sample_pixels(len(pixels), s.pixel_fraction, self.rng)] for _ in cameras]
+        )  # (M, n_rays, 3) optical-frame directions
+        times = model.time + self.step_duration(model) * np.arange(s.horizon)
+        views = self._views(model, cameras, local, times)
+        uses = self._uses[cameras]
+        bonus = np.sqrt(2.0 * np.log(self._step) / np.maximum(uses, 1)) if s.ucb else None
+        nothing = np.zeros(views.n_voxels, bool)
+        first = self._marginal(views, 0, nothing)
+        plan = self._beam_search(views, bonus, uses == 0 if s.ucb else None)
+        chosen = cameras[list(plan[0])]
+        self.last_plan = tuple(tuple(int(c) for c in cameras[list(p)]) for p in plan)
+        self.last_scores = np.full(self.n_cameras, np.nan)
+        self.last_scores[cameras] = first if bonus is None else first + bonus
+        self._uses[chosen] += 1
+        raw = self._marginal(views, 0, nothing, scaled=False)
+        self._pending = (chosen, float(raw[list(plan[0])].sum()), model.grid.entropy)
+        self._last_planning = wallclock.perf_counter() - started
+        return self._mask(chosen)
+
+    # ------------------------------------------------------------------ prediction
+    def _views(
+        self,
+        model: SchedulingModel,
+        cameras: NDArray[np.int64],
+        local: NDArray[np.float64],
+        times: NDArray[np.float64],
+    ) -> _Views:
+        """Cast every sampled camera's rays at every planned step's pose (one kernel call)."""
+        s = self.settings
+        n_cams, n_rays = local.shape[:2]
+        lengths = np.tile((model.intrinsics.max_range / local[:, :, 2]).reshape(-1), len(times))
+        origins, directions, occluded = [], [], []
+        for h, t in enumerate(times):
+            positions, rotations = model.camera_poses() if h == 0 else model.camera_poses_at(t)
+            d = np.einsum("mij,mrj->mri", rotations[cameras], local).reshape(-1, 3)
+            o = np.repeat(positions[cameras], n_rays, axis=0)
+            span = lengths[: len(o)]
+            if s.self_occlusion and h == 0:
+                occluded.append(model.robot_first_hit(o, d, span).distance)
+            elif s.self_occlusion and s.future_self_occlusion:
+                occluded.append(model.robot_first_hit_at(t, o, d, span).distance)
+            else:
+                occluded.append(np.full(len(o), np.inf))
+            origins.append(o)
+            directions.append(d)
+        origins_all = np.concatenate(origins)
+        ends = origins_all + np.concatenate(directions) * lengths[:, None]
+        rays = ray_voxel_gains(model.grid, origins_all, ends, np.concatenate(occluded))
+        ray = rays.ray_of_entry()
+        # [P] eq. 9: a camera's reward is the mean over its rays of the per-ray voxel mean.
+        weight = rays.gains / (rays.visited[ray] * n_rays)
+        scale = self._ratio[cameras] if s.realised_gain_correction else np.ones(n_cams)
+        unique, voxel = np.unique(rays.ids, return_inverse=True)
+        # Rays are laid out step-major, then camera, then pixel: candidate c owns the entries
+        # of rays c·n_rays … (c + 1)·n_rays − 1.
+        starts = rays.offsets[::n_rays]  # (H·M + 1,)
+        bounds = np.stack([starts[h * n_cams : (h + 1) * n_cams + 1] for h in range(len(times))])
+        return _Views(voxel, weight, (ray // n_rays) % n_cams, bounds, scale, len(unique))
+
+    @staticmethod
+    def _marginal(
+        views: _Views, step: int, covered: NDArray[np.bool_], scaled: bool = True
+    ) -> NDArray[np.float64]:
+        """(M,) reward (bits) of each camera's view at ``step`` over voxels not yet ``covered``."""
+        lo, hi = views.bounds[step, 0], views.bounds[step, -1]
+        fresh = ~covered[views.voxel[lo:hi]]
+        reward = np.bincount(
+            views.camera[lo:hi], weights=views.weight[lo:hi] * fresh, minlength=len(views.scale)
+        )
+        return reward * views.scale if scaled else reward
+
+    @staticmethod
+    def _cover(views: _Views, step: int, camera: int, covered: NDArray[np.bool_]) -> None:
+        lo, hi = views.bounds[step, camera], views.bounds[step, camera + 1]
+        covered[views.voxel[lo:hi]] = True
+
+    # ------------------------------------------------------------------ search
+    def _beam_search(
+        self,
+        views: _Views,
+        bonus: NDArray[np.float64] | None,
+        unvisited: NDArray[np.bool_] | None,
+    ) -> tuple[tuple[int, ...], ...]:
+        """Best plan (one tuple of sampled-camera positions per step) by beam search."""
+        s = self.settings
+        n_cams = len(views.scale)
+        k = min(self.k_max, n_cams)
+        # eq. 14's bonus is infinite for unused cameras: plans starting with more of them rank
+        # first, whatever their value.
+        never = np.zeros(n_cams, np.int64) if unvisited is None else unvisited.astype(np.int64)
+        none = np.zeros(n_cams, np.int64)
+        beam = [_Node((0, 0.0), 0.0, np.zeros(views.n_voxels, bool), ())]
+        for step in range(s.horizon):
+            children: dict[tuple[tuple[int, ...], ...], _Node] = {}
+            extra = bonus if step == 0 else None
+            priority = never if step == 0 else none
+            for node in beam:
+                for chosen, gain, covered in self._expand(
+                    views, step, node.covered, k, extra, priority
+                ):
+                    value = node.value + s.discount**step * gain
+                    fresh = int(priority[list(chosen)].sum()) if step == 0 else node.key[0]
+                    plan = (*node.plan, chosen)
+                    children[plan] = _Node((fresh, value), value, covered, plan)
+            ranked = sorted(children.values(), key=lambda n: (-n.key[0], -n.key[1], n.plan))
+            beam = ranked[: s.beam_width]
+        return beam[0].plan
+
+    def _expand(
+        self,
+        views: _Views,
+        step: int,
+        covered: NDArray[np.bool_],
+        k: int,
+        bonus: NDArray[np.float64] | None,
+        priority: NDArray[np.int64],
+    ) -> list[tuple[tuple[int, ...], float, NDArray[np.bool_]]]:
+        """Children of a node at ``step``: with k = 1 every camera; else each of the B best
+        first cameras, completed greedily to ``k`` cameras by marginal reward. Cameras rank by
+        ``priority``, then reward (+ ``bonus``), then index."""
+        index = np.arange(len(priority))
+        gains = self._marginal(views, step, covered)
+        if bonus is not None:
+            gains = gains + bonus
+        order = np.lexsort((index, -gains, -priority))
+        firsts = order if k == 1 else order[: self.settings.beam_width]
+        children = []
+        for first in firsts:
+            chosen, total, cov = [int(first)], float(gains[first]), covered.copy()
+            self._cover(views, step, int(first), cov)
+            while len(chosen) < k:
+                more = self._marginal(views, step, cov)
+                if bonus is not None:
+                    more = more + bonus
+                more[chosen] = -np.inf
+                rank = np.where(np.isin(index, chosen), -1, priority)
+                best = int(np.lexsort((index, -more, -rank))[0])
+                chosen.append(best)
+                total += float(more[best])
+                self._cover(views, step, best, cov)
+            children.append((tuple(sorted(chosen)), total, cov))
+        return children
