@@ -1,0 +1,112 @@
+"""Shared pieces of the placement experiments: settings, resumable runs, design evaluation.
+
+Every placement experiment takes ``--quick`` (population 60, 150 generations: minutes) or runs
+at paper scale (population 300, 1,500 generations), ``--seed``, and stores each NSGA-II run under
+``results/<experiment>/runs/<run>/``: a finished run with the same inputs is reused, an
+interrupted one is resumed from its checkpoint.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+
+from envs.robot import Robot
+from placement.baselines import BASELINES, baseline_design, evaluate_designs
+from placement.config import PlacementConfig, load_config
+from placement.coverage import CoverageResult
+from placement.design import Design
+from placement.optimize import RunSettings
+from placement.pipeline import design_from_solution
+from placement.runs import RunSpec, execute, load_run
+from placement.select import pareto_indices
+from placement.tasks import load_task
+
+QUICK = {"pop_size": 60, "generations": 150}
+PAPER = {"pop_size": 300, "generations": 1500}
+
+
+def parser(description: str) -> argparse.ArgumentParser:
+    out = argparse.ArgumentParser(description=description)
+    out.add_argument("--quick", action="store_true", help="population 60, 150 generations")
+    out.add_argument("--seed", type=int, default=1)
+    out.add_argument("--sensors", type=int, default=20, help="sensor count of the chosen design")
+    return out
+
+
+def settings(args: argparse.Namespace) -> RunSettings:
+    scale = QUICK if args.quick else PAPER
+    return RunSettings(seed=args.seed, checkpoint_every=50, **scale)
+
+
+def ensure_run(folder: Path, spec: RunSpec) -> tuple[dict, dict[str, np.ndarray]]:
+    """``run.json`` content and populations of ``spec``, run, resumed or reused in ``folder``."""
+    if (folder / "run.json").is_file():
+        stored, info, populations = load_run(folder)
+        if stored == spec:
+            return info, populations
+    resume = (folder / "checkpoint.pkl").is_file()
+    try:
+        execute(spec, folder, resume=resume)
+    except ValueError as exc:
+        if not resume or "another problem" not in str(exc):
+            raise
+        execute(spec, folder, resume=False)  # a checkpoint of other inputs: start afresh
+    _, info, populations = load_run(folder)
+    return info, populations
+
+
+def chosen_design(spec: RunSpec, populations: dict, count: int) -> tuple[Design, int]:
+    """The front design with the most sensors <= ``count`` (exactly ``count`` when available)."""
+    f = populations["f"]
+    front = pareto_indices(f)
+    counts = f[front, 0].astype(int)
+    eligible = front[counts <= count]
+    best = eligible[np.argmax(f[eligible, 0] - 1e-9 * f[eligible, 1])]
+    pipeline = spec.pipeline()
+    try:
+        x = populations["x"][best]
+        n = int(pipeline.problem.coverage(x[None])[0][0])
+        return design_from_solution(pipeline, x, f"nsga2-{n}", {"seed": spec.settings.seed}), n
+    finally:
+        pipeline.close()
+
+
+def evaluate(
+    designs: Sequence[Design], task_names: Sequence[str], config: PlacementConfig | None = None
+) -> list[CoverageResult]:
+    """Coverage of ``designs`` on the named tasks (shipped robot, shipped config)."""
+    config = config or load_config()
+    tasks = [load_task(name) for name in task_names]
+    with Robot() as robot:
+        return evaluate_designs(robot, designs, tasks, config)
+
+
+def baselines() -> list[Design]:
+    return [baseline_design(name) for name in BASELINES]
+
+
+def percent(value: float) -> str:
+    """Percentage with two decimals, "n/a" for NaN (a task without task points)."""
+    return "n/a" if math.isnan(value) else f"{100 * value:.2f}"
+
+
+def coverage_table(
+    names: Sequence[str], results: Sequence[CoverageResult], task_names: Sequence[str], kind: str
+) -> list[dict[str, str]]:
+    """Rows per task plus "All" (columns: designs) of sphere or task coverage, as [P] Tables 2-5."""
+    rows = []
+    for j, task in enumerate(task_names):
+        row = {"task": task}
+        for name, result in zip(names, results, strict=True):
+            per_task = result.sphere_per_task if kind == "sphere" else result.task_per_task
+            row[name] = percent(float(per_task[0, j]))
+        rows.append(row)
+    overall = {"task": "All"}
+    for name, result in zip(names, results, strict=True):
+        overall[name] = percent(float((result.sphere if kind == "sphere" else result.task)[0]))
+    return rows + [overall]

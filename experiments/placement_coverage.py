@@ -1,0 +1,52 @@
+"""[P] Tables 2-3: coverage of the chosen design against the baselines, optimised and new tasks.
+
+``python -m experiments.placement_coverage [--design PATH]`` writes
+``results/placement_coverage/``: ``table2_sphere.csv``, ``table2_task.csv``, ``table3_sphere.csv``
+and ``summary.md``. The chosen design defaults to the shipped one
+(``envs/assets/default_design.json``, made by the paper-scale run); ``--design`` takes another
+design file. Per-task values average a task's configurations; "All" is the expectation over
+tasks (spherical) or the pooled task points (task coverage); "n/a" marks tasks without points.
+"""
+
+from __future__ import annotations
+
+import argparse
+
+from envs.rig import default_design_path
+from experiments.placement_common import baselines, coverage_table, evaluate
+from experiments.results import markdown_table, results_dir, write_csv, write_text
+from placement.config import load_config
+from placement.design import load_design
+
+
+def main(argv: list[str] | None = None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--design", default=str(default_design_path()))
+    args = parser.parse_args(argv)
+    out = results_dir("placement_coverage")
+    config = load_config()
+    chosen = load_design(args.design)
+    designs = [chosen, *baselines()]
+    names = [f"ours (f_n={chosen.n_sensors})"] + [
+        f"{d.name} (f_n={d.n_sensors})" for d in designs[1:]
+    ]
+    text = ["# Coverage of the chosen design and the baselines ([P] Tables 2-3)\n"]
+    text.append(f"Chosen design: {args.design} ({chosen.metadata.get('command', 'no command')}).\n")
+    for label, tasks, kinds in (
+        ("table2", config.optimisation_tasks, ("sphere", "task")),
+        ("table3", config.evaluation_tasks, ("sphere",)),
+    ):
+        results = evaluate(designs, tasks, config)
+        for kind in kinds:
+            rows = coverage_table(names, results, tasks, kind)
+            columns = ["task", *names]
+            write_csv(out / f"{label}_{kind}.csv", rows, columns)
+            title = "optimised" if label == "table2" else "new (evaluation)"
+            text.append(f"\n## {label}: {kind} coverage (%) on {title} tasks\n")
+            text.append(markdown_table(rows, columns))
+    write_text(out / "summary.md", "\n".join(text))
+    print("\n".join(text))
+
+
+if __name__ == "__main__":
+    main()

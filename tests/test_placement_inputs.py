@@ -1,0 +1,149 @@
+"""Inputs: config and task files validated with errors naming the field; candidates; tasks."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from envs.camera import DepthCameraIntrinsics
+from envs.raycast import RayScene
+from envs.robot import POSTURES, Robot
+from placement.baselines import BASELINES, baseline_design
+from placement.candidates import generate_candidates, sensor_spacing
+from placement.config import DEFAULT_CONFIG_PATH, CandidateConfig, ManualCandidate, load_config
+from placement.design import load_design, save_design
+from placement.motion import sole_offsets, solve_limb
+from placement.tasks import effector_points, load_task, moving_effectors
+
+TASK_SIZES = {
+    "wheeled": 1,
+    "manipulation": 2,
+    "crawl": 2,
+    "ladder": 5,
+    "manipulation_long": 34,
+    "crawl_long": 200,
+    "quadruped_plane": 35,
+    "quadruped_stairs": 118,
+    "quadruped_step": 41,
+    "biped_to_quadruped": 14,
+}
+
+
+@pytest.mark.parametrize(
+    ("mutate", "message"),
+    [
+        (lambda d: d.update(sphere_points=0), "sphere_points must be >= 1"),
+        (lambda d: d.update(alpha="big"), "alpha must be"),
+        (lambda d: d.update(symmetry_planes=["w"]), "symmetry_planes entries must be one of"),
+        (lambda d: d["angle_bounds_deg"].update(pitch=[70, 10]), "angle_bounds_deg.pitch"),
+        (lambda d: d["candidates"]["excluded_faces"].append({"link": "trunk", "face": "up"}),
+         r"excluded_faces\[4\].face must be one of"),
+        (lambda d: d["candidates"]["manual"][0].update(normal=[0, 0, 0]), r"manual\[0\].normal"),
+        (lambda d: d["candidates"].update(spacing=-1), "candidates.spacing"),
+        (lambda d: d["end_effectors"][2].pop("point"), r"end_effectors\[2\].point"),
+        (lambda d: d.update(colour="red"), "unknown config fields"),
+    ],
+)  # fmt: skip
+def test_malformed_config_names_the_field(tmp_path, mutate, message: str) -> None:
+    data = json.loads(DEFAULT_CONFIG_PATH.read_text())
+    mutate(data)
+    path = tmp_path / "config.json"
+    path.write_text(json.dumps(data))
+    with pytest.raises(ValueError, match=message):
+        load_config(path)
+
+
+@pytest.mark.parametrize(
+    ("mutate", "message"),
+    [
+        (lambda d: d.update(schema_version=3), "schema_version must be 1"),
+        (lambda d: d["configurations"][1].update(contacts=[True]), r"configurations\[1\].contacts"),
+        (lambda d: d["configurations"][0]["joint_angles"].pop(), r"\[0\].joint_angles"),
+        (lambda d: d["configurations"][2].update(base_quaternion=[0, 0, 0, 3]), "unit norm"),
+        (lambda d: d.update(configurations=[]), "non-empty list"),
+    ],
+)  # fmt: skip
+def test_malformed_task_names_the_field(tmp_path, mutate, message: str) -> None:
+    data = json.loads(json.dumps(load_task("ladder").to_dict()))
+    mutate(data)
+    path = tmp_path / "task.json"
+    path.write_text(json.dumps(data))
+    with pytest.raises(ValueError, match=message):
+        load_task(path)
+    with pytest.raises(ValueError, match="unknown task 'stroll'.*ladder"):
+        load_task("stroll")
+
+
+def test_unknown_links_are_clear_errors() -> None:
+    config = load_config().candidates
+    bad = CandidateConfig(manual=(ManualCandidate("tail", (0, 0, 0), (0, 0, 1)),))
+    with Robot() as robot:
+        with pytest.raises(ValueError, match="unknown link 'tail'.*trunk"):
+            generate_candidates(robot, bad)
+        candidates = generate_candidates(robot, config)
+    assert len(candidates) == 48
+
+
+def test_default_candidates_respect_the_designer_exclusions() -> None:
+    config = load_config()
+    with Robot() as robot:
+        candidates = generate_candidates(robot, config.candidates)  # left at the reference
+        scene = RayScene(None, robot)
+        poses = [robot.link_pose(c.link) for c in candidates]
+        links = [robot.link_index(c.link) for c in candidates]
+    assert not any(c.link.endswith("hip_roll_link") for c in candidates)  # no shoulders
+    assert not any(c.link == "trunk" and c.face == "-z" for c in candidates)  # no belly
+    assert sum(c.face == "manual" for c in candidates) == 4  # one per foot
+    # Each sits the clearance outside its own link's surface, facing out of it.
+    origins = np.array([p + r @ c.position for c, (p, r) in zip(candidates, poses, strict=True)])
+    inward = np.array([-(r @ c.normal) for c, (_, r) in zip(candidates, poses, strict=True)])
+    hits = scene.first_hit(origins, inward)
+    np.testing.assert_array_equal(hits.link_index, links)
+    np.testing.assert_allclose(hits.distance, config.candidates.clearance, atol=1e-6)
+    for c in candidates:
+        np.testing.assert_allclose(c.base_rotation[:, 2], c.normal, atol=1e-12)
+    assert sensor_spacing(DepthCameraIntrinsics()) == pytest.approx(np.hypot(0.034, 0.0085))
+
+
+def test_limb_inverse_kinematics_reproduces_the_named_postures() -> None:
+    with Robot() as robot:
+        for name in ("stand", "crawl"):
+            offsets = sole_offsets(robot, name)
+            for limb, sole in offsets.items():
+                angles = solve_limb(limb, sole)
+                for joint, value in angles.items():
+                    assert value == pytest.approx(POSTURES[name].joint_angles[joint], abs=1e-6)
+    with pytest.raises(ValueError, match="out of reach"):
+        solve_limb("FL", (3.0, 0.0, 0.0))
+
+
+@pytest.mark.parametrize("name", sorted(TASK_SIZES))
+def test_shipped_tasks_keep_planted_feet_still(name: str) -> None:
+    task = load_task(name)
+    config = load_config()
+    assert len(task.configurations) == TASK_SIZES[name]
+    with Robot() as robot:
+        origins, _ = effector_points(task, robot, config.end_effectors)
+    contacts = np.array([c.contacts for c in task.configurations])
+    moving = moving_effectors(task, origins, config.move_tolerance)
+    # An end-effector in contact at t and t + 1 stays put unless it is a task point (moved).
+    steady = contacts[:-1] & contacts[1:] & ~moving[:-1]
+    step = np.linalg.norm(np.diff(origins, axis=0), axis=2)
+    assert np.all(step[steady] <= config.move_tolerance)
+    # Neighbouring configurations differ in some end-effector's contact or position.
+    changed = (contacts[:-1] != contacts[1:]) | (step > config.move_tolerance)
+    assert np.all(changed.any(axis=1))
+
+
+@pytest.mark.parametrize("name", BASELINES)
+def test_baselines_are_valid_designs(name: str, tmp_path) -> None:
+    design = baseline_design(name)
+    again = load_design(save_design(design, tmp_path / "b.json"))
+    assert again == design
+    with Robot() as robot:
+        design.check_links(robot.link_names)
+    expected = {"robosimian": 8, "robosimian-dbl": 14, "spotmini": 4, "spotmini-new": 4}
+    expected |= {"e2dr": 26, "e2dr-dbl": 52}
+    assert design.n_sensors == expected[name]
