@@ -35,6 +35,7 @@ from numpy.typing import NDArray
 
 from envs.camera import DepthCameraIntrinsics
 from envs.geometry import quaternion_to_matrix
+from envs.json_files import read_validated
 
 SCHEMA_VERSION = 1
 
@@ -178,15 +179,7 @@ class Design:
 
 def load_design(path: str | os.PathLike[str]) -> Design:
     """Read and validate a design file; errors name the file and the bad field."""
-    source = Path(path)
-    try:
-        data = json.loads(source.read_text())
-    except json.JSONDecodeError as exc:
-        raise ValueError(f"{source}: not valid JSON ({exc})") from exc
-    try:
-        return Design.from_dict(data)
-    except ValueError as exc:
-        raise ValueError(f"{source}: {exc}") from exc
+    return read_validated(path, Design.from_dict)
 
 
 def save_design(design: Design, path: str | os.PathLike[str]) -> Path:

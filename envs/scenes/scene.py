@@ -22,7 +22,6 @@ any other path to a JSON file works too.
 from __future__ import annotations
 
 import importlib.resources
-import json
 import os
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -33,6 +32,7 @@ import numpy as np
 import trimesh
 from numpy.typing import NDArray
 
+from envs.json_files import read_validated
 from envs.robot import POSTURES, Robot
 from envs.scenes.geometry import Primitive, parse_geometry, scene_mesh
 from envs.scenes.trajectory import Configuration, Trajectory
@@ -182,13 +182,4 @@ def load_scene(name_or_path: str | os.PathLike[str]) -> Scene:
         if str(name_or_path) not in names:
             raise ValueError(f"unknown scene {str(name_or_path)!r}; shipped scenes: {names}")
         candidate = Path(str(importlib.resources.files("envs.scenes") / f"{name_or_path}.json"))
-    try:
-        data = json.loads(candidate.read_text())
-    except FileNotFoundError:
-        raise
-    except json.JSONDecodeError as exc:
-        raise ValueError(f"{candidate}: not valid JSON ({exc})") from exc
-    try:
-        return Scene.from_dict(data)
-    except ValueError as exc:
-        raise ValueError(f"{candidate}: {exc}") from exc
+    return read_validated(candidate, Scene.from_dict)

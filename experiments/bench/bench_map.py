@@ -14,7 +14,6 @@ from __future__ import annotations
 import argparse
 import os
 import statistics
-import time
 from collections.abc import Callable, Sequence
 
 import numba
@@ -26,6 +25,7 @@ from envs.occupancy import OccupancyMap
 from envs.raycast import RayScene
 from envs.scenes.geometry import Primitive, scene_mesh
 from envs.sensor_model import SensorModel
+from experiments.bench.timing import call_times
 
 CAMERA_POSITION = np.array([0.0, 0.0, 1.5])
 CAMERA_TARGET = np.array([3.0, 0.0, 1.5])
@@ -47,12 +47,7 @@ def render_cloud(seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
 
 
 def median_time(fn: Callable[[], object], repeats: int) -> float:
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
+    return statistics.median(call_times(fn, repeats))
 
 
 def main(argv: Sequence[str] | None = None) -> None:

@@ -11,7 +11,6 @@ combined mesh. Times are the best of a few repeats after a warm-up; the last lin
 from __future__ import annotations
 
 import argparse
-import time
 from collections.abc import Callable
 
 import numpy as np
@@ -22,6 +21,7 @@ from trimesh.ray.ray_pyembree import RayMeshIntersector
 from envs.raycast import RayScene
 from envs.raycast_pybullet import PYBULLET_BATCH, PyBulletRayScene
 from envs.robot import POSTURES, Robot
+from experiments.bench.timing import call_times
 
 
 def bench_scene() -> trimesh.Trimesh:
@@ -57,12 +57,7 @@ def bench_rays(n: int, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray
 
 def best_time(run: Callable[[], object], repeats: int) -> float:
     """Smallest wall time (s) of ``repeats`` calls."""
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        run()
-        times.append(time.perf_counter() - start)
-    return min(times)
+    return min(call_times(run, repeats))
 
 
 def pybullet_raw(
