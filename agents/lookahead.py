@@ -54,7 +54,7 @@ class LookaheadSettings(InformationGainSettings):
             are assumed unoccluded by the robot).
     """
 
-    horizon: int = 4
+    horizon: int = 3
     discount: float = 0.9
     beam_width: int = 4
     future_self_occlusion: bool = True
@@ -187,12 +187,16 @@ class LookaheadScheduler(InformationGainScheduler):
         # [P] eq. 9: a camera's reward is the mean over its rays of the per-ray voxel mean.
         weight = rays.gains / (rays.visited[ray] * n_rays)
         scale = self._ratio[cameras] if s.realised_gain_correction else np.ones(n_cams)
-        unique, voxel = np.unique(rays.ids, return_inverse=True)
         # Rays are laid out step-major, then camera, then pixel: candidate c owns the entries
-        # of rays c·n_rays … (c + 1)·n_rays − 1.
-        starts = rays.offsets[::n_rays]  # (H·M + 1,)
+        # of rays c·n_rays … (c + 1)·n_rays − 1. Entries worth exactly nothing are dropped
+        # (they neither add value nor matter for coverage); eq. 13 can be slightly negative.
+        keep = weight != 0
+        candidate = ray[keep] // n_rays
+        starts = np.searchsorted(candidate, np.arange(len(times) * n_cams + 1))
         bounds = np.stack([starts[h * n_cams : (h + 1) * n_cams + 1] for h in range(len(times))])
-        return _Views(voxel, weight, (ray // n_rays) % n_cams, bounds, scale, len(unique))
+        unique, voxel = np.unique(rays.ids[keep], return_inverse=True)
+        camera = candidate % n_cams
+        return _Views(voxel, weight[keep], camera, bounds, scale, len(unique))
 
     @staticmethod
     def _marginal(

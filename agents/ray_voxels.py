@@ -18,8 +18,9 @@ import numpy as np
 from numba import njit, prange
 from numpy.typing import NDArray
 
-from agents.info_gain import expected_entropy_loss
+from agents.info_gain import TABLE_STEP, sensor_tables
 from envs.occupancy import OccupancyMap
+from envs.sensor_model import log_odds_entropy_bits
 from envs.voxel_kernels import traverse_segment
 
 
@@ -33,13 +34,12 @@ def _ray_voxel_gains(
     resolution: float,
     shape: np.ndarray,
     occupied_threshold: float,
-    axial_noise: float,
-    gaussian: bool,
-    fixed_hit: float,
+    hit_logit: np.ndarray,
+    prior_loss: np.ndarray,
+    table_step: float,
     free_log_odds: float,
     clamp_min: float,
     clamp_max: float,
-    clamp_max_probability: float,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     n = starts.shape[0]
     visited = np.zeros(n, np.int64)
@@ -75,18 +75,16 @@ def _ray_voxel_gains(
                 dz = grid_origin[2] + (k + 0.5) * resolution - starts[r, 2]
                 distance = math.sqrt(dx * dx + dy * dy + dz * dz)
                 if distance <= occluded_from[r]:
-                    gains[offsets[r] + c] = expected_entropy_loss(
-                        np.float64(log_odds[flat]),
-                        distance,
-                        resolution,
-                        axial_noise,
-                        gaussian,
-                        fixed_hit,
-                        free_log_odds,
-                        clamp_min,
-                        clamp_max,
-                        clamp_max_probability,
-                    )
+                    # [P] eq. 13 with the range terms tabulated as in agents.info_gain
+                    row = min(int(distance / table_step), len(hit_logit) - 1)
+                    if log_odds[flat] == 0.0:
+                        gains[offsets[r] + c] = prior_loss[row]
+                        continue
+                    lo = min(max(np.float64(log_odds[flat]), clamp_min), clamp_max)
+                    p = 1.0 / (1.0 + math.exp(-lo))
+                    delta = p * hit_logit[row] + (1.0 - p) * free_log_odds
+                    after = min(max(lo + delta, clamp_min), clamp_max)
+                    gains[offsets[r] + c] = log_odds_entropy_bits(lo) - log_odds_entropy_bits(after)
     return visited, offsets, ids, gains
 
 
@@ -122,7 +120,7 @@ def ray_voxel_gains(
     ``occluded_from`` (R,) is the distance (m) along each ray beyond which the robot hides the
     voxels (inf or None: never). ``visited`` equals the counts of
     :func:`agents.info_gain.rays_information` with ``metric="expected_entropy_loss"``, and the
-    per-ray sums of ``gains`` its sums (here each voxel's loss is evaluated exactly).
+    per-ray sums of ``gains`` its sums (up to the 1 mm range tabulation of p_hit).
     """
     model = grid.sensor_model
     n = len(starts)
@@ -136,12 +134,10 @@ def ray_voxel_gains(
         grid.resolution,
         np.asarray(grid.shape, dtype=np.int64),
         model.occupied_threshold_log_odds,
-        model.axial_noise_coefficient,
-        model.gaussian,
-        model.fixed_hit_probability,
+        *sensor_tables(model),
+        TABLE_STEP,
         model.free_log_odds,
         model.clamp_min_log_odds,
         model.clamp_max_log_odds,
-        model.clamp_max,
     )
     return RayVoxelGains(visited, offsets, ids, gains)

@@ -96,9 +96,12 @@ def test_ray_voxel_gains_agree_with_the_information_kernel(ladder):
     sums, counts = rays_information(model.grid, origins, ends, "expected_entropy_loss", occluded)
     np.testing.assert_array_equal(rays.visited, counts)  # same walks, same stopping rule
     ray = rays.ray_of_entry()
-    # rays_information may tabulate the range-dependent terms; agreement to 0.1 % is enough.
-    np.testing.assert_allclose(np.bincount(ray, rays.gains, minlength=200), sums, rtol=1e-3)
-    # Each entry is eq. 13 at the voxel centre's range, 0 beyond the robot.
+    # Same tables as rays_information, summed in another order.
+    np.testing.assert_allclose(
+        np.bincount(ray, rays.gains, minlength=200), sums, rtol=1e-9, atol=1e-12
+    )
+    # Each entry is eq. 13 at the voxel centre's range (range terms tabulated per mm), 0 beyond the
+    # robot.
     grid, sensor = model.grid, model.grid.sensor_model
     centres = grid.grid_origin + (np.array(np.unravel_index(rays.ids, grid.shape)).T + 0.5) * (
         grid.resolution
@@ -121,7 +124,7 @@ def test_ray_voxel_gains_agree_with_the_information_kernel(ladder):
         )
         for v, d, r in zip(rays.ids, distance, ray, strict=True)
     ]
-    np.testing.assert_allclose(rays.gains, expected, rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(rays.gains, expected, rtol=5e-3, atol=1e-5)
     assert (rays.gains[distance > occluded[ray]] == 0).all()
     assert rays.gains.max() > 0
 
@@ -160,8 +163,8 @@ def test_horizon_one_is_the_greedy_planner():
         for _ in range(5):
             a, b = look.act(observation, model), greedy.act(observation, model)
             np.testing.assert_array_equal(a, b)
-            # Same samples, same eq. 9 score (the greedy kernel may tabulate range terms).
-            np.testing.assert_allclose(look.last_scores, greedy.last_scores, rtol=1e-3)
+            # Same samples, same tables, same eq. 9 score.
+            np.testing.assert_allclose(look.last_scores, greedy.last_scores, rtol=1e-9)
             assert np.isfinite(greedy.last_scores).sum() == 20
             observation, *_ = env.step(b)
     finally:
