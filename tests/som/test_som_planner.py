@@ -17,7 +17,7 @@ from tests.som.strategies import check_invariants, problems
 FAST = SOMConfig(delta=0.04, sigma0=2.0)  # 1 / delta = 25 epochs keeps each run short
 
 
-@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=100, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(problems())
 def test_plans_meet_budgets_rewards_and_fixed_waypoints(problem):
     result = SOMPlanner(FAST).plan(problem)
