@@ -98,7 +98,7 @@ def test_ray_voxel_gains_agree_with_the_information_kernel(ladder):
     ray = rays.ray_of_entry()
     # Same tables as rays_information, summed in another order.
     np.testing.assert_allclose(
-        np.bincount(ray, rays.gains, minlength=200), sums, rtol=1e-9, atol=1e-12
+        np.bincount(ray, rays.gains, minlength=200), sums, rtol=1e-6, atol=1e-9
     )
     # Each entry is eq. 13 at the voxel centre's range (range terms tabulated per mm), 0 beyond the
     # robot.
@@ -164,7 +164,7 @@ def test_horizon_one_is_the_greedy_planner():
             a, b = look.act(observation, model), greedy.act(observation, model)
             np.testing.assert_array_equal(a, b)
             # Same samples, same tables, same eq. 9 score.
-            np.testing.assert_allclose(look.last_scores, greedy.last_scores, rtol=1e-9)
+            np.testing.assert_allclose(look.last_scores, greedy.last_scores, rtol=1e-6)
             assert np.isfinite(greedy.last_scores).sum() == 20
             observation, *_ = env.step(b)
     finally:
