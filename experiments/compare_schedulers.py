@@ -16,29 +16,21 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
-import numpy as np
-
 import envs
-from experiments.harness import BACKENDS, AgentSpec, RunResult, RunSpec, run_all, summarise
-from experiments.results import markdown_table, results_dir, save_figure, write_csv, write_text
+from experiments.harness import BACKENDS, AgentSpec, RunSpec, run_all, summarise
+from experiments.results import markdown_table, results_dir, write_csv, write_text
+from experiments.scheduling_plots import curve_rows, plot_curves
 
 DEFAULT_AGENTS = ("ours", "round_robin", "kriegel", "random")
-SUMMARY_COLUMNS = (
+DISPLAY_COLUMNS = (
     "agent",
     "scene",
     "seeds",
-    "entropy_reduction_per_step",
-    "entropy_reduction_per_step_std",
-    "ig_per_step",
-    "sc_per_step",
-    "sc_per_step_std",
-    "object_first_seen_time",
-    "object_seen_runs",
-    "planning_time_per_step",
+    "entropy reduction/step [bits]",
+    "SC/S [voxels]",
+    "IG/S [bits]",
+    "object first seen [s]",
+    "planning [ms/step]",
 )
 QUICK = {"episode_length": 40, "seeds": 2, "env_kwargs": {"image_scale": 0.5}}
 
@@ -51,48 +43,27 @@ def _scene_ids(names: Sequence[str]) -> list[str]:
     return [f"ManySensor/{s}-v0" for s in scenes]
 
 
-def plot_curves(results: Sequence[RunResult], x_axis: str, path: Path) -> None:
-    """Entropy reduction and SC per step or per simulated time, one column per scene."""
-    scenes = list(dict.fromkeys(r.env_id for r in results))
-    agents = list(dict.fromkeys(r.agent for r in results))
-    figure, axes = plt.subplots(2, len(scenes), figsize=(5 * len(scenes), 7), squeeze=False)
-    for col, env_id in enumerate(scenes):
-        for agent in agents:
-            runs = [r for r in results if r.env_id == env_id and r.agent == agent]
-            reduction = np.array([r.map_entropy[0] - np.array(r.map_entropy) for r in runs])
-            surface = np.array([r.surface_count for r in runs])
-            if x_axis == "step":
-                x = np.arange(1, reduction.shape[1] + 1)
-            else:
-                x = np.mean([r.sim_time for r in runs], axis=0)
-            for row, values in enumerate((reduction, surface)):
-                mean, std = values.mean(axis=0), values.std(axis=0)
-                axes[row, col].plot(x, mean, label=agent)
-                axes[row, col].fill_between(x, mean - std, mean + std, alpha=0.2)
-        axes[0, col].set_title(env_id.split("/")[-1])
-        axes[0, col].set_ylabel("entropy reduction since step 1 [bits]")
-        axes[1, col].set_ylabel("surface voxels SC_t")
-        axes[1, col].set_xlabel("step" if x_axis == "step" else "simulated time [s]")
-    axes[0, 0].legend()
-    save_figure(figure, path)
-    plt.close(figure)
-
-
-def _curve_rows(results: Sequence[RunResult]) -> list[dict[str, Any]]:
-    return [
-        {
-            "agent": r.agent,
-            "scene": r.env_id.split("/")[-1],
-            "seed": r.seed,
-            "step": t + 1,
-            "sim_time": r.sim_time[t],
-            "map_entropy": r.map_entropy[t],
-            "surface_count": r.surface_count[t],
-            "cameras": " ".join(map(str, r.cameras[t])),
-        }
-        for r in results
-        for t in range(len(r.map_entropy))
-    ]
+def display_rows(rows: Sequence[dict[str, Any]]) -> list[dict[str, str]]:
+    """The summary rows as the printed table shows them (mean ± std over seeds)."""
+    shown = []
+    for r in rows:
+        seen = r["object_first_seen_time"]
+        shown.append(
+            {
+                "agent": r["agent"],
+                "scene": r["scene"],
+                "seeds": str(r["seeds"]),
+                "entropy reduction/step [bits]": f"{r['entropy_reduction_per_step']:.0f} ± "
+                f"{r['entropy_reduction_per_step_std']:.0f}",
+                "SC/S [voxels]": f"{r['sc_per_step']:.0f} ± {r['sc_per_step_std']:.0f}",
+                "IG/S [bits]": f"{r['ig_per_step']:.6g}",
+                "object first seen [s]": "-"
+                if seen is None
+                else f"{seen:.2f} ({r['object_seen_runs']}/{r['seeds']} runs)",
+                "planning [ms/step]": f"{1e3 * r['planning_time_per_step']:.1f}",
+            }
+        )
+    return shown
 
 
 def run(
@@ -112,11 +83,11 @@ def run(
     results = run_all(specs, out, backend=backend)
     rows = summarise(results)
     write_csv(out / "summary.csv", rows, list(rows[0]))
-    curves = _curve_rows(results)
+    curves = curve_rows(results)
     write_csv(out / "curves.csv", curves, list(curves[0]))
     plot_curves(results, "step", out / "curves_step.png")
     plot_curves(results, "time", out / "curves_time.png")
-    table = markdown_table(rows, SUMMARY_COLUMNS)
+    table = markdown_table(display_rows(rows), DISPLAY_COLUMNS)
     write_text(
         out / "summary.md",
         "# Scheduler comparison\n\n"
