@@ -1,4 +1,20 @@
-"""Self-organising map team planner ([S] Alg. 1 and 2, with the decisions of SPEC §8)."""
+"""Self-organising map team planner ([S] Alg. 1 and 2, with the decisions of SPEC §8).
+
+Choices where [S] and the SPEC are silent:
+
+* Regeneration keeps one randomly chosen waypoint per observed region across the whole team (fixed
+  waypoints are preferred, since they stay anyway); a robot left empty restarts on a small circle
+  around a node nobody observes.
+* A robot whose path has a single free waypoint has no edges, so, like a fixed waypoint, that
+  waypoint is copied and the copy adapted; otherwise the path could never grow again.
+* A two-waypoint loop is one segment travelled twice and is tested once; an edge point wins only
+  if it is closer than the nearest waypoint by more than ``kernels.TIE_TOL``.
+* Accepted paths stay a relative 1e-12 below the budget, far above round-off, so re-summing the
+  cost in any order can never exceed the budget.
+* Converged: the neighbours no longer move (f(sigma, 1) underflows to 0) and the network has not
+  changed for ``patience`` epochs. Then no presentation can change it again except through the
+  random keeper choice of regeneration, which in practice never mattered (see RESULTS.md).
+"""
 
 from __future__ import annotations
 
