@@ -45,22 +45,42 @@ def _expect(data: dict[str, Any], kind: str) -> None:
         )
 
 
+def _field(obj: dict[str, Any], key: str, where: str) -> Any:
+    try:
+        return obj[key]
+    except (KeyError, TypeError):
+        raise ValueError(f"problem JSON: {where} is missing the field {key!r}") from None
+
+
 def problem_from_dict(data: dict[str, Any]) -> Problem:
+    """Inverse of ``problem_to_dict``; missing fields and invalid values raise ValueError naming
+    the offending entry."""
     _expect(data, "som-problem")
-    robots = tuple(
-        Robot(
-            speed=float(r["speed"]),
-            budget=float(r["budget"]),
-            mode=r["mode"],
-            start=None if r.get("start") is None else tuple(r["start"]),
-            end=None if r.get("end") is None else tuple(r["end"]),
-        )
-        for r in data["robots"]
-    )
-    nodes = tuple(
-        Node(np.asarray(n["polygon"], dtype=float), float(n["reward"])) for n in data["nodes"]
-    )
-    return Problem(robots, nodes, tuple(data["bounds"]))
+    robots = []
+    for i, r in enumerate(_field(data, "robots", "the file")):
+        where = f"robots[{i}]"
+        start, end = r.get("start"), r.get("end")
+        try:
+            robots.append(
+                Robot(
+                    speed=float(_field(r, "speed", where)),
+                    budget=float(_field(r, "budget", where)),
+                    mode=_field(r, "mode", where),
+                    start=None if start is None else tuple(start),
+                    end=None if end is None else tuple(end),
+                )
+            )
+        except ValueError as exc:
+            raise ValueError(f"problem JSON {where}: {exc}") from None
+    nodes = []
+    for k, n in enumerate(_field(data, "nodes", "the file")):
+        where = f"nodes[{k}]"
+        try:
+            poly = np.asarray(_field(n, "polygon", where), dtype=float)
+            nodes.append(Node(poly, float(_field(n, "reward", where))))
+        except ValueError as exc:
+            raise ValueError(f"problem JSON {where}: {exc}") from None
+    return Problem(tuple(robots), tuple(nodes), tuple(_field(data, "bounds", "the file")))
 
 
 def plan_to_dict(plan: Plan) -> dict[str, Any]:

@@ -34,6 +34,13 @@ def test_roadmap_vertices_lie_in_regions_and_edges_are_symmetric():
     assert np.array_equal(rm.coverage[2:].any(axis=1), np.ones(60, dtype=bool))
 
 
+def test_roadmap_is_seeded():
+    problem = fixed_start_problem()
+    a, b, c = (build_roadmap(problem, 40, seed=s) for s in (3, 3, 4))
+    assert np.array_equal(a.points, b.points) and not np.array_equal(a.points, c.points)
+    assert all(np.array_equal(x, y) for x, y in zip(a.neighbours, b.neighbours, strict=True))
+
+
 def test_roadmap_needs_fixed_starts():
     with pytest.raises(ValueError, match="fixed start"):
         build_roadmap(random_environment(0), 20, seed=0)

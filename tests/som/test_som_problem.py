@@ -8,6 +8,7 @@ from agents.som.io import (
     plan_from_dict,
     plan_to_dict,
     problem_from_dict,
+    problem_to_dict,
     save_plan,
     save_problem,
 )
@@ -121,4 +122,15 @@ def test_a_plan_file_is_not_a_problem_file():
     problem = random_environment(1, EnvConfig(size=200, n_nodes=6))
     data = plan_to_dict(SOMPlanner(SOMConfig(delta=0.05)).plan(problem).plan)
     with pytest.raises(ValueError, match="som-problem"):
+        problem_from_dict(data)
+
+
+def test_problem_json_errors_name_the_entry():
+    data = problem_to_dict(random_environment(1, EnvConfig(size=200, n_nodes=3)))
+    del data["robots"][0]["budget"]
+    with pytest.raises(ValueError, match=r"robots\[0\] is missing the field 'budget'"):
+        problem_from_dict(data)
+    data = problem_to_dict(random_environment(1, EnvConfig(size=200, n_nodes=3)))
+    data["nodes"][2]["reward"] = -3
+    with pytest.raises(ValueError, match=r"nodes\[2\]: Node.reward must be"):
         problem_from_dict(data)
