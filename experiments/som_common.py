@@ -128,7 +128,8 @@ def _ray_map(fn: Callable[[Task], list[Row]], tasks: list[Task]) -> Iterable[lis
 def run_tasks(
     csv_path: Path, tasks: list[Task], fn: Callable[[Task], list[Row]], backend: str = "local"
 ) -> list[Row]:
-    """Run the tasks whose ``key`` is not yet in the CSV; returns all rows (old and new)."""
+    """Run the tasks whose ``key`` is not yet in the CSV; returns the rows of all the tasks (old
+    and new) as read back from the CSV, i.e. with string values."""
     rows = read_rows(csv_path)
     done = {r["key"] for r in rows}
     todo = [t for t in tasks if t["key"] not in done]
@@ -137,7 +138,8 @@ def run_tasks(
         rows.extend(new)
         write_rows(csv_path, rows)
     keys = {t["key"] for t in tasks}
-    return [r for r in rows if r["key"] in keys]
+    # Re-read so that resumed and fresh rows alike come back as CSV strings.
+    return [r for r in read_rows(csv_path) if r["key"] in keys]
 
 
 def paired_test(a: np.ndarray, b: np.ndarray) -> float:

@@ -68,8 +68,10 @@ def test_options_validate_and_name_the_output():
         RunOptions.parse("som_x", "doc", ["--sigma0", "-1"])
 
 
-def test_comparison_experiment_end_to_end(tmp_path):
+def test_comparison_experiment_end_to_end_and_resumed(tmp_path):
+    som_joint_vs_sequential.main(["--quick", "--n-envs", "1", "--out", str(tmp_path)])
     summaries = som_joint_vs_sequential.main(["--quick", "--n-envs", "2", "--out", str(tmp_path)])
+    assert [s["n_envs"] for s in summaries["robots"]] == [2, 2, 2]
     assert {p.name for p in tmp_path.iterdir()} >= {"rows_robots.csv", "robots.png", "summary.md"}
     assert [s["robots"] for s in summaries["robots"]] == [2.0, 4.0, 6.0]
     assert "p_one_sided" in (tmp_path / "summary.md").read_text()
