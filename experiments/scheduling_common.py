@@ -1,0 +1,136 @@
+"""Command line, runs and outputs shared by the scheduling experiments.
+
+An experiment is a list of :class:`Condition` (an agent under a unique label, environment
+overrides and the parameters shown in its tables) run on some scenes and seeds through the
+resumable harness. :func:`run_conditions` writes the files every experiment has under
+``results/<name>/``: ``runs/*.json``, ``summary.csv`` (one row per condition and scene, with
+the condition's parameters), ``curves.csv`` and the per-step / per-time curve plots.
+"""
+
+from __future__ import annotations
+
+import argparse
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from experiments.harness import BACKENDS, AgentSpec, RunResult, RunSpec, run_all, summarise
+from experiments.results import markdown_table, results_dir, write_csv, write_text
+from experiments.scheduling_plots import curve_rows, plot_curves
+
+QUICK_SEEDS = 2
+QUICK_IMAGE_SCALE = 0.5
+
+
+@dataclass(frozen=True)
+class Condition:
+    """One experimental condition: agent (label unique in the experiment), env overrides, and
+    the parameters that identify it in tables (e.g. ``{"M": 5, "F_percent": 1.0}``)."""
+
+    agent: AgentSpec
+    env_kwargs: Mapping[str, Any] = field(default_factory=dict)
+    params: Mapping[str, Any] = field(default_factory=dict)
+
+
+def parser(
+    description: str, seeds: int, episode_length: int | None, quick_length: int | None
+) -> argparse.ArgumentParser:
+    """Argument parser with the options every scheduling experiment takes.
+
+    ``episode_length`` None: the experiment sets the steps itself (no ``--episode-length``);
+    ``quick_length`` None: ``--quick`` keeps the episode length.
+    """
+    p = argparse.ArgumentParser(description=description)
+    p.add_argument("--seeds", type=int, default=seeds, help="number of seeds (0, 1, ...)")
+    if episode_length is not None:
+        p.add_argument("--episode-length", type=int, default=episode_length, help="steps T")
+    p.add_argument("--image-scale", type=float, default=1.0, help="camera resolution factor")
+    steps = "" if quick_length is None else f"{quick_length} steps, "
+    p.add_argument(
+        "--quick",
+        action="store_true",
+        help=f"{steps}{QUICK_SEEDS} seeds, image scale {QUICK_IMAGE_SCALE}",
+    )
+    p.add_argument("--backend", choices=BACKENDS, default="local")
+    p.add_argument("--out", type=Path, default=None, help="default results/<name>[_quick]")
+    p.set_defaults(quick_length=quick_length)
+    return p
+
+
+def resolve(args: argparse.Namespace, name: str) -> tuple[dict[str, Any], list[int], Path]:
+    """Base env overrides, seeds and output folder of a parsed command line."""
+    env_kwargs: dict[str, Any] = {"image_scale": args.image_scale}
+    if "episode_length" in args:
+        env_kwargs["episode_length"] = args.episode_length
+    seeds = args.seeds
+    if args.quick:
+        env_kwargs["image_scale"] = QUICK_IMAGE_SCALE
+        if args.quick_length is not None:
+            env_kwargs["episode_length"] = args.quick_length
+        seeds = min(seeds, QUICK_SEEDS)
+    out = args.out or results_dir(name + ("_quick" if args.quick else ""))
+    return env_kwargs, list(range(seeds)), out
+
+
+def run_conditions(
+    conditions: Sequence[Condition],
+    env_ids: Sequence[str],
+    seeds: Sequence[int],
+    env_kwargs: Mapping[str, Any],
+    out: Path,
+    backend: str = "local",
+) -> tuple[list[RunResult], list[dict[str, Any]]]:
+    """Run every condition × scene × seed; write runs, summary.csv, curves.csv and plots.
+
+    Returns the results and the summary rows (:func:`~experiments.harness.summarise`) with
+    each condition's ``params`` merged in.
+    """
+    labels = [c.agent.label for c in conditions]
+    if len(set(labels)) != len(labels):
+        raise ValueError(f"condition labels must be unique, got {labels}")
+    specs = [
+        RunSpec(c.agent, env_id, seed, {**env_kwargs, **c.env_kwargs})
+        for env_id in env_ids
+        for c in conditions
+        for seed in seeds
+    ]
+    results = run_all(specs, out, backend=backend)
+    params = {c.agent.label: dict(c.params) for c in conditions}
+    rows = [{**params[r["agent"]], **r} for r in summarise(results)]
+    write_csv(out / "summary.csv", rows, list(rows[0]))
+    curves = curve_rows(results)
+    write_csv(out / "curves.csv", curves, list(curves[0]))
+    plot_curves(results, "step", out / "curves_step.png")
+    plot_curves(results, "time", out / "curves_time.png")
+    return results, rows
+
+
+def runs_of(results: Sequence[RunResult], row: Mapping[str, Any]) -> list[RunResult]:
+    """The runs a summary row aggregates (same agent label and scene)."""
+    return [
+        r for r in results if r.agent == row["agent"] and r.env_id.split("/")[-1] == row["scene"]
+    ]
+
+
+def write_report(
+    out: Path,
+    title: str,
+    intro: str,
+    rows: Sequence[Mapping[str, Any]],
+    columns: Sequence[str],
+    env_kwargs: Mapping[str, Any],
+    seeds: Sequence[int],
+) -> str:
+    """``summary.md``: title, what was run, the table; printed as well. Returns the table."""
+    table = markdown_table(rows, columns)
+    write_text(
+        out / "summary.md",
+        f"# {title}\n\n{intro}\n\nEnvironment settings: {dict(env_kwargs)}; seeds "
+        f"{list(seeds)}. IG/S is the mean map entropy per step (bits, lower is better); "
+        "entropy reduction per step is H_0 − IG/S (higher is better); SC/S the mean number of "
+        "surface voxels per step; `_std` columns are the standard deviation over seeds.\n\n"
+        + table,
+    )
+    print(table)
+    return table
