@@ -16,7 +16,9 @@ TIE_TOL = 1e-9
 
 
 @njit(cache=True)
-def _project(ax: float, ay: float, bx: float, by: float, px: float, py: float):
+def _project(
+    ax: float, ay: float, bx: float, by: float, px: float, py: float
+) -> tuple[float, float, float, float]:
     """Closest point of segment ab to p: returns (t, qx, qy, squared distance)."""
     dx = bx - ax
     dy = by - ay
@@ -47,7 +49,9 @@ def crossing_inside(px: float, py: float, verts: np.ndarray, s: int, e: int) -> 
 
 
 @njit(cache=True)
-def boundary_nearest(px: float, py: float, verts: np.ndarray, s: int, e: int):
+def boundary_nearest(
+    px: float, py: float, verts: np.ndarray, s: int, e: int
+) -> tuple[float, float, float, int, float]:
     """Nearest boundary point of region verts[s:e] to p.
 
     Returns (qx, qy, squared distance, edge index i such that the edge runs verts[i] ->
@@ -71,7 +75,9 @@ def boundary_nearest(px: float, py: float, verts: np.ndarray, s: int, e: int):
 
 
 @njit(cache=True)
-def region_nearest(px: float, py: float, verts: np.ndarray, s: int, e: int):
+def region_nearest(
+    px: float, py: float, verts: np.ndarray, s: int, e: int
+) -> tuple[float, float, float]:
     """Nearest point of the closed region (boundary and interior) to p: (qx, qy, distance)."""
     if e - s >= 3 and crossing_inside(px, py, verts, s, e):
         return px, py, 0.0
@@ -80,7 +86,9 @@ def region_nearest(px: float, py: float, verts: np.ndarray, s: int, e: int):
 
 
 @njit(cache=True)
-def _seg_intersection(ax, ay, bx, by, cx, cy, dx, dy):
+def _seg_intersection(
+    ax: float, ay: float, bx: float, by: float, cx: float, cy: float, dx: float, dy: float
+) -> tuple[bool, float, float]:
     """Intersection of segments ab and cd: (hit, x, y) with the point on ab."""
     rx = bx - ax
     ry = by - ay
@@ -99,7 +107,9 @@ def _seg_intersection(ax, ay, bx, by, cx, cy, dx, dy):
 
 
 @njit(cache=True)
-def segment_region_nearest(ax, ay, bx, by, verts: np.ndarray, s: int, e: int):
+def segment_region_nearest(
+    ax: float, ay: float, bx: float, by: float, verts: np.ndarray, s: int, e: int
+) -> tuple[float, float, float, float, float]:
     """Closest pair between segment ab and the region: (xx, xy) on ab, (zx, zy) in the region,
     and their distance."""
     zx, zy, d = region_nearest(ax, ay, verts, s, e)
@@ -128,7 +138,7 @@ def segment_region_nearest(ax, ay, bx, by, verts: np.ndarray, s: int, e: int):
 @njit(cache=True)
 def nudge_inside(
     zx: float, zy: float, verts: np.ndarray, s: int, e: int, orient: float, eps: float
-):
+) -> tuple[float, float]:
     """Move a point lying on (or within eps of) the boundary eps inwards.
 
     The direction is the inward normal of the nearest edge, or the mean of the two adjacent
@@ -173,7 +183,9 @@ def nudge_inside(
 
 
 @njit(cache=True)
-def _box_gap(ax0, ay0, ax1, ay1, bx0, by0, bx1, by1) -> float:
+def _box_gap(
+    ax0: float, ay0: float, ax1: float, ay1: float, bx0: float, by0: float, bx1: float, by1: float
+) -> float:
     """Distance between two axis-aligned boxes (0 when they overlap)."""
     gx = max(0.0, max(ax0, bx0) - min(ax1, bx1))
     gy = max(0.0, max(ay0, by0) - min(ay1, by1))
@@ -183,7 +195,7 @@ def _box_gap(ax0, ay0, ax1, ay1, bx0, by0, bx1, by1) -> float:
 @njit(cache=True)
 def winner_query(
     path: np.ndarray, closed: bool, verts: np.ndarray, s: int, e: int, orient: float, eps: float
-):
+) -> tuple[bool, int, float, float, float, float]:
     """[S] Alg. 2 lines 1-7 and the nudge: winner of region verts[s:e] on a path (M, 2).
 
     Returns (is_edge, index, zx, zy, xx, xy). For a waypoint winner ``index`` is the waypoint;
@@ -292,7 +304,7 @@ def adapt_path(
     xy: float,
     sigma: float,
     mu: float,
-):
+) -> tuple[np.ndarray, np.ndarray, float]:
     """[S] Alg. 2 lines 8-19 on a copy of the path: insert the winner if needed, then move every
     free waypoint towards z by f(sigma, l) = mu * exp(-l^2 / sigma^2), l = hops from the winner.
 
@@ -371,7 +383,9 @@ def path_length(path: np.ndarray, closed: bool) -> float:
 
 
 @njit(cache=True)
-def nearest_in_regions(px: float, py: float, verts: np.ndarray, offsets: np.ndarray):
+def nearest_in_regions(
+    px: float, py: float, verts: np.ndarray, offsets: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
     """Nearest point of every region to p: points (N, 2) and distances (N,)."""
     n = offsets.shape[0] - 1
     pts = np.empty((n, 2))

@@ -273,7 +273,9 @@ class _Run:
 
     # -- one epoch ----------------------------------------------------------------------------
 
-    def present(self, pid: int, paths, fixed, sigma: float) -> bool:
+    def present(
+        self, pid: int, paths: list[np.ndarray], fixed: list[np.ndarray], sigma: float
+    ) -> bool:
         """Present one (possibly virtual) node; the feasible robot with the least used budget
         fraction after adaptation keeps its adapted path. Returns whether a robot took it."""
         if pid < 0:
@@ -297,7 +299,7 @@ class _Run:
         paths[best], fixed[best], _ = kernels.adapt_path(*best_args)
         return True
 
-    def regenerate(self, paths, fixed) -> np.ndarray:
+    def regenerate(self, paths: list[np.ndarray], fixed: list[np.ndarray]) -> np.ndarray:
         """Keep fixed waypoints and one random waypoint per observed region (team-wide); robots
         left without waypoints restart on a circle around an unobserved node. Returns the (N,)
         (N,) mask of nodes the team observes afterwards (judged on the problem's polygons)."""
