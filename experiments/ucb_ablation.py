@@ -4,7 +4,8 @@
     python -m experiments.ucb_ablation --quick         # 30 steps, 2 seeds, half resolution
 
 Agents: ours ([P] Alg. 2), ours without the UCB term, Kriegel et al. 2015, ours with the
-realised-gain correction, the non-myopic lookahead planner, and round-robin / random as
+realised-gain correction (with and without UCB), the non-myopic lookahead planner (with UCB, and
+without UCB but with the realised-gain correction), and round-robin / random as
 information-agnostic references. Besides the usual IG/S and SC/S, the table reports how the
 agents spread their acquisitions: ``distinct_cameras`` (cameras used at least once, mean over
 seeds) and ``top_camera_share`` (share of the steps spent on the most-used camera). Writes
@@ -34,7 +35,13 @@ AGENTS = {
     "ours_no_ucb": AgentSpec("ours_no_ucb", "ours", {"ucb": False}),
     "kriegel": AgentSpec("kriegel", "kriegel"),
     "ours_realised": AgentSpec("ours_realised", "ours", {"realised_gain_correction": True}),
+    "ours_realised_no_ucb": AgentSpec(
+        "ours_realised_no_ucb", "ours", {"ucb": False, "realised_gain_correction": True}
+    ),
     "lookahead": AgentSpec("lookahead", "lookahead"),
+    "lookahead_realised_no_ucb": AgentSpec(
+        "lookahead_realised_no_ucb", "lookahead", {"ucb": False, "realised_gain_correction": True}
+    ),
     "round_robin": AgentSpec("round_robin", "round_robin"),
     "random": AgentSpec("random", "random"),
 }
