@@ -12,11 +12,15 @@ from __future__ import annotations
 
 import argparse
 
+import numpy as np
+
 from envs.rig import default_design_path
+from envs.robot import POSTURES, Robot
 from experiments.placement_common import baselines, coverage_table, evaluate
-from experiments.results import markdown_table, results_dir, write_csv, write_text
+from experiments.results import markdown_table, results_dir, save_figure, write_csv, write_text
 from placement.config import load_config
 from placement.design import load_design
+from placement.plotting import sensors_figure, world_poses
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -44,6 +48,17 @@ def main(argv: list[str] | None = None) -> None:
             title = "optimised" if label == "table2" else "new (evaluation)"
             text.append(f"\n## {label}: {kind} coverage (%) on {title} tasks\n")
             text.append(markdown_table(rows, columns))
+    with Robot() as robot:
+        stand = POSTURES["stand"]
+        robot.set_configuration((0, 0, stand.base_height), (0, 0, 0, 1), stand.joint_angles)
+        positions, directions = world_poses(
+            robot,
+            [s.link for s in chosen.sensors],
+            np.array([s.position for s in chosen.sensors]),
+            np.array([s.rotation for s in chosen.sensors]),
+        )
+        title = f"{chosen.name}: {chosen.n_sensors} sensors"
+        save_figure(sensors_figure(robot, positions, directions, title), out / "design.png")
     write_text(out / "summary.md", "\n".join(text))
     print("\n".join(text))
 

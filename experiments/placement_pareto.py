@@ -62,7 +62,10 @@ def main(argv: list[str] | None = None) -> None:
     figure = front_figure(
         initial[:, :2] * [1, 100],
         final[:, :2] * [1, 100],
-        front * [1, 100],
+        {
+            "our front (100 % task coverage)": front * [1, 100],
+            "our front (any task coverage)": any_front * [1, 100],
+        },
         {r["design"]: (r["n_sensors"], r["sphere_%"]) for r in rows},
     )
     save_figure(figure, out / "pareto.png")

@@ -20,7 +20,7 @@ from placement.config import load_config
 from placement.design import save_design
 from placement.optimize import RunSettings
 from placement.pipeline import build, design_from_solution
-from placement.plotting import candidate_figure, configurations_figure, world_poses
+from placement.plotting import configurations_figure, sensors_figure, world_poses
 from placement.runs import RunSpec, execute, load_run
 from placement.select import pick_by_count
 from placement.tasks import load_task
@@ -42,7 +42,10 @@ def _candidates(args: argparse.Namespace) -> None:
             np.array([x.position for x in c]),
             np.array([x.base_rotation for x in c]),
         )
-        save_figure(candidate_figure(pipeline.robot, positions, directions), out / "candidates.png")
+        figure = sensors_figure(
+            pipeline.robot, positions, directions, f"{len(c)} candidate sensors"
+        )
+        save_figure(figure, out / "candidates.png")
         for name in config.optimisation_tasks:
             figure = configurations_figure(pipeline.robot, load_task(name))
             save_figure(figure, out / f"task_{name}.png")

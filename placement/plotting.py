@@ -61,19 +61,17 @@ def configurations_figure(robot: Robot, task: Task) -> Figure:
 def front_figure(
     initial: NDArray,
     final: NDArray,
-    front: NDArray,
+    fronts: Mapping[str, NDArray],
     baselines: Mapping[str, tuple[int, float]],
-    highlight: Sequence[tuple[int, float]] = (),
 ) -> Figure:
-    """[P] Fig. 6: initial/final populations (N, 2: count, sphere %), front and baselines."""
+    """[P] Fig. 6: populations (N, 2: count, sphere %), fronts (M, 2), baselines."""
     figure, (left, right) = plt.subplots(1, 2, figsize=(11, 4.2))
     left.scatter(initial[:, 0], initial[:, 1], s=8, color="0.6", label="initial population")
     left.scatter(final[:, 0], final[:, 1], s=8, color="tab:blue", label="final population")
-    right.plot(front[:, 0], front[:, 1], "o-", ms=3, color="tab:blue", label="our front")
+    for (label, front), style in zip(fronts.items(), ("o-", "x--", ":"), strict=False):
+        right.plot(front[:, 0], front[:, 1], style, ms=3, color="tab:blue", label=label)
     for (name, (count, coverage)), marker in zip(baselines.items(), "s^vD<>ph", strict=False):
         right.scatter([count], [coverage], marker=marker, s=40, label=name)
-    for count, coverage in highlight:
-        right.scatter([count], [coverage], s=120, facecolor="none", edgecolor="k", label="chosen")
     for ax in (left, right):
         ax.set_xlabel("number of sensors")
         ax.set_ylabel("spherical coverage (%)")
@@ -83,15 +81,15 @@ def front_figure(
     return figure
 
 
-def candidate_figure(robot: Robot, positions: NDArray, directions: NDArray) -> Figure:
-    """The robot at its current posture with candidate mounts, from two viewpoints."""
+def sensors_figure(robot: Robot, positions: NDArray, directions: NDArray, title: str) -> Figure:
+    """The robot at its current posture with sensors (world (K, 3) each), two viewpoints."""
     figure = plt.figure(figsize=(10, 5))
     for i, (elev, azim) in enumerate(((25, -60), (-25, 120))):
         ax = figure.add_subplot(1, 2, i + 1, projection="3d")
         draw_robot(ax, robot)
         draw_sensors(ax, positions, directions)
         ax.view_init(elev=elev, azim=azim)
-    figure.suptitle(f"{len(positions)} candidate sensors")
+    figure.suptitle(title)
     figure.tight_layout()
     return figure
 

@@ -10,7 +10,7 @@ import pytest
 
 from envs.camera import DepthCameraIntrinsics
 from envs.robot import Robot
-from placement.config import PlacementConfig, load_config
+from placement.config import EndEffector, PlacementConfig, load_config
 from placement.coverage import CoverageModel, Mount, sphere_directions
 from placement.pipeline import build, candidate_mounts
 from placement.reference import naive_sphere_coverage
@@ -121,3 +121,34 @@ def test_vectorised_model_equals_naive_ray_casting(shipped) -> None:
         theta,
     )
     np.testing.assert_allclose(result.sphere_per_config, naive, atol=1e-12)
+
+
+@pytest.mark.parametrize(
+    ("depth_below_surface", "height", "seen"),
+    [(0.0, 1.0, True), (0.02, 1.0, True), (0.05, 1.0, False), (0.0, 4.5, False)],
+)
+def test_task_point_self_hits_within_tolerance_and_range(
+    tmp_path, depth_below_surface: float, height: float, seen: bool
+) -> None:
+    # A box whose top is z = 0; the end-effector point lies that far below the top, the sensor
+    # looks straight down from ``height``: hits on the point's own link within 3 cm do not
+    # occlude, and the point must be within the 4 m depth range.
+    point = (0.0, 0.0, -depth_below_surface)
+    config = PlacementConfig(sphere_points=10, end_effectors=(EndEffector("ee", "base", point),))
+    lifts = Task(
+        "lift",
+        "toy",
+        (),
+        ("ee",),
+        (
+            Configuration((0, 0, 0), (0, 0, 0, 1), (), (True,)),
+            Configuration((0, 0, 0.0), (0, 0, 0, 1), (), (False,)),
+        ),
+    )
+    down = np.array([[1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, -1.0]])
+    with toy_robot(tmp_path, [((0.0, 0.0, -0.1), (0.2, 0.2, 0.2))]) as robot:
+        mount = Mount("base", np.array([0.0, 0.0, height]), down)
+        model = CoverageModel(robot, [mount], [lifts], config)
+        result = model.evaluate(np.ones((1, 1), bool), np.zeros((1, 1, 3)))
+    assert model.n_task_points == 1
+    assert result.task[0] == (1.0 if seen else 0.0)
