@@ -39,8 +39,10 @@ def main(argv: list[str] | None = None) -> None:
     ):
         names, designs = [], []
         for title, subset in subsets.items():
-            spec = RunSpec(settings(args), tasks=tuple(subset))
-            folder = out / "runs" / "_".join(subset)
+            # All tasks is the default run (tasks=None), the same spec as placement_pareto's.
+            every = tuple(subset) == tuple(tasks)
+            spec = RunSpec(settings(args), tasks=None if every else tuple(subset))
+            folder = out / "runs" / ("all" if every else "_".join(subset))
             _, populations = ensure_run(folder, spec)
             design, count = chosen_design(spec, populations, args.sensors)
             names.append(f"{title} (f_n={count})")

@@ -26,6 +26,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from envs.robot import Robot
+from experiments.results import write_text
 from placement.config import EndEffector
 
 SCHEMA_VERSION = 1
@@ -173,8 +174,6 @@ def load_task(name_or_path: str | os.PathLike[str]) -> Task:
 
 def save_task(task: Task, path: str | os.PathLike[str]) -> Path:
     """Write a task file atomically."""
-    from experiments.results import write_text
-
     return write_text(path, json.dumps(task.to_dict()) + "\n")
 
 
