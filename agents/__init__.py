@@ -12,6 +12,7 @@ from agents.base import Scheduler
 from agents.kriegel import KriegelScheduler
 from agents.lookahead import LookaheadScheduler
 from agents.random import RandomScheduler
+from agents.rl import RLPolicyScheduler
 from agents.round_robin import RoundRobin
 from agents.ucb_entropy import (
     InformationGainScheduler,
@@ -25,6 +26,7 @@ SCHEDULERS: dict[str, type[Scheduler]] = {
     "kriegel": KriegelScheduler,
     "random": RandomScheduler,
     "information_gain": InformationGainScheduler,
+    "rl": RLPolicyScheduler,
     "lookahead": LookaheadScheduler,
 }
 

@@ -1,0 +1,1 @@
+"""Hyperparameter files, one per algorithm (``<algo>.yaml``), one entry per environment id."""

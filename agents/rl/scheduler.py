@@ -1,0 +1,57 @@
+"""``RLPolicyScheduler``: a trained RL model as a :class:`~agents.base.Scheduler`.
+
+It lets the evaluation harness (``experiments.harness``) run RL agents with the same seeds and
+metrics as the other schedulers. Registered as ``"rl"`` in :data:`agents.SCHEDULERS`;
+``AgentSpec("ppo", "rl", {"model": "results/train_rl/ppo_LadderScan_seed0"})`` evaluates a run,
+and ``--agents rl`` in ``experiments.compare_schedulers`` uses the shipped LadderScan PPO model.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from agents.base import Scheduler
+from envs.scheduling.model import SchedulingModel
+
+DEFAULT_MODEL = "ppo_LadderScan"
+
+
+class RLPolicyScheduler(Scheduler):
+    """Acts with a saved RL model (observation → camera mask).
+
+    Args:
+        model: a run or model folder, or the name of a model in ``agents/rl/models``.
+        deterministic: use the policy's most probable action (True) or sample it; sampling
+            draws from torch's generator, seeded from the episode seed at :meth:`reset`.
+        policy: an already loaded :class:`~agents.rl.common.policy.ActingPolicy` (e.g. the
+            model being trained); overrides ``model``.
+    """
+
+    name = "rl"
+
+    def __init__(
+        self,
+        model: str | Path = DEFAULT_MODEL,
+        deterministic: bool = True,
+        policy: Any = None,
+    ) -> None:
+        super().__init__()
+        if policy is None:
+            from agents.rl.common.policy import ActingPolicy
+
+            policy = ActingPolicy.load(model, deterministic=deterministic)
+        self.policy = policy
+
+    def reset(self, model: SchedulingModel, seed: int | None = None) -> None:
+        super().reset(model, seed)
+        if not self.policy.deterministic:
+            import torch as th
+
+            th.manual_seed(0 if seed is None else seed)
+
+    def act(self, observation: dict[str, Any], model: SchedulingModel) -> NDArray[np.int8]:
+        return self.policy.act(observation, self.n_cameras, self.k_max)
