@@ -61,12 +61,16 @@ def ensure_run(folder: Path, spec: RunSpec) -> tuple[dict, dict[str, np.ndarray]
 
 
 def chosen_design(spec: RunSpec, populations: dict, count: int) -> tuple[Design, int]:
-    """The front design with the most sensors <= ``count`` (exactly ``count`` when available)."""
+    """The front design with the most sensors <= ``count`` (exactly ``count`` when available).
+
+    A two-objective front holds at most one design per sensor count.
+    """
     f = populations["f"]
     front = pareto_indices(f)
-    counts = f[front, 0].astype(int)
-    eligible = front[counts <= count]
-    best = eligible[np.argmax(f[eligible, 0] - 1e-9 * f[eligible, 1])]
+    eligible = front[f[front, 0] <= count]
+    if len(eligible) == 0:
+        raise ValueError(f"the front has no design with at most {count} sensors")
+    best = eligible[np.argmax(f[eligible, 0])]
     pipeline = spec.pipeline()
     try:
         x = populations["x"][best]
