@@ -1,12 +1,12 @@
 """Spherical and task (contact) coverage of sensor designs, vectorised over whole populations.
 
-SPEC §4 / [P] eq. "f_c" and Algorithm 1. A sphere point (radius ``sphere_radius`` around the base,
-directions uniform in azimuth and cos(polar), one seeded sample for the whole run) is seen at a
-configuration if it lies in some active sensor's rectangular FOV pyramid and the segment from
-that sensor to it misses the robot; no range limit. A task point (see :mod:`placement.tasks`)
-must also lie within the axial depth range, and hits on its end-effector's own link within
-``self_hit_tolerance`` of it do not occlude it. f_sphere is the expectation over tasks and
-configurations with uniform priors; f_task pools all task points.
+SPEC §4 / [P] eq. "f_c" and Algorithm 1. A sphere point (radius ``sphere_radius`` around the
+base, world-aligned directions uniform in azimuth and cos(polar), one seeded sample for the whole
+run) is seen at a configuration if it lies in some active sensor's rectangular FOV pyramid and the
+segment from that sensor to it misses the robot; no range limit. A task point (see
+:mod:`placement.tasks`) must also lie within the axial depth range, and hits on its
+end-effector's own link within ``self_hit_tolerance`` of it do not occlude it. f_sphere is the
+expectation over tasks and configurations with uniform priors; f_task pools all task points.
 
 Occlusion depends only on a sensor's position, not its rotation or the other sensors, so it is
 ray-cast once per (configuration, mount) when the model is built; what remains per individual
