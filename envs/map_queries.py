@@ -82,20 +82,29 @@ def ray_entropy_summary(
 
 @njit(cache=True)
 def _block_entropy(
-    log_odds: np.ndarray, shape: np.ndarray, first: np.ndarray, block: np.ndarray, cells: np.ndarray
+    log_odds: np.ndarray,
+    shape: np.ndarray,
+    first: np.ndarray,
+    block: np.ndarray,
+    cells: np.ndarray,
+    stride: int,
 ) -> np.ndarray:
     out = np.empty((cells[0], cells[1], cells[2]))
     ny, nz = shape[1], shape[2]
-    n_block = block[0] * block[1] * block[2]
+    n_block = (
+        ((block[0] + stride - 1) // stride)
+        * ((block[1] + stride - 1) // stride)
+        * ((block[2] + stride - 1) // stride)
+    )
     for ci in range(cells[0]):
         for cj in range(cells[1]):
             for ck in range(cells[2]):
                 total = 0.0
-                for di in range(block[0]):
+                for di in range(0, block[0], stride):
                     i = first[0] + ci * block[0] + di
-                    for dj in range(block[1]):
+                    for dj in range(0, block[1], stride):
                         j = first[1] + cj * block[1] + dj
-                        for dk in range(block[2]):
+                        for dk in range(0, block[2], stride):
                             k = first[2] + ck * block[2] + dk
                             if 0 <= i < shape[0] and 0 <= j < ny and 0 <= k < nz:
                                 value = log_odds[(i * ny + j) * nz + k]
@@ -111,12 +120,19 @@ def _block_entropy(
 
 
 def block_mean_entropy(
-    grid: OccupancyMap, center: ArrayLike, cells: tuple[int, int, int], extent: ArrayLike
+    grid: OccupancyMap,
+    center: ArrayLike,
+    cells: tuple[int, int, int],
+    extent: ArrayLike,
+    stride: int = 1,
 ) -> NDArray[np.float64]:
     """(cx, cy, cz) mean voxel entropy (bits) of a world-axis box of ``extent`` metres.
 
-    The box is centred on ``center`` (3,) and split into ``cells`` blocks of whole voxels.
+    The box is centred on ``center`` (3,) and split into ``cells`` blocks of whole voxels; each
+    block's mean is taken over every ``stride``-th voxel along each axis.
     """
+    if stride < 1:
+        raise ValueError(f"stride must be >= 1, got {stride}")
     cells_arr = np.asarray(cells, dtype=np.int64)
     extent_arr = np.asarray(extent, dtype=np.float64)
     if cells_arr.shape != (3,) or np.any(cells_arr < 1):
@@ -125,5 +141,10 @@ def block_mean_entropy(
     low_corner = np.asarray(center, dtype=np.float64) - 0.5 * cells_arr * block * grid.resolution
     first = np.floor((low_corner - grid.grid_origin) / grid.resolution).astype(np.int64)
     return _block_entropy(
-        grid.log_odds.reshape(-1), np.asarray(grid.shape, dtype=np.int64), first, block, cells_arr
+        grid.log_odds.reshape(-1),
+        np.asarray(grid.shape, dtype=np.int64),
+        first,
+        block,
+        cells_arr,
+        stride,
     )

@@ -10,7 +10,8 @@ A flat ``Dict`` with fixed shapes (K cameras, J joints, all float32):
   the robot blocks them, at the first voxel believed occupied, or at the range limit: (1) mean
   voxel entropy (bits) and (2) unknown-voxel fraction, each weighted by the share of the ray the
   robot leaves free; (3) activations so far / T; (4) steps since last activation / T (1 if never);
-- ``entropy_grid`` (cx, cy, cz): mean entropy (bits) of blocks of a world-axis box around the base;
+- ``entropy_grid`` (cx, cy, cz): mean entropy (bits) of blocks of a world-axis box around the base,
+  sampled at every second voxel along each axis;
 - ``progress`` (1,): step index / T.
 """
 
@@ -27,6 +28,7 @@ from envs.scheduling.model import SchedulingModel
 
 POSITION_BOUND = 10.0  # m; camera offsets from the base and base displacements stay within it
 ANGLE_BOUND = 2 * np.pi  # rad
+ENTROPY_GRID_STRIDE = 2  # voxels; every second voxel per axis is enough for a block mean
 
 
 def _box(high: NDArray[np.float64]) -> spaces.Box:
@@ -68,11 +70,14 @@ class ObservationBuilder:
         self._summary_lengths = intrinsics.max_range / directions[:, 2]
 
     def camera_summaries(
-        self, activations: NDArray[np.int64], last_used: NDArray[np.int64]
+        self,
+        positions: NDArray[np.float64],
+        rotations: NDArray[np.float64],
+        activations: NDArray[np.int64],
+        last_used: NDArray[np.int64],
     ) -> NDArray[np.float32]:
-        """(K, 4) summaries (see module docstring)."""
+        """(K, 4) summaries (see module docstring) for cameras at world poses (K, 3), (K, 3, 3)."""
         model = self.model
-        positions, rotations = model.camera_poses()
         k, n = len(positions), len(self._summary_directions)
         directions = np.einsum("kij,nj->kni", rotations, self._summary_directions).reshape(-1, 3)
         origins = np.repeat(positions, n, axis=0)
@@ -108,7 +113,11 @@ class ObservationBuilder:
             ]
         )
         grid = block_mean_entropy(
-            model.grid, base_position, config["entropy_grid_cells"], config["entropy_grid_extent"]
+            model.grid,
+            base_position,
+            config["entropy_grid_cells"],
+            config["entropy_grid_extent"],
+            stride=ENTROPY_GRID_STRIDE,
         )
         return {
             "posture": posture.astype(np.float32),
@@ -118,7 +127,7 @@ class ObservationBuilder:
                     local_axes.reshape(-1, 6),
                 ]
             ).astype(np.float32),
-            "camera_summaries": self.camera_summaries(activations, last_used),
+            "camera_summaries": self.camera_summaries(positions, rotations, activations, last_used),
             "entropy_grid": np.clip(grid, 0.0, 1.0).astype(np.float32),
             "progress": np.array([model.step_index / self.episode_length], dtype=np.float32),
         }
