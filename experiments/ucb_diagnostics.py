@@ -18,7 +18,8 @@ returned. Reported per scene (means over steps and seeds):
   inserts anything (no-return pixels are not inserted, so their voxels stay unknown).
 
 Writes ``results/ucb_diagnostics/``: steps.csv (one row per step) and summary.md. Runs locally
-(episodes log planner internals, which the harness does not store).
+only (episodes log planner internals, which the harness does not store), and is quick enough
+not to need resuming.
 """
 
 from __future__ import annotations
@@ -119,6 +120,8 @@ def main(argv: Sequence[str] | None = None) -> None:
     p = parser(__doc__.splitlines()[0], seeds=3, episode_length=100, quick_length=30)
     p.add_argument("--scenes", nargs="+", default=["LadderScan"])
     args = p.parse_args(argv)
+    if args.backend != "local":
+        p.error("ucb_diagnostics logs planner internals step by step and runs locally only")
     env_kwargs, seeds, out = resolve(args, "ucb_diagnostics")
     rows = [
         row
