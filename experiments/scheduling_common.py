@@ -101,8 +101,8 @@ def run_conditions(
     write_csv(out / "summary.csv", rows, list(rows[0]))
     curves = curve_rows(results)
     write_csv(out / "curves.csv", curves, list(curves[0]))
-    plot_curves(results, "step", out / "curves_step.png")
-    plot_curves(results, "time", out / "curves_time.png")
+    plot_curves(results, "step", out / "curves_step.png", from_start=True)
+    plot_curves(results, "time", out / "curves_time.png", from_start=True)
     return results, rows
 
 

@@ -22,11 +22,16 @@ from experiments.harness import RunResult
 from experiments.results import save_figure
 
 
-def plot_curves(results: Sequence[RunResult], x_axis: str, path: Path) -> None:
+def plot_curves(
+    results: Sequence[RunResult], x_axis: str, path: Path, from_start: bool = False
+) -> None:
     """Entropy reduction and SC per step or per simulated time, one column per scene.
 
     Mean ± std over seeds; with ``x_axis="time"`` each agent's x is its seeds' mean simulated
-    time at each step (s).
+    time at each step (s). The reduction is counted from the map after step 1, or with
+    ``from_start`` from the empty map at step 0 / time 0 (needed when agents insert different
+    amounts in their first step, e.g. different K_max); those curves are drawn as steps,
+    since the map changes only when a step completes.
     """
     scenes = list(dict.fromkeys(r.env_id for r in results))
     agents = list(dict.fromkeys(r.agent for r in results))
@@ -36,23 +41,35 @@ def plot_curves(results: Sequence[RunResult], x_axis: str, path: Path) -> None:
             runs = [r for r in results if r.env_id == env_id and r.agent == agent]
             if not runs:
                 continue
-            reduction = np.array([r.map_entropy[0] - np.array(r.map_entropy) for r in runs])
-            surface = np.array([r.surface_count for r in runs])
+            start = 0 if from_start else 1  # x of the first point: step 0 / t = 0, or step 1
+            entropy = np.array([_entropy_curve(r, from_start) for r in runs])
+            reduction = entropy[:, :1] - entropy
+            surface = np.array([[0.0] * from_start + r.surface_count for r in runs])
             if x_axis == "step":
-                x = np.arange(1, reduction.shape[1] + 1)
+                x = np.arange(start, start + reduction.shape[1])
             else:
-                x = np.mean([r.sim_time for r in runs], axis=0)
+                x = np.mean([[0.0] * from_start + r.sim_time for r in runs], axis=0)
             for row, values in enumerate((reduction, surface)):
                 mean, std = values.mean(axis=0), values.std(axis=0)
-                axes[row, col].plot(x, mean, label=agent)
-                axes[row, col].fill_between(x, mean - std, mean + std, alpha=0.2)
+                style = "steps-post" if from_start else "default"
+                axes[row, col].plot(x, mean, label=agent, drawstyle=style)
+                axes[row, col].fill_between(
+                    x, mean - std, mean + std, alpha=0.2, step="post" if from_start else None
+                )
         axes[0, col].set_title(env_id.split("/")[-1])
-        axes[0, col].set_ylabel("entropy reduction since step 1 [bits]")
+        since = "the start" if from_start else "step 1"
+        axes[0, col].set_ylabel(f"entropy reduction since {since} [bits]")
         axes[1, col].set_ylabel("surface voxels SC_t")
         axes[1, col].set_xlabel("step" if x_axis == "step" else "simulated time [s]")
     axes[0, 0].legend(fontsize="small")
     save_figure(figure, path)
     plt.close(figure)
+
+
+def _entropy_curve(run: RunResult, from_start: bool) -> list[float]:
+    """IG_t per step, preceded by H_0 (= reduction per step + IG/S) with ``from_start``."""
+    initial = run.entropy_reduction_per_step + run.ig_per_step
+    return [initial] * from_start + list(run.map_entropy)
 
 
 def curve_rows(results: Sequence[RunResult]) -> list[dict[str, Any]]:
