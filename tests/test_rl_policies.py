@@ -169,3 +169,18 @@ def test_shipped_hyperparams_are_valid() -> None:
         for scene in envs.SCHEDULING_SCENES:
             config = load_hyperparams(algo, f"ManySensor/{scene}-v0")
             assert config.algo == algo
+
+
+def test_missing_tensorboard_degrades_with_a_warning(tmp_path, monkeypatch) -> None:
+    import sys
+
+    from agents.rl.common.logs import make_logger, tensorboard_output
+
+    monkeypatch.setitem(sys.modules, "torch.utils.tensorboard", None)  # import now fails
+    with pytest.warns(UserWarning, match="tensorboard is not installed"):
+        assert tensorboard_output(tmp_path / "tb", None) is None
+    with pytest.warns(UserWarning, match="pip install tensorboard"):
+        logger = make_logger(tmp_path, None, verbose=False)
+    logger.record("x", 1.0)
+    logger.dump(5)
+    assert (tmp_path / "progress.csv").read_text().splitlines() == ["timesteps,x", "5,1.0"]

@@ -119,3 +119,20 @@ def test_training_and_evaluation_are_deterministic(tmp_path: Path) -> None:
     assert not th.equal(
         _parameters(first)["action_net.weight"], _parameters(other_seed)["action_net.weight"]
     )
+
+
+@pytest.mark.parametrize("name", ["ppo_LadderScan", "maskable_ppo_LadderScan"])
+def test_shipped_model_acts_in_the_harness(name: str) -> None:
+    from agents.rl.common.policy import read_run_config, resolve_model_folder
+
+    config = read_run_config(resolve_model_folder(name))
+    assert config.env_id == ENV_ID
+    env_kwargs = {**config.env_kwargs, "episode_length": 5}
+    result = run_episode(RunSpec(AgentSpec(name, "rl", {"model": name}), ENV_ID, 0, env_kwargs))
+    assert len(result.cameras) == 5
+    assert all(len(c) <= 1 for c in result.cameras)
+    assert result.map_entropy[-1] < result.map_entropy[0]
+
+
+def test_rl_scheduler_defaults_to_the_shipped_ppo_model() -> None:
+    assert RLPolicyScheduler().policy.spec.name == "ppo"

@@ -1,0 +1,1 @@
+"""PPO trained on LadderScan (seed 0, fast config); see agents/rl/RESULTS.md."""
