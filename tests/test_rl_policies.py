@@ -184,3 +184,14 @@ def test_missing_tensorboard_degrades_with_a_warning(tmp_path, monkeypatch) -> N
     logger.record("x", 1.0)
     logger.dump(5)
     assert (tmp_path / "progress.csv").read_text().splitlines() == ["timesteps,x", "5,1.0"]
+
+
+def test_periods_align_to_rollouts_and_episodes() -> None:
+    from agents.rl.common.trainer import periods
+
+    dqn = load_hyperparams(
+        "dqn", ENV_ID, overrides={"train_freq": [3, "step"], "checkpoint_freq": 1000}
+    )
+    assert periods(dqn) == {"rollout": 6, "eval_every": 5004, "checkpoint_every": 1200}
+    ppo = load_hyperparams("ppo", ENV_ID)  # n_steps 100, 2 envs, T = 100
+    assert periods(ppo) == {"rollout": 200, "eval_every": 5000, "checkpoint_every": 5000}

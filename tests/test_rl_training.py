@@ -136,3 +136,14 @@ def test_shipped_model_acts_in_the_harness(name: str) -> None:
 
 def test_rl_scheduler_defaults_to_the_shipped_ppo_model() -> None:
     assert RLPolicyScheduler().policy.spec.name == "ppo"
+
+
+def test_rl_scheduler_warns_on_other_env_settings() -> None:
+    spec = RunSpec(
+        AgentSpec("rl", "rl"),
+        ENV_ID,
+        0,
+        {"episode_length": 2, "image_scale": 0.25, "resolution": 0.1},
+    )
+    with pytest.warns(UserWarning, match="'image_scale': \\(0.5, 0.25\\)"):
+        run_episode(spec)

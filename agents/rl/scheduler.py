@@ -3,11 +3,14 @@
 It lets the evaluation harness (``experiments.harness``) run RL agents with the same seeds and
 metrics as the other schedulers. Registered as ``"rl"`` in :data:`agents.SCHEDULERS`;
 ``AgentSpec("ppo", "rl", {"model": "results/train_rl/ppo_LadderScan_seed0"})`` evaluates a run,
-and ``--agents rl`` in ``experiments.compare_schedulers`` uses the shipped LadderScan PPO model.
+and ``--agents rl`` in ``experiments.compare_schedulers`` uses the shipped LadderScan PPO model
+(on that experiment's environment settings: a model evaluated on settings other than those it
+was trained on triggers a warning; ``experiments.eval_rl`` evaluates on the trained ones).
 """
 
 from __future__ import annotations
 
+import warnings
 from pathlib import Path
 from typing import Any
 
@@ -45,9 +48,18 @@ class RLPolicyScheduler(Scheduler):
 
             policy = ActingPolicy.load(model, deterministic=deterministic)
         self.policy = policy
+        self._warned = False
 
     def reset(self, model: SchedulingModel, seed: int | None = None) -> None:
         super().reset(model, seed)
+        differences = self.policy.mismatches(model.config)
+        if differences and not self._warned:
+            self._warned = True
+            warnings.warn(
+                f"RL model evaluated on other environment settings than it was trained on "
+                f"(key: (trained, now)) {differences}; experiments.eval_rl uses the trained ones",
+                stacklevel=2,
+            )
         if not self.policy.deterministic:
             import torch as th
 

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from typing import Any
 
+from gymnasium import spaces
 from stable_baselines3.common.policies import MultiInputActorCriticPolicy
 from stable_baselines3.common.type_aliases import Schedule
 
@@ -25,8 +26,12 @@ class CameraSelectionPolicy(MultiInputActorCriticPolicy):
     """
 
     def __init__(
-        self, observation_space: Any, action_space: Any, lr_schedule: Schedule, **kwargs: Any
-    ):
+        self,
+        observation_space: spaces.Dict,
+        action_space: spaces.MultiBinary,
+        lr_schedule: Schedule,
+        **kwargs: Any,
+    ) -> None:
         if not hasattr(action_space, "k_max") or not hasattr(action_space, "n"):
             raise TypeError(
                 f"CameraSelectionPolicy needs a CameraSelection action space, got {action_space}"

@@ -132,7 +132,7 @@ def _check_type(key: str, value: Any, default: Any, where: str) -> None:
     if isinstance(default, bool) or isinstance(value, bool):
         ok = isinstance(value, bool) == isinstance(default, bool)
     elif isinstance(default, int):
-        ok = isinstance(value, int)
+        ok = isinstance(value, int) or (key == "train_freq" and isinstance(value, list))
     elif isinstance(default, float):
         ok = isinstance(value, int | float) or (isinstance(value, str) and value.startswith("lin_"))
     else:

@@ -9,6 +9,8 @@ a global context combines posture, progress, grid code and the mean camera code.
 
 from __future__ import annotations
 
+import math
+
 import gymnasium as gym
 import torch as th
 from stable_baselines3.common.torch_layers import BaseFeaturesExtractor
@@ -77,7 +79,7 @@ class CameraSetExtractor(BaseFeaturesExtractor):
                 flat = convolutions(th.zeros(1, 1, *grid_shape)).shape[1]
             self.grid_net = nn.Sequential(convolutions, nn.Linear(flat, grid_dim), nn.ReLU())
         else:
-            cells = int(th.tensor(grid_shape).prod())
+            cells = math.prod(grid_shape)
             self.grid_net = nn.Sequential(nn.Flatten(), nn.Linear(cells, grid_dim), nn.ReLU())
         self.grid_encoder = grid_encoder
         global_in = sum(spaces[k].shape[0] for k in GLOBAL_KEYS) + grid_dim + camera_dim

@@ -21,6 +21,7 @@ from stable_baselines3.common.vec_env import VecNormalize
 
 from agents.rl.common.algorithm import AlgorithmSpec
 from agents.rl.common.config import TrainingConfig
+from envs.scheduling.config import resolve_config
 
 MODEL_FILE = "model.zip"
 CONFIG_FILE = "config.yaml"
@@ -54,6 +55,7 @@ class ActingPolicy:
         spec: its :class:`AlgorithmSpec` (for the action interface).
         normaliser: the run's ``VecNormalize`` (statistics only) or None.
         deterministic: act with the policy's mode (True) or sample from it.
+        env_kwargs: the environment overrides the model was trained with (None = unknown).
     """
 
     def __init__(
@@ -62,11 +64,26 @@ class ActingPolicy:
         spec: AlgorithmSpec,
         normaliser: VecNormalize | None = None,
         deterministic: bool = True,
+        env_kwargs: dict[str, Any] | None = None,
     ) -> None:
         self.model = model
         self.spec = spec
         self.normaliser = normaliser if normaliser is not None and normaliser.norm_obs else None
         self.deterministic = deterministic
+        self.env_kwargs = env_kwargs
+
+    def mismatches(self, env_config: dict[str, Any]) -> dict[str, tuple[Any, Any]]:
+        """Settings where ``env_config`` differs from training: key → (trained, given).
+
+        T may differ (observations are normalised by it); the scene is set by the env id."""
+        if self.env_kwargs is None:
+            return {}
+        trained = resolve_config(self.env_kwargs)
+        return {
+            key: (trained[key], env_config.get(key))
+            for key in trained
+            if key not in ("episode_length", "scene") and trained[key] != env_config.get(key)
+        }
 
     @classmethod
     def load(cls, model: str | Path, deterministic: bool = True) -> ActingPolicy:
@@ -81,7 +98,7 @@ class ActingPolicy:
         if (folder / NORMALISER_FILE).exists():
             with (folder / NORMALISER_FILE).open("rb") as handle:
                 normaliser = pickle.load(handle)
-        return cls(algorithm, spec, normaliser, deterministic)
+        return cls(algorithm, spec, normaliser, deterministic, dict(config.env_kwargs))
 
     def act(self, observation: dict[str, Any], n_cameras: int, k_max: int) -> NDArray[np.int8]:
         """(K,) int8 camera mask for one raw observation."""
