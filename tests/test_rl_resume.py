@@ -104,3 +104,29 @@ def test_cli_sigkill_and_resume(tmp_path: Path) -> None:
     steps = np.array([int(r["timesteps"]) for r in _table(out / "progress.csv")])
     assert steps[-1] == 400 and np.all(np.diff(steps) >= 0)
     assert (out / "model.zip").exists()
+
+
+def test_tensorboard_events_of_a_resumed_run_have_no_duplicates(
+    tmp_path: Path, monkeypatch
+) -> None:
+    pytest.importorskip("tensorboard")
+    from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
+
+    original = TrainingCallback._on_step
+
+    def killed_at_80(self: TrainingCallback) -> bool:
+        if self.num_timesteps >= 80:
+            raise KeyboardInterrupt
+        return original(self)
+
+    config = tiny_config("ppo", n_timesteps=150)
+    monkeypatch.setattr(TrainingCallback, "_on_step", killed_at_80)
+    with pytest.raises(KeyboardInterrupt):
+        train(config, tmp_path, progress=False)
+    monkeypatch.undo()
+    train(config, tmp_path, resume=True, progress=False)
+    events = EventAccumulator(str(tmp_path / "tb"))
+    events.Reload()
+    steps = [e.step for e in events.Scalars("rollout/ep_rew_mean")]
+    assert steps == list(range(10, 151, 10))  # the killed run's 60 and 70 were purged
+    assert [e.step for e in events.Scalars("eval/entropy_reduction_per_step")] == [50, 100, 150]
