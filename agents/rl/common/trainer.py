@@ -14,6 +14,7 @@ import json
 import math
 import os
 import platform
+import shutil
 from pathlib import Path
 from typing import Any
 
@@ -30,6 +31,7 @@ from agents.rl.common.checkpoints import list_checkpoints, read_state, restore_r
 from agents.rl.common.config import TrainingConfig, algorithm_arguments
 from agents.rl.common.envs import make_vec_env, normalise
 from agents.rl.common.logs import make_logger, truncate_table
+from agents.rl.common.plots import plot_training
 from agents.rl.common.policy import CONFIG_FILE, MODEL_FILE, NORMALISER_FILE, ActingPolicy
 from envs.scheduling.config import resolve_config
 from experiments.results import write_text
@@ -236,8 +238,9 @@ def train(
             model, venv = _restore(config, run_dir, checkpoints[-1], venv)
             start = model.num_timesteps
         else:
-            for stale in ("progress.csv", "episodes.csv", "evaluations.csv"):
+            for stale in ("progress.csv", "episodes.csv", "evaluations.csv", "reference.json"):
                 (run_dir / stale).unlink(missing_ok=True)
+            shutil.rmtree(run_dir / "tb", ignore_errors=True)
             model, start = build_model(config, venv), 0
         _reference(config, run_dir)
         model.set_logger(make_logger(run_dir, start if checkpoints else None, verbose))
@@ -262,7 +265,5 @@ def train(
         model.logger.close()
     finally:
         venv.close()
-    from agents.rl.common.plots import plot_training
-
     plot_training(run_dir, run_dir / "training_curve.png")
     return model
