@@ -28,8 +28,10 @@ class RLPolicyScheduler(Scheduler):
 
     Args:
         model: a run or model folder, or the name of a model in ``agents/rl/models``.
-        deterministic: use the policy's most probable action (True) or sample it; sampling
-            draws from torch's generator, seeded from the episode seed at :meth:`reset`.
+        deterministic: use the policy's most probable action (True, SB3's usual evaluation) or
+            sample it; sampling draws from torch's generator, seeded from the episode seed at
+            :meth:`reset`, so it is reproducible too. The shipped LadderScan models do much
+            better sampled than with their mode (``agents/rl/RESULTS.md``).
         policy: an already loaded :class:`~agents.rl.common.policy.ActingPolicy` (e.g. the
             model being trained); overrides ``model``.
     """
