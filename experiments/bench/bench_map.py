@@ -14,6 +14,7 @@ from __future__ import annotations
 import argparse
 import os
 import statistics
+import time
 from collections.abc import Callable, Sequence
 
 import numba
@@ -64,16 +65,17 @@ def main(argv: Sequence[str] | None = None) -> None:
     result = grid.insert_point_cloud(origin, points)  # compiles (or loads) the kernels
     print(f"voxel updates per cloud: {result.n_free_updates} free, {result.n_hit_updates} hit")
 
-    def ours() -> None:
-        grid.reset()
+    def ours() -> float:
+        grid.reset()  # not part of the insertion: timed separately below
+        start = time.perf_counter()
         grid.insert_point_cloud(origin, points)
+        return time.perf_counter() - start
 
     def theirs() -> None:
         octomap.OcTree(0.05).insertPointCloud(points, origin, maxrange=-1.0)
 
-    # Reset is part of neither insertion; time it alone and take it out of ours.
     reset_time = median_time(grid.reset, args.repeats)
-    ours_time = median_time(ours, args.repeats) - reset_time
+    ours_time = statistics.median(ours() for _ in range(args.repeats))
     octomap_time = median_time(theirs, max(3, args.repeats // 3))
     print(f"ours:    {1e3 * ours_time:8.2f} ms per cloud (map reset {1e3 * reset_time:.1f} ms)")
     print(f"octomap: {1e3 * octomap_time:8.2f} ms per cloud")
