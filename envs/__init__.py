@@ -15,7 +15,7 @@ from gymnasium.envs.registration import register
 
 # Vector environments fork worker processes; GNU OpenMP, numba's default threading layer here,
 # crashes a forked child once the parent has run a parallel kernel. Choose a fork-safe layer
-# unless the user picked one.
+# (TBB when installed, as the project declares; else numba's workqueue) unless the user picked one.
 if "NUMBA_THREADING_LAYER" not in os.environ:
     numba.config.THREADING_LAYER = "forksafe"
 

@@ -18,7 +18,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from envs.sensor_model import SensorModel, log_odds_entropy_bits
-from envs.voxel_kernels import apply_marks, mark_cloud
+from envs.voxel_kernels import apply_marks, finite_bounds, mark_cloud
 
 INVALID_POINT_POLICIES = ("skip", "raise")
 
@@ -188,20 +188,18 @@ class OccupancyMap:
         pts = np.asarray(points, dtype=np.float64)
         if pts.ndim != 2 or pts.shape[1] != 3:
             raise ValueError(f"points must have shape (N, 3), got {pts.shape}")
-        finite = np.all(np.isfinite(pts), axis=1)
-        n_skipped = int(pts.shape[0] - np.count_nonzero(finite))
+        pts = np.ascontiguousarray(pts)
+        n_points = pts.shape[0]
+        n_skipped, low, high = finite_bounds(pts)
         if n_skipped and invalid_points == "raise":
             raise ValueError(
-                f"points contains {n_skipped} of {pts.shape[0]} rows with NaN or inf coordinates"
+                f"points contains {n_skipped} of {n_points} rows with NaN or inf coordinates"
             )
         if n_skipped:
-            pts = pts[finite]
-        pts = np.ascontiguousarray(pts)
-        if pts.shape[0] == 0:
-            return InsertionResult(int(finite.size), n_skipped, 0, 0, 0.0, 0)
-        box = self._touched_box(origin_arr, pts)
+            pts = np.ascontiguousarray(pts[np.all(np.isfinite(pts), axis=1)])
+        box = self._touched_box(origin_arr, low, high) if len(pts) else None
         if box is None:
-            return InsertionResult(int(finite.size), n_skipped, 0, 0, 0.0, 0)
+            return InsertionResult(n_points, n_skipped, 0, 0, 0.0, 0)
         model = self.sensor_model
         mark_cloud(
             self._marks, origin_arr, pts, self.grid_origin, model.resolution, self._shape_arr
@@ -227,19 +225,23 @@ class OccupancyMap:
         self._entropy += d_entropy
         self._surface += int(d_surface)
         return InsertionResult(
-            int(finite.size), n_skipped, int(n_free), int(n_hit), float(d_entropy), int(d_surface)
+            n_points, n_skipped, int(n_free), int(n_hit), float(d_entropy), int(d_surface)
         )
 
     def _touched_box(
-        self, origin: NDArray[np.float64], points: NDArray[np.float64]
+        self,
+        origin: NDArray[np.float64],
+        points_low: NDArray[np.float64],
+        points_high: NDArray[np.float64],
     ) -> tuple[NDArray[np.int64], NDArray[np.int64]] | None:
         """Inclusive voxel-index box containing every voxel the cloud's rays can touch.
 
         Each ray is the segment from ``origin`` to its point, so the box of the origin and the
-        points, clipped to the grid, contains all of them. None when it misses the grid.
+        points (bounds (3,), (3,)), clipped to the grid, contains all of them. None when it
+        misses the grid.
         """
-        lo = np.minimum(points.min(axis=0), origin)
-        hi = np.maximum(points.max(axis=0), origin)
+        lo = np.minimum(points_low, origin)
+        hi = np.maximum(points_high, origin)
         grid_lo, grid_hi = self.bounds
         if np.any(hi < grid_lo) or np.any(lo > grid_hi):
             return None

@@ -130,6 +130,26 @@ def traverse_segment(
     return count, end_inside
 
 
+@njit(cache=True)
+def finite_bounds(points: np.ndarray) -> tuple[int, np.ndarray, np.ndarray]:
+    """Rows of ``points`` (N, 3) with a NaN/inf coordinate, and the min/max (3,) of the others.
+
+    One pass instead of NumPy's several, because it runs on every inserted cloud.
+    """
+    lo = np.full(3, np.inf)
+    hi = np.full(3, -np.inf)
+    n_bad = 0
+    for r in range(points.shape[0]):
+        x, y, z = points[r, 0], points[r, 1], points[r, 2]
+        if not (np.isfinite(x) and np.isfinite(y) and np.isfinite(z)):
+            n_bad += 1
+            continue
+        lo[0], hi[0] = min(lo[0], x), max(hi[0], x)
+        lo[1], hi[1] = min(lo[1], y), max(hi[1], y)
+        lo[2], hi[2] = min(lo[2], z), max(hi[2], z)
+    return n_bad, lo, hi
+
+
 @njit(cache=True, inline="always")
 def _voxel_of(point: np.ndarray, grid_origin: np.ndarray, resolution: float, shape: np.ndarray):
     """Flat index of the voxel containing ``point`` or -1 when it lies outside the grid."""
