@@ -31,17 +31,23 @@ def as_finite_array(
 
 def quaternion_to_matrix(quaternion: ArrayLike) -> NDArray[np.float64]:
     """Rotation matrix (3, 3) of a quaternion (4,) in (x, y, z, w) order; it is normalised first."""
-    q = as_finite_array(quaternion, (4,), "quaternion")
-    norm = np.linalg.norm(q)
-    if norm < 1e-12:
+    return quaternions_to_matrices(as_finite_array(quaternion, (4,), "quaternion")[None])[0]
+
+
+def quaternions_to_matrices(quaternions: ArrayLike) -> NDArray[np.float64]:
+    """Rotation matrices (N, 3, 3) of quaternions (N, 4) in (x, y, z, w) order, normalised first."""
+    q = as_finite_array(quaternions, (None, 4), "quaternions")
+    norm = np.linalg.norm(q, axis=1, keepdims=True)
+    if np.any(norm < 1e-12):
         raise ValueError("quaternion has zero norm")
-    x, y, z, w = q / norm
-    return np.array(
+    x, y, z, w = (q / norm).T
+    return np.stack(
         [
-            [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
-        ]
+            np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)], -1),
+            np.stack([2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)], -1),
+            np.stack([2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)], -1),
+        ],
+        axis=1,
     )
 
 

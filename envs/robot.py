@@ -34,7 +34,12 @@ import trimesh
 from numpy.typing import ArrayLike, NDArray
 
 from envs.assets.warec_like import POSTURES, Posture
-from envs.geometry import as_finite_array, matrix_to_quaternion, quaternion_to_matrix
+from envs.geometry import (
+    as_finite_array,
+    matrix_to_quaternion,
+    quaternion_to_matrix,
+    quaternions_to_matrices,
+)
 
 __all__ = ["POSTURES", "Posture", "Robot", "default_urdf_path"]
 
@@ -172,9 +177,8 @@ class Robot:
         self._local_vertices = np.concatenate(vertices)
         self._faces = np.concatenate(faces)
         self._face_link = np.concatenate(face_link)
-        # Vertices are grouped per link, so posing is one small matmul per link slice.
-        bounds = np.cumsum([0] + [len(v) for v in vertices])
-        self._vertex_slices = [slice(a, b) for a, b in zip(bounds[:-1], bounds[1:], strict=True)]
+        # Posing gathers each vertex's link pose: one batched product instead of a loop per link.
+        self._vertex_link = np.repeat(np.arange(len(vertices)), [len(v) for v in vertices])
 
     # ----------------------------------------------------------------- model description
     @property
@@ -291,10 +295,8 @@ class Robot:
         self._check_open()
         if self._poses is None:
             count = len(self._link_names)
-            positions = np.empty((count, 3))
-            rotations = np.empty((count, 3, 3))
-            positions[0] = self._base_position
-            rotations[0] = quaternion_to_matrix(self._base_orientation)
+            positions = [self._base_position]
+            quaternions = [self._base_orientation]
             if count > 1:
                 states = pybullet.getLinkStates(
                     self._body,
@@ -302,10 +304,12 @@ class Robot:
                     computeForwardKinematics=1,
                     physicsClientId=self._client,
                 )
-                for k, state in enumerate(states, start=1):
-                    positions[k] = state[4]  # URDF link frame, not the inertial frame
-                    rotations[k] = quaternion_to_matrix(state[5])
-            self._poses = (positions, rotations)
+                positions += [state[4] for state in states]  # URDF link frames, not inertial
+                quaternions += [state[5] for state in states]
+            self._poses = (
+                np.array(positions, dtype=np.float64),
+                quaternions_to_matrices(quaternions),
+            )
         return self._poses
 
     def link_index(self, link: str) -> int:
@@ -339,10 +343,8 @@ class Robot:
         Row order is fixed for a robot, so these pair with :attr:`collision_faces`.
         """
         positions, rotations = self._all_poses()
-        world = np.empty_like(self._local_vertices)
-        for k, rows in enumerate(self._vertex_slices):
-            world[rows] = self._local_vertices[rows] @ rotations[k].T + positions[k]
-        return world
+        link = self._vertex_link
+        return np.einsum("vij,vj->vi", rotations[link], self._local_vertices) + positions[link]
 
     @property
     def collision_faces(self) -> NDArray[np.int64]:

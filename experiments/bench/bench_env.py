@@ -1,9 +1,10 @@
 """Benchmark: one ``env.step`` of LadderScan (K_max = 1) against its two essential parts.
 
-In one run: the mean wall time of ``env.step`` over an episode of round-robin actions, and, on a
-second environment replaying the same steps, the mean time of the step's essential work alone
-(one camera render + one map insertion). Prints steps/s for the default and for the documented
-fast configuration, and last ``env_step_overhead_ratio=X`` (step time / (render + insertion)).
+In one run, interleaved on the same environment and states: the median wall time of ``env.step``
+over an episode of round-robin actions and the median time of the step's essential work alone
+(the same camera's render + map insertion, done just before the step). Prints steps/s for the
+default and for the documented fast configuration, and last ``env_step_overhead_ratio=X``
+(step time / (render + insertion)).
 
     python -m experiments.bench.bench_env [--steps 60]
 """
@@ -32,40 +33,30 @@ def _actions(n_steps: int, n_cameras: int) -> list[np.ndarray]:
     return actions
 
 
-def time_steps(config: dict[str, Any], n_steps: int) -> float:
-    """Mean seconds per ``env.step`` (after a warm-up episode start)."""
-    env = SensorSchedulingEnv(scene="ladder_scan", episode_length=n_steps + 1, **config)
-    try:
-        env.reset(seed=0)
-        env.step(_actions(1, env.n_cameras)[0])  # compile / load kernels outside the timing
-        env.reset(seed=0)
-        start = time.perf_counter()
-        for action in _actions(n_steps, env.n_cameras):
-            env.step(action)
-        return (time.perf_counter() - start) / n_steps
-    finally:
-        env.close()
-
-
-def time_essentials(config: dict[str, Any], n_steps: int) -> tuple[float, float]:
-    """Mean seconds of one render and one insertion over the same steps."""
+def time_steps(config: dict[str, Any], n_steps: int) -> tuple[float, float, float]:
+    """Median seconds of ``env.step`` and, interleaved on the same states, of its render and
+    insertion alone (one camera each)."""
     env = SensorSchedulingEnv(scene="ladder_scan", episode_length=n_steps + 1, **config)
     model = env.model
     try:
         env.reset(seed=0)
+        env.step(_actions(1, env.n_cameras)[0])  # compile / load kernels outside the timing
+        env.reset(seed=0)
         rng = np.random.default_rng(0)
-        render = insert = 0.0
-        for t, action in enumerate(_actions(n_steps, env.n_cameras)):
+        steps, renders, inserts = [], [], []
+        for action in _actions(n_steps, env.n_cameras):
             k = int(np.flatnonzero(action)[0])
             t0 = time.perf_counter()
             frame = model.acquire(k, rng)
             t1 = time.perf_counter()
             model.insert(frame)
             t2 = time.perf_counter()
-            render += t1 - t0
-            insert += t2 - t1
-            model.move_to((t + 1) * env.config["step_time"])
-        return render / n_steps, insert / n_steps
+            env.step(action)
+            t3 = time.perf_counter()
+            renders.append(t1 - t0)
+            inserts.append(t2 - t1)
+            steps.append(t3 - t2)
+        return float(np.median(steps)), float(np.median(renders)), float(np.median(inserts))
     finally:
         env.close()
 
@@ -74,9 +65,8 @@ def main(argv: Sequence[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--steps", type=int, default=60)
     args = parser.parse_args(argv)
-    step = time_steps({}, args.steps)
-    render, insert = time_essentials({}, args.steps)
-    fast_step = time_steps(FAST_CONFIG, args.steps)
+    step, render, insert = time_steps({}, args.steps)
+    fast_step, _, _ = time_steps(FAST_CONFIG, args.steps)
     print(f"default config: step {1e3 * step:.1f} ms ({1 / step:.1f} steps/s)")
     print(f"  render {1e3 * render:.1f} ms + insertion {1e3 * insert:.1f} ms per camera")
     print(f"fast config {FAST_CONFIG}: step {1e3 * fast_step:.1f} ms ({1 / fast_step:.1f} steps/s)")
