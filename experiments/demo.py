@@ -84,7 +84,8 @@ def run(scene_name: str, design: str | None, seed: int, out: Path) -> dict[str, 
         scene.apply(rig.robot)
         static_mesh, _ = scene.mesh()
         rays = RayScene(static_mesh, rig.robot)
-        grid = OccupancyMap(center=scene.configuration(0.0).base_position, size=15.0, sensor_model=SensorModel())
+        start = scene.configuration(0.0).base_position
+        grid = OccupancyMap(center=start, size=15.0, sensor_model=SensorModel())
         rng = np.random.default_rng(seed)
         # Compile the kernels once outside the timed loop (numba caches them on disk after).
         warm_up = rig.render(0, rays, noise=False)

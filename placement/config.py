@@ -7,13 +7,14 @@ in the file and radians in the dataclasses; lengths are metres.
 
 from __future__ import annotations
 
-import json
 import math
 import os
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
+
+from envs.json_files import read_validated
 
 FACES = ("+x", "-x", "+y", "-y", "+z", "-z")
 PLANES = ("x", "y", "z")
@@ -230,12 +231,4 @@ def config_from_dict(data: Any) -> PlacementConfig:
 
 def load_config(path: str | os.PathLike[str] | None = None) -> PlacementConfig:
     """Read and validate a placement config (default: the shipped robot's)."""
-    source = Path(path) if path is not None else DEFAULT_CONFIG_PATH
-    try:
-        data = json.loads(source.read_text())
-    except json.JSONDecodeError as exc:
-        raise ValueError(f"{source}: not valid JSON ({exc})") from exc
-    try:
-        return config_from_dict(data)
-    except ValueError as exc:
-        raise ValueError(f"{source}: {exc}") from exc
+    return read_validated(path if path is not None else DEFAULT_CONFIG_PATH, config_from_dict)
