@@ -232,13 +232,16 @@ def apply_marks(
     free_from_prior_entropy = log_odds_entropy_bits(
         np.float64(np.float32(min(max(free_log_odds, clamp_min), clamp_max)))
     )
-    d_entropy = 0.0
+    # One partial entropy sum per x-slab, added up in slab order afterwards: a parallel float
+    # reduction would depend on how the threads split the work, and break determinism.
+    slab_entropy = np.zeros(box_max[0] - box_min[0] + 1)
     d_surface = 0
     n_free = 0
     n_hit = 0
     stride_y = shape[2]
     stride_x = shape[1] * shape[2]
     for i in prange(box_min[0], box_max[0] + 1):
+        d_entropy = 0.0
         for j in range(box_min[1], box_max[1] + 1):
             row = i * stride_x + j * stride_y
             for k in range(box_min[2], box_max[2] + 1):
@@ -277,4 +280,5 @@ def apply_marks(
                     old_entropy = 1.0 if old32 == 0.0 else log_odds_entropy_bits(old)
                     d_entropy += log_odds_entropy_bits(np.float64(stored)) - old_entropy
                 d_surface += int(stored >= threshold32) - int(old32 >= threshold32)
-    return d_entropy, d_surface, n_free, n_hit
+        slab_entropy[i - box_min[0]] = d_entropy
+    return np.sum(slab_entropy), d_surface, n_free, n_hit
