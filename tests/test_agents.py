@@ -214,6 +214,11 @@ def test_harness_tables_are_identical_for_the_same_seeds(tmp_path) -> None:
         rows = summarise(run_all(specs, tmp_path / folder, progress=False))
         tables.append([{k: v for k, v in r.items() if "planning" not in k} for r in rows])
     assert tables[0] == tables[1] and len(tables[0]) == 2
-    # A second call finds every run on disk and recomputes nothing.
+    # A second call finds every run on disk and recomputes (rewrites) nothing.
+    runs = sorted((tmp_path / "a" / "runs").glob("*.json"))
+    stamps = [p.stat().st_mtime_ns for p in runs]
     again = run_all(specs, tmp_path / "a", progress=False)
-    assert [r.map_entropy for r in again] == [r.map_entropy for r in run_all(specs, tmp_path / "a")]
+    assert [p.stat().st_mtime_ns for p in runs] == stamps and len(runs) == len(specs)
+    assert [r.map_entropy for r in again] == [
+        r.map_entropy for r in run_all(specs, tmp_path / "b", progress=False)
+    ]

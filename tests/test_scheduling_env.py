@@ -206,16 +206,13 @@ def test_thousand_random_steps_without_errors_or_memory_growth() -> None:
     try:
         env.reset(seed=0)
         rss_after_first_episode = None
-        steps = 0
         for _ in range(1000):
-            steps += 1
             _, reward, terminated, truncated, _ = env.step(env.action_space.sample())
             assert np.isfinite(reward)
             if terminated or truncated:
                 env.reset()
                 if rss_after_first_episode is None:
                     rss_after_first_episode = _rss_bytes()
-        assert steps == 1000
         growth = _rss_bytes() - rss_after_first_episode
         assert growth < 20 * 2**20, f"memory grew by {growth / 2**20:.1f} MiB over 9 episodes"
     finally:
