@@ -5,14 +5,15 @@
 ``pybullet.rayTestBatch`` and exists for cross-checks and benchmarks.
 
 Back-end choice, measured by ``python -m experiments.bench.bench_raycast`` (200k rays, robot
-standing in a small scene, 2 shared CPU cores): this class reaches 2.3-3.7 M rays/s, trimesh's
-``ray_pyembree`` ``intersects_id`` with hit locations 0.7-1.1 M rays/s (its triangle-only
-``intersects_first`` is as fast as ours but gives no distance), ``pybullet.rayTestBatch``
-0.1-0.3 M rays/s. Embree is called directly (``embreex.rtcore_scene``) asking only for the hit
-triangle, and the distance is recomputed in float64 from that triangle's plane. The static scene
-and the robot are two Embree scenes, so :meth:`RayScene.update_robot` rebuilds only the robot's
-(about 2 ms); a single combined scene would trace about 10 % faster but must be rebuilt whole
-whenever the robot moves. ``embreex`` holds the GIL, so Embree runs on one core.
+standing in a small scene, 2 CPU cores): this class reaches 6.7 M rays/s on both cores,
+trimesh's ``ray_pyembree`` ``intersects_id`` with hit locations 2.1 M rays/s,
+``pybullet.rayTestBatch`` 0.3 M rays/s with all threads. Embree is called directly
+(``embreex.rtcore_scene``) asking only for the hit triangle, and the distance is recomputed in
+float64 from that triangle's plane. ``embreex`` releases the GIL while Embree traces, so a large
+batch is split into contiguous chunks traced in parallel threads (:mod:`envs.threads`). The
+static scene and the robot are two Embree scenes, so :meth:`RayScene.update_robot` rebuilds only
+the robot's (about 2-4 ms; poses seen before come from a cache); a single combined scene would
+trace about 10 % faster but must be rebuilt whole whenever the robot moves.
 
 Conventions: world frame, metres. Ray directions need not be unit length; they are normalised, and
 distances are Euclidean distances from the ray origin. Embree works in float32, so every query skips
@@ -23,6 +24,7 @@ float64-accurate for the triangle that Embree found.
 
 from __future__ import annotations
 
+from collections import OrderedDict
 from dataclasses import dataclass
 from typing import Literal
 
@@ -34,6 +36,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from envs.geometry import as_finite_array
 from envs.robot import Robot
+from envs.threads import available_cores, chunk_bounds, run_chunks
 
 __all__ = ["RayHits", "RayScene", "Target", "check_target", "prepare_rays", "prepare_segments"]
 
@@ -67,9 +70,9 @@ class RayHits:
         return np.isfinite(self.distance)
 
 
-# The per-ray kernels below are a few tens of ns per ray: threads would cost more in start-up
-# and, on a busy machine, in waiting for a descheduled worker than they save.
-@njit(cache=True)
+# The per-ray kernels below release the GIL: RayScene runs them, with Embree, on contiguous
+# chunks of a batch in parallel threads (envs.threads).
+@njit(cache=True, nogil=True)
 def _prepare_rays(
     origins: NDArray[np.float64],
     directions: NDArray[np.float64],
@@ -106,7 +109,7 @@ def _prepare_rays(
     return unit, start32, dir32, tfar, code.max() if n else 0
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def _keep_closer(
     primitive: NDArray[np.int32],
     origins: NDArray[np.float64],
@@ -160,14 +163,10 @@ _RAY_ERRORS = {
 }
 
 
-def prepare_rays(
-    origins: ArrayLike, directions: ArrayLike, max_distance: float | ArrayLike, eps: float
-) -> tuple[NDArray, NDArray, NDArray, NDArray, NDArray, NDArray]:
-    """Validate a ray batch for the back ends; ``ValueError`` on bad shapes or values.
-
-    Returns origins (N, 3), unit directions (N, 3), float32 origins moved ``eps`` along the rays
-    (N, 3), float32 directions (N, 3), float32 Embree far limits (N,) and max distances (N,).
-    """
+def _ray_arrays(
+    origins: ArrayLike, directions: ArrayLike, max_distance: float | ArrayLike
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+    """Origins (N, 3), directions (N, 3) and max distances (N,) as float64; checks shapes only."""
     o = np.ascontiguousarray(origins, dtype=np.float64)
     d = np.ascontiguousarray(directions, dtype=np.float64)
     if o.ndim != 2 or o.shape[1] != 3:
@@ -177,7 +176,18 @@ def prepare_rays(
     limit = np.asarray(max_distance, dtype=np.float64)
     if limit.shape not in ((), (len(o),)):
         raise ValueError(_RAY_ERRORS[3])
-    limit = np.ascontiguousarray(np.broadcast_to(limit, (len(o),)))
+    return o, d, np.ascontiguousarray(np.broadcast_to(limit, (len(o),)))
+
+
+def prepare_rays(
+    origins: ArrayLike, directions: ArrayLike, max_distance: float | ArrayLike, eps: float
+) -> tuple[NDArray, NDArray, NDArray, NDArray, NDArray, NDArray]:
+    """Validate a ray batch for the back ends; ``ValueError`` on bad shapes or values.
+
+    Returns origins (N, 3), unit directions (N, 3), float32 origins moved ``eps`` along the rays
+    (N, 3), float32 directions (N, 3), float32 Embree far limits (N,) and max distances (N,).
+    """
+    o, d, limit = _ray_arrays(origins, directions, max_distance)
     unit, start32, dir32, tfar, status = _prepare_rays(o, d, limit, eps)
     if status:
         raise ValueError(_RAY_ERRORS[status])
@@ -215,6 +225,10 @@ class _EmbreeMesh:
         self.v0 = np.ascontiguousarray(triangles[:, 0])
         self.normal = np.cross(triangles[:, 1] - triangles[:, 0], triangles[:, 2] - triangles[:, 0])
         self.centroid = triangles.mean(axis=1)
+        # Build the BVH now: embreex commits lazily inside the first query, and two threads
+        # querying a fresh scene at once would both commit it.
+        one = np.ones((1, 3), dtype=np.float32)
+        self.scene.run(one, one, dists=np.ones(1, dtype=np.float32), query="OCCLUDED")
 
     def keep_closer(
         self,
@@ -261,17 +275,33 @@ class RayScene:
         ``robot.set_configuration``. ``None`` for none.
     min_distance:
         Length (m) skipped at the start of every ray and at both ends of every segment.
+    threads:
+        Threads a large batch is split over (``None``: the cores this process may use); batches
+        of under ``2 * MIN_RAYS_PER_THREAD`` rays run in the calling thread.
+    robot_cache_size:
+        Robot poses whose Embree scenes are kept, most recently used first. A scripted motion
+        revisits the same configurations every episode, and a cached pose costs no rebuild.
+        Each entry holds about 0.3 MB for the shipped robot; 0 disables the cache.
     """
+
+    MIN_RAYS_PER_THREAD = 4096
 
     def __init__(
         self,
         static_mesh: trimesh.Trimesh | None = None,
         robot: Robot | None = None,
         min_distance: float = 1e-4,
+        threads: int | None = None,
+        robot_cache_size: int = 128,
     ) -> None:
         if not np.isfinite(min_distance) or min_distance < 0:
             raise ValueError(f"min_distance must be finite and >= 0, got {min_distance}")
+        if threads is not None and threads < 1:
+            raise ValueError(f"threads must be None or >= 1, got {threads}")
+        if robot_cache_size < 0:
+            raise ValueError(f"robot_cache_size must be >= 0, got {robot_cache_size}")
         self.min_distance = float(min_distance)
+        self.threads = available_cores() if threads is None else int(threads)
         self.robot = robot
         self._static = None
         if static_mesh is not None and len(static_mesh.faces):
@@ -279,15 +309,42 @@ class RayScene:
             self._static = _EmbreeMesh(vertices, np.asarray(static_mesh.faces, dtype=np.int64))
             self._static_label = np.full(len(static_mesh.faces), -1, dtype=np.int64)
         self._robot_mesh: _EmbreeMesh | None = None
+        self._robot_cache: OrderedDict[bytes, _EmbreeMesh] = OrderedDict()
+        self._robot_cache_size = int(robot_cache_size)
         self._face_link = np.zeros(0, dtype=np.int64)
+        if robot is not None:
+            self._face_link = np.ascontiguousarray(robot.face_link)
         self.update_robot()
 
     def update_robot(self) -> None:
         """Re-pose the robot geometry at the robot's current configuration (static part kept)."""
-        if self.robot is None or len(self.robot.collision_faces) == 0:
+        robot = self.robot
+        if robot is None or len(robot.collision_faces) == 0:
             return
-        self._robot_mesh = _EmbreeMesh(self.robot.collision_vertices(), self.robot.collision_faces)
-        self._face_link = np.ascontiguousarray(self.robot.face_link)
+        key = b"".join(
+            a.tobytes() for a in (robot.base_position, robot.base_orientation, robot.joint_angles)
+        )
+        mesh = self._robot_cache.pop(key, None)
+        if mesh is None:
+            mesh = _EmbreeMesh(robot.collision_vertices(), robot.collision_faces)
+        if self._robot_cache_size:
+            self._robot_cache[key] = mesh
+            while len(self._robot_cache) > self._robot_cache_size:
+                self._robot_cache.popitem(last=False)
+        self._robot_mesh = mesh
+
+    def _meshes(self, target: Target) -> list[tuple[_EmbreeMesh, NDArray[np.int64]]]:
+        """The Embree meshes ``target`` selects, each with its per-triangle label."""
+        check_target(target)
+        meshes = []
+        if self._static is not None and target != "robot":
+            meshes.append((self._static, self._static_label))
+        if self._robot_mesh is not None and target != "scene":
+            meshes.append((self._robot_mesh, self._face_link))
+        return meshes
+
+    def _chunks(self, n: int) -> list[tuple[int, int]]:
+        return chunk_bounds(n, self.threads, self.MIN_RAYS_PER_THREAD)
 
     def first_hit(
         self,
@@ -301,17 +358,27 @@ class RayScene:
         ``origins`` and ``directions`` are (N, 3) in the world frame; directions are normalised.
         ``target`` restricts the query to ``"robot"`` or ``"scene"`` geometry.
         """
-        check_target(target)
+        meshes = self._meshes(target)
         eps = self.min_distance
-        rays = prepare_rays(origins, directions, max_distance, eps)
-        n = len(rays[0])
-        distance = np.full(n, np.inf)
+        o, d, limit = _ray_arrays(origins, directions, max_distance)
+        distance = np.full(len(o), np.inf)
         # -1 marks the static scene (and misses), robot triangles carry their link index.
-        label = np.full(n, -1, dtype=np.int64)
-        if self._static is not None and target != "robot":
-            self._static.keep_closer(rays, self._static_label, distance, label, eps)
-        if self._robot_mesh is not None and target != "scene":
-            self._robot_mesh.keep_closer(rays, self._face_link, distance, label, eps)
+        label = np.full(len(o), -1, dtype=np.int64)
+
+        def trace(lo: int, hi: int) -> int:
+            unit, start32, dir32, tfar, status = _prepare_rays(
+                o[lo:hi], d[lo:hi], limit[lo:hi], eps
+            )
+            if status:
+                return int(status)
+            rays = (o[lo:hi], unit, start32, dir32, tfar, limit[lo:hi])
+            for mesh, triangle_label in meshes:
+                mesh.keep_closer(rays, triangle_label, distance[lo:hi], label[lo:hi], eps)
+            return 0
+
+        status = max(run_chunks(trace, self._chunks(len(o))))
+        if status:
+            raise ValueError(_RAY_ERRORS[status])
         return RayHits(distance, label >= 0, label)
 
     def any_hit(
@@ -322,23 +389,22 @@ class RayScene:
         ``target`` restricts the test to ``"robot"`` or ``"scene"`` geometry. Segments shorter
         than ``2 * min_distance`` are never blocked.
         """
-        check_target(target)
+        meshes = [mesh for mesh, _ in self._meshes(target)]
         s, d, length = prepare_segments(starts, ends)
         eps = self.min_distance
         start32 = (s + eps * d).astype(np.float32)
         dir32 = d.astype(np.float32)
         tfar = (length - 2 * eps).astype(np.float32)
         blocked = np.zeros(len(s), dtype=bool)
-        todo = np.flatnonzero(tfar > 0)
-        meshes = []
-        if target in ("all", "scene") and self._static is not None:
-            meshes.append(self._static)
-        if target in ("all", "robot") and self._robot_mesh is not None:
-            meshes.append(self._robot_mesh)
-        for mesh in meshes:
-            if len(todo) == 0:
-                break
-            hit = mesh.occluded(start32[todo], dir32[todo], tfar[todo])
-            blocked[todo[hit]] = True
-            todo = todo[~hit]
+
+        def trace(lo: int, hi: int) -> None:
+            todo = lo + np.flatnonzero(tfar[lo:hi] > 0)
+            for mesh in meshes:
+                if len(todo) == 0:
+                    break
+                hit = mesh.occluded(start32[todo], dir32[todo], tfar[todo])
+                blocked[todo[hit]] = True
+                todo = todo[~hit]
+
+        run_chunks(trace, self._chunks(len(s)))
         return blocked

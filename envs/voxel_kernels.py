@@ -56,32 +56,21 @@ def _axis_setup(s: float, e: float, first: int, last: int) -> tuple[int, float, 
     return n, boundary / d, 1.0 / d
 
 
-@njit(cache=True)
-def traverse_segment(
+@njit(cache=True, inline="always")
+def walk_setup(
     start: np.ndarray,
     end: np.ndarray,
     grid_origin: np.ndarray,
     resolution: float,
     shape: np.ndarray,
-    out: np.ndarray,
-) -> tuple[int, bool]:
-    """Flat indices of the voxels crossed by the world segment ``start → end``, in order.
+):  # noqa: ANN201 - a numba tuple; see the docstring
+    """Start state of the Amanatides–Woo walk of the world segment ``start → end`` (metres).
 
-    Amanatides–Woo traversal, 6-connected, from the voxel containing the clipped start to the
-    voxel containing the clipped end. Each axis steps exactly as often as its index differs
-    between the two, so the walk ends in the end voxel whatever the rounding.
-
-    Args:
-        start, end: (3,) world points in metres.
-        grid_origin: (3,) world position of the grid's minimum corner, metres.
-        resolution: voxel edge in metres.
-        shape: (3,) int64 voxel counts ``(nx, ny, nz)``.
-        out: (M,) int64 buffer for flat voxel indices ``(i·ny + j)·nz + k``; the walk stops
-            when it is full (``M ≥ nx + ny + nz`` always suffices).
-
-    Returns:
-        ``(count, end_inside)``: number of voxels written to ``out`` and whether ``end`` lies in
-        the grid (then the last voxel written is the one containing ``end``).
+    Returns ``(count, end_inside, flat, index, crossing, spacing, left, stride, direction)``:
+    voxels on the walk (0 if the segment misses the grid), whether ``end`` lies in the grid,
+    the flat index of the first voxel, its ``(i, j, k)``, per axis the next crossing parameter,
+    the crossing spacing and the steps left, the flat-index stride of a step and its sign.
+    Advance with :func:`walk_advance`.
     """
     nx, ny, nz = shape[0], shape[1], shape[2]
     x0 = (start[0] - grid_origin[0]) / resolution
@@ -95,10 +84,9 @@ def traverse_segment(
     t0, t1 = _clip_axis(x0, dx, nx, 0.0, 1.0)
     t0, t1 = _clip_axis(y0, dy, ny, t0, t1)
     t0, t1 = _clip_axis(z0, dz, nz, t0, t1)
-    if t0 > t1:
-        return 0, False
-    sx, sy, sz = x0 + t0 * dx, y0 + t0 * dy, z0 + t0 * dz
-    ex, ey, ez = x0 + t1 * dx, y0 + t1 * dy, z0 + t1 * dz
+    # Unclipped ends are used as given: x0 + 1.0 * (x1 - x0) can round to just below x1.
+    sx, sy, sz = (x0, y0, z0) if t0 == 0.0 else (x0 + t0 * dx, y0 + t0 * dy, z0 + t0 * dz)
+    ex, ey, ez = (x1, y1, z1) if t1 == 1.0 else (x0 + t1 * dx, y0 + t1 * dy, z0 + t1 * dz)
     ix = min(max(int(math.floor(sx)), 0), nx - 1)
     iy = min(max(int(math.floor(sy)), 0), ny - 1)
     iz = min(max(int(math.floor(sz)), 0), nz - 1)
@@ -108,25 +96,76 @@ def traverse_segment(
     rx, tx, dtx = _axis_setup(sx, ex, ix, lx)
     ry, ty, dty = _axis_setup(sy, ey, iy, ly)
     rz, tz, dtz = _axis_setup(sz, ez, iz, lz)
-    step_x = ny * nz if lx >= ix else -ny * nz
-    step_y = nz if ly >= iy else -nz
-    step_z = 1 if lz >= iz else -1
-    flat = (ix * ny + iy) * nz + iz
-    count = min(rx + ry + rz + 1, out.shape[0])
+    gx = 1 if lx >= ix else -1
+    gy = 1 if ly >= iy else -1
+    gz = 1 if lz >= iz else -1
+    count = 0 if t0 > t1 else rx + ry + rz + 1
+    return (
+        count,
+        end_inside and t0 <= t1,
+        (ix * ny + iy) * nz + iz,
+        (ix, iy, iz),
+        (tx, ty, tz),
+        (dtx, dty, dtz),
+        (rx, ry, rz),
+        (gx * ny * nz, gy * nz, gz),
+        (gx, gy, gz),
+    )
+
+
+@njit(cache=True, inline="always")
+def walk_advance(crossing, spacing, left):  # noqa: ANN001, ANN201 - numba tuples
+    """One step of the walk: ``(axis, crossing, left)`` after crossing the nearest boundary.
+
+    Each axis steps exactly as often as its index differs between the segment's first and last
+    voxels, so the walk ends in the end voxel whatever the rounding.
+    """
+    tx, ty, tz = crossing
+    rx, ry, rz = left
+    if tx <= ty and tx <= tz:
+        rx -= 1
+        return 0, (tx + spacing[0] if rx > 0 else np.inf, ty, tz), (rx, ry, rz)
+    if ty <= tz:
+        ry -= 1
+        return 1, (tx, ty + spacing[1] if ry > 0 else np.inf, tz), (rx, ry, rz)
+    rz -= 1
+    return 2, (tx, ty, tz + spacing[2] if rz > 0 else np.inf), (rx, ry, rz)
+
+
+@njit(cache=True)
+def traverse_segment(
+    start: np.ndarray,
+    end: np.ndarray,
+    grid_origin: np.ndarray,
+    resolution: float,
+    shape: np.ndarray,
+    out: np.ndarray,
+) -> tuple[int, bool]:
+    """Flat indices of the voxels crossed by the world segment ``start → end``, in order.
+
+    Amanatides–Woo traversal, 6-connected, from the voxel containing the clipped start to the
+    voxel containing the clipped end (:func:`walk_setup`, :func:`walk_advance`).
+
+    Args:
+        start, end: (3,) world points in metres.
+        grid_origin: (3,) world position of the grid's minimum corner, metres.
+        resolution: voxel edge in metres.
+        shape: (3,) int64 voxel counts ``(nx, ny, nz)``.
+        out: (M,) int64 buffer for flat voxel indices ``(i·ny + j)·nz + k``; the walk stops
+            when it is full (``M ≥ nx + ny + nz`` always suffices).
+
+    Returns:
+        ``(count, end_inside)``: number of voxels written to ``out`` and whether ``end`` lies in
+        the grid (then the last voxel written is the one containing ``end``).
+    """
+    count, end_inside, flat, _, crossing, spacing, left, stride, _ = walk_setup(
+        start, end, grid_origin, resolution, shape
+    )
+    count = min(count, out.shape[0])
     for c in range(count):
         out[c] = flat
-        if tx <= ty and tx <= tz:
-            flat += step_x
-            rx -= 1
-            tx = tx + dtx if rx > 0 else np.inf
-        elif ty <= tz:
-            flat += step_y
-            ry -= 1
-            ty = ty + dty if ry > 0 else np.inf
-        else:
-            flat += step_z
-            rz -= 1
-            tz = tz + dtz if rz > 0 else np.inf
+        axis, crossing, left = walk_advance(crossing, spacing, left)
+        flat += stride[axis]
     return count, end_inside
 
 

@@ -181,3 +181,49 @@ def test_bad_inputs_raise() -> None:
         scene.any_hit(ok, up, target="walls")
     with pytest.raises(ValueError, match="min_distance"):
         RayScene(None, None, min_distance=-1.0)
+
+
+def test_threaded_batches_equal_one_thread(robot: Robot) -> None:
+    # Large enough for several chunks; both queries, both targets, NaN detection in a late chunk.
+    rng = np.random.default_rng(3)
+    origins, directions = _random_rays(rng, 5 * RayScene.MIN_RAYS_PER_THREAD + 17, 2.5)
+    limits = rng.uniform(0.5, 4.0, len(origins))
+    one, many = (RayScene(_box_scene(), robot, threads=t) for t in (1, 3))
+    for target in ("all", "robot", "scene"):
+        a = one.first_hit(origins, directions, limits, target=target)
+        b = many.first_hit(origins, directions, limits, target=target)
+        np.testing.assert_array_equal(a.distance, b.distance)
+        np.testing.assert_array_equal(a.link_index, b.link_index)
+        ends = origins + directions
+        np.testing.assert_array_equal(
+            one.any_hit(origins, ends, target=target), many.any_hit(origins, ends, target=target)
+        )
+    assert np.isfinite(a.distance).any() and not np.isfinite(a.distance).all()
+    bad = directions.copy()
+    bad[-1] = np.nan
+    with pytest.raises(ValueError, match="NaN"):
+        many.first_hit(origins, bad)
+
+
+def test_robot_pose_cache_returns_each_pose_exactly() -> None:
+    rng = np.random.default_rng(4)
+    origins, directions = _random_rays(rng, 3000, 1.5)
+    with Robot() as r:
+        cached = RayScene(None, r, robot_cache_size=2)
+        poses = [POSTURES["stand"], POSTURES["crawl"], POSTURES["stand"]]
+        for posture in poses:
+            r.set_configuration((0, 0, posture.base_height), (0, 0, 0, 1), posture.joint_angles)
+            cached.update_robot()
+            fresh = RayScene(None, r, robot_cache_size=0)
+            np.testing.assert_array_equal(
+                cached.first_hit(origins, directions).distance,
+                fresh.first_hit(origins, directions).distance,
+            )
+        assert len(cached._robot_cache) == 2
+        r.set_configuration((0.1, 0, 0.5))  # a third pose evicts the oldest
+        cached.update_robot()
+        assert len(cached._robot_cache) == 2
+    with pytest.raises(ValueError, match="robot_cache_size"):
+        RayScene(robot_cache_size=-1)
+    with pytest.raises(ValueError, match="threads"):
+        RayScene(threads=0)

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from envs.voxel_kernels import traverse_segment
@@ -74,6 +74,8 @@ def _check(start: np.ndarray, end: np.ndarray) -> None:
 
 @settings(max_examples=400, deadline=None)
 @given(start=point, end=point)
+# Clipped start, unclipped end on a voxel face: start + 1.0 * (end - start) rounds below it.
+@example(start=np.array([0.0, 0.0, -0.99999]), end=np.array([0.0, 0.0, 0.25]))
 def test_traversal_matches_dense_sampling(start: np.ndarray, end: np.ndarray) -> None:
     _check(start, end)
 

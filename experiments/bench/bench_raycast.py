@@ -106,7 +106,10 @@ def main() -> None:
             ),
             3,
         )
-        t_update = best_time(ours.update_robot, 20)
+        uncached = RayScene(static, robot, robot_cache_size=0)
+        t_update = best_time(uncached.update_robot, 20)
+        single = RayScene(static, robot, threads=1)
+        t_single = best_time(lambda: single.first_hit(origins, directions, far), 3)
 
         reference = PyBulletRayScene(static, robot, min_distance=0.0, far=far)
         try:
@@ -125,11 +128,12 @@ def main() -> None:
     )
     agreement = np.mean(hits.hit == pb_hits.hit)
     print(f"hit fraction: {hits.hit.mean():.3f}; hit/miss agreement with pybullet: {agreement:.4f}")
-    print(f"RayScene.first_hit (embreex, float64 distances): {n / t_ours / 1e6:8.3f} M rays/s")
+    print(f"RayScene.first_hit (embreex, all cores):         {n / t_ours / 1e6:8.3f} M rays/s")
+    print(f"RayScene.first_hit, one thread:                  {n / t_single / 1e6:8.3f} M rays/s")
     print(f"trimesh ray_pyembree intersects_id (locations):  {n / t_trimesh / 1e6:8.3f} M rays/s")
     print(f"pybullet.rayTestBatch numThreads=0 (all):        {n / t_pb[0] / 1e6:8.3f} M rays/s")
     print(f"pybullet.rayTestBatch numThreads=1:              {n / t_pb[1] / 1e6:8.3f} M rays/s")
-    print(f"RayScene.update_robot: {t_update * 1e3:.2f} ms")
+    print(f"RayScene.update_robot (new pose, no cache): {t_update * 1e3:.2f} ms")
     print(f"raycast_speedup_vs_pybullet={t_pb[0] / t_ours:.1f}")
 
 
