@@ -28,7 +28,7 @@ from numpy.typing import NDArray
 
 from envs.occupancy import OccupancyMap
 from envs.sensor_model import SensorModel, endpoint_hit_probability, log_odds_entropy_bits
-from envs.voxel_kernels import traverse_segment
+from envs.voxel_kernels import BLOCK_SHIFT, traverse_segment, walk_advance, walk_setup
 
 METRICS = (
     "entropy",
@@ -93,16 +93,134 @@ def _has_occupied_neighbour(
     return k < nz - 1 and log_odds[flat + 1] >= threshold
 
 
-@njit(cache=True, parallel=True)
-def ray_information(
+@njit(cache=True, inline="always")
+def _interpolate(table: np.ndarray, first: float, inverse_step: float, x: float) -> float:
+    """Linear interpolation in a table sampled every ``1 / inverse_step`` from ``first``."""
+    u = (x - first) * inverse_step
+    i = min(int(u), len(table) - 2)
+    f = u - i
+    return table[i] + f * (table[i + 1] - table[i])
+
+
+@njit(cache=True, inline="always")
+def known_voxel_loss(
+    log_odds: float,
+    hit_log_odds: float,
+    free_log_odds: float,
+    clamp_min: float,
+    clamp_max: float,
+    entropy_table: np.ndarray,
+    probability_table: np.ndarray,
+) -> float:
+    """[P] eq. 13 of a voxel with log-odds ``log_odds`` whose endpoint hit would add
+    ``hit_log_odds``: ``H(L) − H(clamp(L + p·hit + (1 − p)·free))`` in bits.
+
+    H and p = σ(L) come from :func:`entropy_tables` (interpolation error below 1e-8) for beliefs
+    inside the clamping range, which is where a clamping map keeps every voxel; others are
+    computed exactly.
+    """
+    inverse_step = (len(entropy_table) - 1) / (clamp_max - clamp_min)
+    if clamp_min <= log_odds <= clamp_max:
+        p = _interpolate(probability_table, clamp_min, inverse_step, log_odds)
+        before = _interpolate(entropy_table, clamp_min, inverse_step, log_odds)
+    else:
+        p = 1.0 / (1.0 + math.exp(-log_odds))
+        before = log_odds_entropy_bits(log_odds)
+    after = min(max(log_odds + p * hit_log_odds + (1.0 - p) * free_log_odds, clamp_min), clamp_max)
+    return before - _interpolate(entropy_table, clamp_min, inverse_step, after)
+
+
+@njit(cache=True)
+def _stopping_ray(
     log_odds: np.ndarray,
+    blocks: np.ndarray,
+    block_shape: np.ndarray,
+    start: np.ndarray,
+    end: np.ndarray,
+    occluded_from: float,
+    grid_origin: np.ndarray,
+    resolution: float,
+    shape: np.ndarray,
+    expected_loss: bool,
+    threshold32: np.float32,
+    free_log_odds: float,
+    clamp_min: float,
+    clamp_max: float,
+    hit_logit_table: np.ndarray,
+    unknown_loss_table: np.ndarray,
+    table_step: float,
+    entropy_table: np.ndarray,
+    probability_table: np.ndarray,
+) -> tuple[float, int]:
+    """One ray of :func:`stopping_ray_information`: (sum, voxels visited).
+
+    A function of its own because numba's parallel-loop analysis cannot see through the
+    inlined walk state; the walk is fused with the evaluation, so nothing past the stopping
+    voxel is traversed.
+    """
+    count, _, flat, index, crossing, spacing, left, stride, direction = walk_setup(
+        start, end, grid_origin, resolution, shape
+    )
+    inverse_step = (len(entropy_table) - 1) / (clamp_max - clamp_min)
+    last_row = len(hit_logit_table) - 1
+    i, j, k = index
+    total = 0.0
+    visited = 0
+    for _ in range(count):
+        block = ((i >> BLOCK_SHIFT) * block_shape[1] + (j >> BLOCK_SHIFT)) * block_shape[2] + (
+            k >> BLOCK_SHIFT
+        )
+        value = log_odds[flat] if blocks[block] else np.float32(0.0)
+        visited += 1
+        if not expected_loss:
+            if value == 0.0:
+                total += 1.0
+            else:
+                total += _interpolate(entropy_table, clamp_min, inverse_step, np.float64(value))
+        else:
+            dx = grid_origin[0] + (i + 0.5) * resolution - start[0]
+            dy = grid_origin[1] + (j + 0.5) * resolution - start[1]
+            dz = grid_origin[2] + (k + 0.5) * resolution - start[2]
+            distance = math.sqrt(dx * dx + dy * dy + dz * dz)
+            if distance <= occluded_from:
+                row = min(int(distance / table_step), last_row)
+                if value == 0.0:
+                    total += unknown_loss_table[row]
+                else:
+                    total += known_voxel_loss(
+                        np.float64(value),
+                        hit_logit_table[row],
+                        free_log_odds,
+                        clamp_min,
+                        clamp_max,
+                        entropy_table,
+                        probability_table,
+                    )
+        if value >= threshold32:
+            break
+        axis, crossing, left = walk_advance(crossing, spacing, left)
+        flat += stride[axis]
+        if axis == 0:
+            i += direction[0]
+        elif axis == 1:
+            j += direction[1]
+        else:
+            k += direction[2]
+    return total, visited
+
+
+@njit(cache=True, parallel=True)
+def stopping_ray_information(
+    log_odds: np.ndarray,
+    blocks: np.ndarray,
+    block_shape: np.ndarray,
     starts: np.ndarray,
     ends: np.ndarray,
     occluded_from: np.ndarray,
     grid_origin: np.ndarray,
     resolution: float,
     shape: np.ndarray,
-    metric: int,
+    expected_loss: bool,
     occupied_threshold: float,
     free_log_odds: float,
     clamp_min: float,
@@ -110,22 +228,71 @@ def ray_information(
     hit_logit_table: np.ndarray,
     unknown_loss_table: np.ndarray,
     table_step: float,
+    entropy_table: np.ndarray,
+    probability_table: np.ndarray,
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Per ray (R,): sum of voxel values of ``METRICS[metric]`` and number of voxels visited.
+    """Per ray (R,): sum over its voxels of ``expected_entropy_loss`` (``expected_loss``) or of
+    ``entropy``, and the number of voxels visited, each walk stopping after the first voxel
+    believed occupied.
 
-    ``occluded_from`` (R,) is the distance (m) along each ray beyond which the robot hides the
-    voxels (inf if it does not); only ``expected_entropy_loss`` uses it. The tables hold, every
-    ``table_step`` metres of range, the endpoint hit log-odds and the expected entropy loss of a
-    voxel at the prior (see :func:`sensor_tables`).
+    ``blocks`` (flat) and ``block_shape`` (3,) are the map's touched blocks
+    (:attr:`envs.occupancy.OccupancyMap.touched_blocks`): voxels of untouched blocks are known
+    to be at the prior without reading the grid. ``occluded_from`` (R,) is the distance (m)
+    along each ray beyond which the robot hides the voxels (inf if it does not); only the
+    expected loss uses it. The range tables hold, every
+    ``table_step`` metres, the endpoint hit log-odds and the expected entropy loss of a voxel
+    at the prior (see :func:`sensor_tables`); the entropy tables are :func:`entropy_tables`.
     """
     n = starts.shape[0]
     sums = np.zeros(n)
     counts = np.zeros(n, np.int64)
     threshold32 = np.float32(occupied_threshold)
-    stops = metric <= 1
+    n_chunks = min(n, 32)
+    for chunk in prange(n_chunks):
+        for r in range(chunk * n // n_chunks, (chunk + 1) * n // n_chunks):
+            sums[r], counts[r] = _stopping_ray(
+                log_odds,
+                blocks,
+                block_shape,
+                starts[r],
+                ends[r],
+                occluded_from[r],
+                grid_origin,
+                resolution,
+                shape,
+                expected_loss,
+                threshold32,
+                free_log_odds,
+                clamp_min,
+                clamp_max,
+                hit_logit_table,
+                unknown_loss_table,
+                table_step,
+                entropy_table,
+                probability_table,
+            )
+    return sums, counts
+
+
+@njit(cache=True, parallel=True)
+def volumetric_ray_information(
+    log_odds: np.ndarray,
+    starts: np.ndarray,
+    ends: np.ndarray,
+    grid_origin: np.ndarray,
+    resolution: float,
+    shape: np.ndarray,
+    metric: int,
+    occupied_threshold: float,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Per ray (R,): sum of the visibility-weighted voxel values of ``METRICS[metric]``
+    (``metric`` ≥ 2, the volumetric metrics) along the whole ray, and its voxel count."""
+    n = starts.shape[0]
+    sums = np.zeros(n)
+    counts = np.zeros(n, np.int64)
+    threshold32 = np.float32(occupied_threshold)
     max_len = int(shape[0] + shape[1] + shape[2]) + 3
     n_chunks = min(n, 32)
-    ny, nz = shape[1], shape[2]
     for chunk in prange(n_chunks):
         buf = np.empty(max_len, np.int64)
         for r in range(chunk * n // n_chunks, (chunk + 1) * n // n_chunks):
@@ -133,69 +300,46 @@ def ray_information(
             total = 0.0
             visibility = 1.0
             behind_surface = False
-            visited = 0
-            i = j = k = 0
             for c in range(count):
                 flat = buf[c]
                 value = log_odds[flat]
                 unknown = value == 0.0
-                occupied = value >= threshold32
-                visited += 1
-                if metric == 0:
-                    total += 1.0 if unknown else log_odds_entropy_bits(np.float64(value))
-                elif metric == 1:
-                    # Consecutive voxels share a face, so the index changes by one stride;
-                    # tracking (i, j, k) that way avoids integer divisions per voxel.
-                    if c == 0:
-                        i = flat // (ny * nz)
-                        j = (flat // nz) % ny
-                        k = flat % nz
-                    else:
-                        step = flat - buf[c - 1]
-                        if step == 1 or step == -1:
-                            k += step
-                        elif step == nz or step == -nz:
-                            j += step // nz
-                        else:
-                            i += 1 if step > 0 else -1
-                    dx = grid_origin[0] + (i + 0.5) * resolution - starts[r, 0]
-                    dy = grid_origin[1] + (j + 0.5) * resolution - starts[r, 1]
-                    dz = grid_origin[2] + (k + 0.5) * resolution - starts[r, 2]
-                    distance = math.sqrt(dx * dx + dy * dy + dz * dz)
-                    if distance <= occluded_from[r]:
-                        row = min(int(distance / table_step), len(hit_logit_table) - 1)
-                        if unknown:
-                            total += unknown_loss_table[row]
-                        else:
-                            lo = np.float64(value)
-                            p = 1.0 / (1.0 + math.exp(-lo))
-                            delta = p * hit_logit_table[row] + (1.0 - p) * free_log_odds
-                            after = min(max(lo + delta, clamp_min), clamp_max)
-                            total += log_odds_entropy_bits(lo) - log_odds_entropy_bits(after)
-                else:
-                    h = 1.0 if unknown else log_odds_entropy_bits(np.float64(value))
-                    if metric == 2:
-                        total += visibility * h
-                    elif metric == 3:
-                        total += visibility if unknown else 0.0
-                    elif metric == 4:
-                        total += visibility if (unknown and behind_surface) else 0.0
-                    elif metric == 5:
-                        total += visibility * h if behind_surface else 0.0
-                    elif unknown and _has_occupied_neighbour(log_odds, flat, shape, threshold32):
-                        total += visibility
-                    visibility *= 1.0 - 1.0 / (1.0 + math.exp(-np.float64(value)))
-                    behind_surface = behind_surface or occupied
-                if stops and occupied:
-                    break
+                h = 1.0 if unknown else log_odds_entropy_bits(np.float64(value))
+                if metric == 2:
+                    total += visibility * h
+                elif metric == 3:
+                    total += visibility if unknown else 0.0
+                elif metric == 4:
+                    total += visibility if (unknown and behind_surface) else 0.0
+                elif metric == 5:
+                    total += visibility * h if behind_surface else 0.0
+                elif unknown and _has_occupied_neighbour(log_odds, flat, shape, threshold32):
+                    total += visibility
+                visibility *= 1.0 - 1.0 / (1.0 + math.exp(-np.float64(value)))
+                behind_surface = behind_surface or value >= threshold32
             sums[r] = total
-            counts[r] = visited
+            counts[r] = count
     return sums, counts
 
 
 TABLE_STEP = 0.001  # m of range between entries of the sensor tables
 TABLE_RANGE = 12.0  # m covered by the sensor tables (beyond: the last entry)
+ENTROPY_TABLE_SIZE = 16_385  # samples of H(L) and σ(L) over the clamping range
 _TABLES: dict[SensorModel, tuple[NDArray[np.float64], NDArray[np.float64]]] = {}
+_ENTROPY_TABLES: dict[SensorModel, tuple[NDArray[np.float64], NDArray[np.float64]]] = {}
+
+
+def entropy_tables(model: SensorModel) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Entropy H(L) in bits and probability σ(L), sampled at ``ENTROPY_TABLE_SIZE`` points
+    evenly over the clamping range ``[clamp_min, clamp_max]`` (log-odds).
+
+    With a step of ~3e-4 in log-odds, linear interpolation is within 1e-8 of both functions,
+    and keeps three transcendental calls per known voxel out of the planners' loops.
+    """
+    if model not in _ENTROPY_TABLES:
+        grid = np.linspace(model.clamp_min_log_odds, model.clamp_max_log_odds, ENTROPY_TABLE_SIZE)
+        _ENTROPY_TABLES[model] = (log_odds_entropy_bits(grid), 1.0 / (1.0 + np.exp(-grid)))
+    return _ENTROPY_TABLES[model]
 
 
 def sensor_tables(model: SensorModel) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
@@ -238,29 +382,49 @@ def rays_information(
     metric: str,
     occluded_from: NDArray[np.float64] | None = None,
 ) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
-    """:func:`ray_information` for world segments (R, 3) → (sums (R,), counts (R,))."""
+    """Per-ray information of the world segments (R, 3) → (sums (R,), counts (R,)).
+
+    ``occluded_from`` (R,) is used by ``expected_entropy_loss`` only (see
+    :func:`stopping_ray_information`).
+    """
     if metric not in METRICS:
         raise ValueError(f"metric must be one of {METRICS}, got {metric!r}")
     model = grid.sensor_model
+    starts = np.ascontiguousarray(starts, dtype=np.float64)
+    ends = np.ascontiguousarray(ends, dtype=np.float64)
+    shape = np.asarray(grid.shape, dtype=np.int64)
+    if metric not in STOPPING_METRICS:
+        return volumetric_ray_information(
+            grid.log_odds.reshape(-1),
+            starts,
+            ends,
+            grid.grid_origin,
+            grid.resolution,
+            shape,
+            METRICS.index(metric),
+            model.occupied_threshold_log_odds,
+        )
     n = len(starts)
     occluded = np.full(n, np.inf) if occluded_from is None else np.asarray(occluded_from, float)
-    hit_logit, prior_loss = sensor_tables(model)
-    return ray_information(
+    blocks = grid.touched_blocks
+    return stopping_ray_information(
         grid.log_odds.reshape(-1),
-        np.ascontiguousarray(starts, dtype=np.float64),
-        np.ascontiguousarray(ends, dtype=np.float64),
+        blocks.reshape(-1),
+        np.asarray(blocks.shape, dtype=np.int64),
+        starts,
+        ends,
         occluded,
         grid.grid_origin,
         grid.resolution,
-        np.asarray(grid.shape, dtype=np.int64),
-        METRICS.index(metric),
+        shape,
+        metric == "expected_entropy_loss",
         model.occupied_threshold_log_odds,
         model.free_log_odds,
         model.clamp_min_log_odds,
         model.clamp_max_log_odds,
-        hit_logit,
-        prior_loss,
+        *sensor_tables(model),
         TABLE_STEP,
+        *entropy_tables(model),
     )
 
 

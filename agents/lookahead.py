@@ -37,7 +37,7 @@ from numpy.typing import NDArray
 
 from agents.base import Scheduler
 from agents.ray_voxels import ray_voxel_gains
-from agents.sampling import a_expj_sample, sample_pixels
+from agents.sampling import a_expj_sample, sample_pixel_sets
 from agents.ucb_entropy import InformationGainScheduler, InformationGainSettings
 from envs.scheduling.model import SchedulingModel
 
@@ -134,9 +134,9 @@ class LookaheadScheduler(InformationGainScheduler):
         m = min(s.n_sampled_cameras, self.n_cameras)
         cameras = a_expj_sample(self.sampling_weights(model), m, self.rng)
         pixels = model.pixel_directions().reshape(-1, 3)
-        local = np.stack(
-            [pixels[sample_pixels(len(pixels), s.pixel_fraction, self.rng)] for _ in cameras]
-        )  # (M, n_rays, 3) optical-frame directions
+        local = pixels[
+            sample_pixel_sets(len(pixels), s.pixel_fraction, len(cameras), self.rng)
+        ]  # (M, n_rays, 3) optical-frame directions
         times = model.time + self.step_duration(model) * np.arange(s.horizon)
         views = self._views(model, cameras, local, times)
         uses = self._uses[cameras]

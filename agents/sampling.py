@@ -16,6 +16,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 from numpy.typing import ArrayLike, NDArray
 
 PRIOR_NAMES = ("uniform", "ground", "bottom_front")
@@ -91,9 +92,40 @@ class OrientationPrior:
         return score + WEIGHT_FLOOR * max(score.mean(), 1e-12)
 
 
-def sample_pixels(n_pixels: int, fraction: float, rng: np.random.Generator) -> NDArray[np.int64]:
-    """Flat indices of ``max(1, round(fraction · n_pixels))`` distinct pixels, uniformly."""
+@njit(cache=True)
+def _floyd_subsets(n: int, draws: NDArray[np.int64]) -> NDArray[np.int64]:
+    """Floyd's algorithm: row s of ``draws`` (S, k), entry q uniform in [0, n − k + q], gives a
+    uniformly random k-subset of range(n) as row s of the result (S, k)."""
+    n_sets, k = draws.shape
+    out = np.empty((n_sets, k), np.int64)
+    taken = np.zeros(n, np.bool_)
+    for s in range(n_sets):
+        for q in range(k):
+            t = draws[s, q]
+            if taken[t]:
+                t = n - k + q
+            taken[t] = True
+            out[s, q] = t
+        for q in range(k):
+            taken[out[s, q]] = False
+    return out
+
+
+def sample_pixel_sets(
+    n_pixels: int, fraction: float, n_sets: int, rng: np.random.Generator
+) -> NDArray[np.int64]:
+    """(n_sets, count) flat pixel indices: each row ``count = max(1, round(fraction · n_pixels))``
+    distinct pixels drawn uniformly, independently of the other rows.
+
+    Floyd's algorithm costs O(count) per row, where a permutation would cost O(n_pixels).
+    """
     if not 0 < fraction <= 1:
         raise ValueError(f"pixel fraction F must be in (0, 1], got {fraction}")
     count = max(1, round(fraction * n_pixels))
-    return rng.choice(n_pixels, size=count, replace=False)
+    highs = np.arange(n_pixels - count, n_pixels) + 1  # exclusive bounds of Floyd's draws
+    return _floyd_subsets(n_pixels, rng.integers(0, highs, size=(n_sets, count)))
+
+
+def sample_pixels(n_pixels: int, fraction: float, rng: np.random.Generator) -> NDArray[np.int64]:
+    """Flat indices of ``max(1, round(fraction · n_pixels))`` distinct pixels, uniformly."""
+    return sample_pixel_sets(n_pixels, fraction, 1, rng)[0]

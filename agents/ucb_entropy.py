@@ -25,7 +25,7 @@ from numpy.typing import NDArray
 
 from agents.base import Scheduler
 from agents.info_gain import METRICS, camera_scores, rays_information
-from agents.sampling import PRIOR_NAMES, OrientationPrior, a_expj_sample, sample_pixels
+from agents.sampling import PRIOR_NAMES, OrientationPrior, a_expj_sample, sample_pixel_sets
 from envs.scheduling.model import SchedulingModel
 
 REALISED_GAIN_MEMORY = 0.7  # weight of past steps in the running realised/predicted ratio
@@ -108,10 +108,10 @@ class InformationGainScheduler(Scheduler):
         positions, rotations = model.camera_poses()
         pixels = model.pixel_directions().reshape(-1, 3)
         n_rays = max(1, round(s.pixel_fraction * len(pixels)))
-        local = np.stack(
-            [pixels[sample_pixels(len(pixels), s.pixel_fraction, self.rng)] for _ in cameras]
-        )  # (M, n_rays, 3)
-        directions = np.einsum("mij,mrj->mri", rotations[cameras], local).reshape(-1, 3)
+        local = pixels[
+            sample_pixel_sets(len(pixels), s.pixel_fraction, len(cameras), self.rng)
+        ]  # (M, n_rays, 3)
+        directions = (local @ rotations[cameras].transpose(0, 2, 1)).reshape(-1, 3)
         lengths = (model.intrinsics.max_range / local[:, :, 2]).reshape(-1)
         origins = np.repeat(positions[cameras], n_rays, axis=0)
         ends = origins + directions * lengths[:, None]

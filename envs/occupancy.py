@@ -18,7 +18,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from envs.sensor_model import SensorModel, log_odds_entropy_bits
-from envs.voxel_kernels import apply_marks, finite_bounds, mark_cloud
+from envs.voxel_kernels import BLOCK_SHIFT, apply_marks, finite_bounds, mark_cloud
 
 INVALID_POINT_POLICIES = ("skip", "raise")
 
@@ -87,6 +87,8 @@ class OccupancyMap:
         self.grid_origin: NDArray[np.float64] = np.round((center_arr - shape * res / 2) / res) * res
         self._log_odds = np.zeros(n_voxels, dtype=np.float32)
         self._marks = np.zeros(n_voxels, dtype=np.uint8)
+        self._block_shape = -(-shape // (1 << BLOCK_SHIFT))
+        self._blocks = np.zeros(int(np.prod(self._block_shape)), dtype=np.uint8)
         self._entropy = float(n_voxels)
         self._surface = 0
 
@@ -128,6 +130,19 @@ class OccupancyMap:
         view.flags.writeable = False
         return view
 
+    @property
+    def touched_blocks(self) -> NDArray[np.uint8]:
+        """Read-only grid of blocks of ``2**BLOCK_SHIFT`` voxels per axis, shape
+        ``ceil(shape / 2**BLOCK_SHIFT)``: 1 where some voxel of the block has been updated since
+        the last reset, 0 where every voxel is still at the prior (L = 0).
+
+        Ray kernels skip reading untouched blocks: a block byte stays in cache where the grid
+        of float32 log-odds does not.
+        """
+        view = self._blocks.reshape(tuple(self._block_shape)).view()
+        view.flags.writeable = False
+        return view
+
     def probabilities(self) -> NDArray[np.float64]:
         """(nx, ny, nz) occupancy probabilities."""
         return 1.0 / (1.0 + np.exp(-self._log_odds.astype(np.float64).reshape(self.shape)))
@@ -158,10 +173,22 @@ class OccupancyMap:
 
     def reset(self) -> None:
         """Back to the prior P = 0.5 everywhere."""
-        self._log_odds.fill(0.0)
+        self.fill(0.0)
+
+    def fill(self, log_odds: float) -> None:
+        """Set every voxel to the same belief ``log_odds`` (clamped as updates are) and
+        recompute the metrics: a prior other than P = 0.5, or a saturated map in tests."""
+        if not np.isfinite(log_odds):
+            raise ValueError(f"log_odds must be finite, got {log_odds}")
+        model = self.sensor_model
+        value = np.float32(min(max(log_odds, model.clamp_min_log_odds), model.clamp_max_log_odds))
+        self._log_odds.fill(value)
         self._marks.fill(0)
-        self._entropy = float(self.n_voxels)
-        self._surface = 0
+        self._blocks.fill(0 if value == 0 else 1)
+        if value == 0:  # the prior: 1 bit per voxel, nothing occupied
+            self._entropy, self._surface = float(self.n_voxels), 0
+        else:
+            self._entropy, self._surface = self.recompute_metrics()
 
     # ----------------------------------------------------------------------------- updates
     def insert_point_cloud(
@@ -207,6 +234,8 @@ class OccupancyMap:
         d_entropy, d_surface, n_free, n_hit = apply_marks(
             self._log_odds,
             self._marks,
+            self._blocks,
+            self._block_shape,
             box[0],
             box[1],
             self._shape_arr,

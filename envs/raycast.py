@@ -284,7 +284,7 @@ class RayScene:
         Each entry holds about 0.3 MB for the shipped robot; 0 disables the cache.
     """
 
-    MIN_RAYS_PER_THREAD = 4096
+    MIN_RAYS_PER_THREAD = 2048
 
     def __init__(
         self,

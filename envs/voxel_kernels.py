@@ -19,6 +19,7 @@ from numba import njit, prange
 
 from envs.sensor_model import endpoint_hit_probability, log_odds_entropy_bits
 
+BLOCK_SHIFT = 2  # touched-block edge = 2**BLOCK_SHIFT voxels (see OccupancyMap.touched_blocks)
 UNMARKED = np.uint8(0)
 FREE = np.uint8(1)
 HIT = np.uint8(2)
@@ -242,6 +243,8 @@ def mark_cloud(
 def apply_marks(
     log_odds: np.ndarray,
     marks: np.ndarray,
+    blocks: np.ndarray,
+    block_shape: np.ndarray,
     box_min: np.ndarray,
     box_max: np.ndarray,
     shape: np.ndarray,
@@ -257,7 +260,10 @@ def apply_marks(
     fixed_hit_probability: float,
     clamp_max_probability: float,
 ) -> tuple[float, int, int, int]:
-    """Pass two: apply each marked voxel's update once and clear its mark.
+    """Pass two: apply each marked voxel's update once, clear its mark and flag its block.
+
+    ``blocks`` is the flat uint8 grid of blocks of ``2**BLOCK_SHIFT`` voxels per axis, shape
+    ``block_shape`` (3,); every block holding an updated voxel is set to 1.
 
     ``box_min``/``box_max`` (inclusive voxel indices) bound every marked voxel. A hit voxel's
     inverse-sensor probability is evaluated at its centre's range from ``origin``. Log-odds
@@ -311,6 +317,11 @@ def apply_marks(
                 new = min(max(new, clamp_min), clamp_max)
                 stored = np.float32(new)
                 log_odds[flat] = stored
+                # Threads on neighbouring slabs may store the same 1 into one block byte.
+                blocks[
+                    ((i >> BLOCK_SHIFT) * block_shape[1] + (j >> BLOCK_SHIFT)) * block_shape[2]
+                    + (k >> BLOCK_SHIFT)
+                ] = 1
                 if old32 == 0.0 and mark == FREE:
                     # The commonest update (a free update of a voxel at the prior) has a
                     # constant entropy change.

@@ -13,7 +13,7 @@ from scipy import stats
 import envs  # noqa: F401
 from agents import KriegelScheduler, RoundRobin, UCBEntropyScheduler, make_scheduler
 from agents.info_gain import camera_scores, expected_entropy_loss, rays_information
-from agents.sampling import OrientationPrior, a_expj_sample
+from agents.sampling import OrientationPrior, a_expj_sample, sample_pixel_sets
 from envs.occupancy import OccupancyMap
 from envs.sensor_model import SensorModel
 from experiments.harness import AgentSpec, RunSpec, run_episode
@@ -42,6 +42,23 @@ def test_a_expj_matches_weighted_sampling_without_replacement() -> None:
     observed = np.array([counts.get(p, 0) for p in expected])
     _, p_value = stats.chisquare(observed, np.array(list(expected.values())) * draws)
     assert p_value > 1e-3
+
+
+def test_pixel_sets_are_uniform_subsets_without_replacement() -> None:
+    # Every 2-subset of 6 pixels equally likely (chi-square), rows distinct and independent.
+    draws = 30_000
+    sets = sample_pixel_sets(6, 2 / 6, draws, np.random.default_rng(1))
+    assert sets.shape == (draws, 2) and np.all(sets[:, 0] != sets[:, 1])
+    pairs = np.sort(sets, axis=1)
+    observed = np.bincount(pairs[:, 0] * 6 + pairs[:, 1], minlength=36)
+    observed = observed[[i * 6 + j for i, j in combinations(range(6), 2)]]
+    _, p_value = stats.chisquare(observed)
+    assert p_value > 1e-3
+    big = sample_pixel_sets(38_304, 0.01, 3, np.random.default_rng(2))
+    assert big.shape == (3, 383) and all(len(set(row)) == 383 for row in big)
+    assert big.min() >= 0 and big.max() < 38_304
+    with pytest.raises(ValueError, match="pixel fraction"):
+        sample_pixel_sets(10, 0.0, 1, np.random.default_rng(0))
 
 
 def test_a_expj_rejects_bad_arguments() -> None:
@@ -132,7 +149,7 @@ def test_camera_with_nothing_to_learn_gets_zero_information_but_rising_ucb() -> 
         obs, _ = env.reset(seed=0)
         model = env.unwrapped.model
         # Every voxel saturated occupied: no camera can reduce the entropy any more.
-        model.grid._log_odds.fill(np.float32(model.sensor_model.clamp_max_log_odds))
+        model.grid.fill(model.sensor_model.clamp_max_log_odds)
         agent = UCBEntropyScheduler()
         agent.reset(model, seed=0)
         target = 19
