@@ -114,9 +114,8 @@ def _keep_closer(
     primitive: NDArray[np.int32],
     origins: NDArray[np.float64],
     unit: NDArray[np.float64],
-    v0: NDArray[np.float64],
-    normal: NDArray[np.float64],
-    centroid: NDArray[np.float64],
+    vertices: NDArray[np.float64],
+    faces: NDArray[np.int64],
     triangle_label: NDArray[np.int64],
     limit: NDArray[np.float64],
     distance: NDArray[np.float64],
@@ -126,21 +125,32 @@ def _keep_closer(
 ) -> None:
     """Recompute Embree's hits in float64 and keep those closer than ``distance``.
 
-    Where ray i hit triangle ``p = primitive[i]``, its distance comes from that triangle's plane;
-    if within ``limit[i]`` and below ``distance[i]``, it is stored there, ``label[i]`` becomes
-    ``triangle_label[p]`` and ``tfar[i]`` shrinks so later meshes skip what lies behind.
+    Where ray i hit triangle ``p = primitive[i]`` (of ``faces`` over the float64 ``vertices``),
+    its distance comes from that triangle's plane; if within ``limit[i]`` and below
+    ``distance[i]``, it is stored there, ``label[i]`` becomes ``triangle_label[p]`` and
+    ``tfar[i]`` shrinks so later meshes skip what lies behind.
     """
+    e1 = np.empty(3)
+    e2 = np.empty(3)
+    normal = np.empty(3)
     for i in range(len(primitive)):
         p = primitive[i]
         if p < 0:
             continue
+        a, b, c = faces[p, 0], faces[p, 1], faces[p, 2]
+        for k in range(3):
+            e1[k] = vertices[b, k] - vertices[a, k]
+            e2[k] = vertices[c, k] - vertices[a, k]
+        normal[0] = e1[1] * e2[2] - e1[2] * e2[1]
+        normal[1] = e1[2] * e2[0] - e1[0] * e2[2]
+        normal[2] = e1[0] * e2[1] - e1[1] * e2[0]
         denom = 0.0
         along = 0.0
         nn = 0.0
         for k in range(3):
-            denom += normal[p, k] * unit[i, k]
-            along += normal[p, k] * (v0[p, k] - origins[i, k])
-            nn += normal[p, k] ** 2
+            denom += normal[k] * unit[i, k]
+            along += normal[k] * (vertices[a, k] - origins[i, k])
+            nn += normal[k] ** 2
         if abs(denom) > 1e-9 * np.sqrt(nn):
             t = along / denom
         else:
@@ -148,7 +158,8 @@ def _keep_closer(
             # triangle size of the truth.
             t = 0.0
             for k in range(3):
-                t += (centroid[p, k] - origins[i, k]) * unit[i, k]
+                centroid = (vertices[a, k] + vertices[b, k] + vertices[c, k]) / 3.0
+                t += (centroid - origins[i, k]) * unit[i, k]
         t = max(t, 0.0)
         if t <= limit[i] and t < distance[i]:
             distance[i] = t
@@ -213,18 +224,25 @@ def check_target(target: str) -> None:
 
 
 class _EmbreeMesh:
-    """One Embree scene over a triangle mesh plus float64 triangle planes for exact distances."""
+    """One Embree scene over a triangle mesh plus its float64 vertices for exact distances.
 
-    def __init__(self, vertices: NDArray[np.float64], faces: NDArray[np.int64]) -> None:
+    ``faces32`` may pass an int32 copy of ``faces`` shared between meshes of one topology (the
+    poses of one robot), so that each mesh holds only its own vertices.
+    """
+
+    def __init__(
+        self,
+        vertices: NDArray[np.float64],
+        faces: NDArray[np.int64],
+        faces32: NDArray[np.int32] | None = None,
+    ) -> None:
         self.scene = rtcore_scene.EmbreeScene()
+        self.vertices = np.ascontiguousarray(vertices, dtype=np.float64)
+        self.faces = np.ascontiguousarray(faces, dtype=np.int64)
         # Keep the float32 buffers alive for as long as the scene exists.
-        self._vertices32 = np.ascontiguousarray(vertices, dtype=np.float32)
-        self._faces32 = np.ascontiguousarray(faces, dtype=np.int32)
+        self._vertices32 = self.vertices.astype(np.float32)
+        self._faces32 = np.ascontiguousarray(faces, dtype=np.int32) if faces32 is None else faces32
         mesh_construction.TriangleMesh(self.scene, self._vertices32, self._faces32)
-        triangles = vertices[faces]
-        self.v0 = np.ascontiguousarray(triangles[:, 0])
-        self.normal = np.cross(triangles[:, 1] - triangles[:, 0], triangles[:, 2] - triangles[:, 0])
-        self.centroid = triangles.mean(axis=1)
         # Build the BVH now: embreex commits lazily inside the first query, and two threads
         # querying a fresh scene at once would both commit it.
         one = np.ones((1, 3), dtype=np.float32)
@@ -245,9 +263,8 @@ class _EmbreeMesh:
             primitive,
             o,
             unit,
-            self.v0,
-            self.normal,
-            self.centroid,
+            self.vertices,
+            self.faces,
             triangle_label,
             limit,
             distance,
@@ -314,6 +331,8 @@ class RayScene:
         self._face_link = np.zeros(0, dtype=np.int64)
         if robot is not None:
             self._face_link = np.ascontiguousarray(robot.face_link)
+            self._robot_faces = np.ascontiguousarray(robot.collision_faces, dtype=np.int64)
+            self._robot_faces32 = self._robot_faces.astype(np.int32)
         self.update_robot()
 
     def update_robot(self) -> None:
@@ -326,7 +345,7 @@ class RayScene:
         )
         mesh = self._robot_cache.pop(key, None)
         if mesh is None:
-            mesh = _EmbreeMesh(robot.collision_vertices(), robot.collision_faces)
+            mesh = _EmbreeMesh(robot.collision_vertices(), self._robot_faces, self._robot_faces32)
         if self._robot_cache_size:
             self._robot_cache[key] = mesh
             while len(self._robot_cache) > self._robot_cache_size:
