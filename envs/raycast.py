@@ -73,40 +73,52 @@ class RayHits:
 # The per-ray kernels below release the GIL: RayScene runs them, with Embree, on contiguous
 # chunks of a batch in parallel threads (envs.threads).
 @njit(cache=True, nogil=True)
-def _prepare_rays(
+def _prepare_rays_into(
     origins: NDArray[np.float64],
     directions: NDArray[np.float64],
     limit: NDArray[np.float64],
     eps: float,
-) -> tuple[NDArray, NDArray, NDArray, NDArray, int]:
-    """Unit directions (N, 3), float32 origins moved ``eps`` along them, float32 directions and
-    float32 Embree ``tfar`` (N,), plus a status: 0 ok, 1 non-finite input, 2 zero direction,
-    3 bad limit. One fused pass, because this runs on every ray of the hot path."""
-    n = len(origins)
-    unit = np.empty((n, 3))
-    start32 = np.empty((n, 3), dtype=np.float32)
-    dir32 = np.empty((n, 3), dtype=np.float32)
-    tfar = np.empty(n, dtype=np.float32)
-    code = np.zeros(n, dtype=np.int8)
-    for i in range(n):
+    unit: NDArray[np.float64],
+    start32: NDArray[np.float32],
+    dir32: NDArray[np.float32],
+    tfar: NDArray[np.float32],
+) -> int:
+    """Fill unit directions (N, 3), float32 origins moved ``eps`` along them, float32
+    directions and float32 Embree ``tfar`` (N,); return a status: 0 ok, 1 non-finite input,
+    2 zero direction, 3 bad limit (the largest over the rays). One fused pass into buffers the
+    caller keeps, because this runs on every ray of the hot path."""
+    status = 0
+    for i in range(len(origins)):
         norm2 = directions[i, 0] ** 2 + directions[i, 1] ** 2 + directions[i, 2] ** 2
         finite = np.isfinite(norm2)
         for k in range(3):
             finite = finite and np.isfinite(origins[i, k])
+        code = 0
         if not finite:
-            code[i] = 1
+            code = 1
         elif norm2 < 1e-24:
-            code[i] = 2
+            code = 2
         elif not limit[i] > 0:  # also catches NaN
-            code[i] = 3
-        inv = 1.0 / np.sqrt(norm2) if code[i] == 0 else 0.0
+            code = 3
+        status = max(status, code)
+        inv = 1.0 / np.sqrt(norm2) if code == 0 else 0.0
         for k in range(3):
             u = directions[i, k] * inv
             unit[i, k] = u
             dir32[i, k] = u
             start32[i, k] = origins[i, k] + eps * u
         tfar[i] = min(limit[i] - eps, _FLOAT32_FAR)
-    return unit, start32, dir32, tfar, code.max() if n else 0
+    return status
+
+
+def _ray_buffers(n: int) -> tuple[NDArray, NDArray, NDArray, NDArray]:
+    """Uninitialised unit (n, 3), start32 (n, 3), dir32 (n, 3) and tfar (n,) arrays."""
+    return (
+        np.empty((n, 3)),
+        np.empty((n, 3), dtype=np.float32),
+        np.empty((n, 3), dtype=np.float32),
+        np.empty(n, dtype=np.float32),
+    )
 
 
 @njit(cache=True, nogil=True)
@@ -199,7 +211,8 @@ def prepare_rays(
     (N, 3), float32 directions (N, 3), float32 Embree far limits (N,) and max distances (N,).
     """
     o, d, limit = _ray_arrays(origins, directions, max_distance)
-    unit, start32, dir32, tfar, status = _prepare_rays(o, d, limit, eps)
+    unit, start32, dir32, tfar = _ray_buffers(len(o))
+    status = _prepare_rays_into(o, d, limit, eps, unit, start32, dir32, tfar)
     if status:
         raise ValueError(_RAY_ERRORS[status])
     return o, unit, start32, dir32, tfar, limit
@@ -325,6 +338,7 @@ class RayScene:
             vertices = as_finite_array(static_mesh.vertices, (None, 3), "static_mesh.vertices")
             self._static = _EmbreeMesh(vertices, np.asarray(static_mesh.faces, dtype=np.int64))
             self._static_label = np.full(len(static_mesh.faces), -1, dtype=np.int64)
+        self._buffers: list[tuple[NDArray, ...]] = []
         self._robot_mesh: _EmbreeMesh | None = None
         self._robot_cache: OrderedDict[bytes, _EmbreeMesh] = OrderedDict()
         self._robot_cache_size = int(robot_cache_size)
@@ -365,6 +379,21 @@ class RayScene:
     def _chunks(self, n: int) -> list[tuple[int, int]]:
         return chunk_bounds(n, self.threads, self.MIN_RAYS_PER_THREAD)
 
+    def _scratch(self, bounds: list[tuple[int, int]]) -> dict[int, tuple[NDArray, ...]]:
+        """Per-chunk ray buffers (see :func:`_ray_buffers`), kept between queries: fresh
+        arrays of this size would cost page faults comparable to preparing the rays."""
+        buffers = {}
+        for index, (lo, hi) in enumerate(bounds):
+            kept = self._buffers[index] if index < len(self._buffers) else None
+            if kept is None or len(kept[3]) < hi - lo:
+                kept = _ray_buffers(hi - lo)
+                if index < len(self._buffers):
+                    self._buffers[index] = kept
+                else:
+                    self._buffers.append(kept)
+            buffers[lo] = kept
+        return buffers
+
     def first_hit(
         self,
         origins: ArrayLike,
@@ -384,18 +413,22 @@ class RayScene:
         # -1 marks the static scene (and misses), robot triangles carry their link index.
         label = np.full(len(o), -1, dtype=np.int64)
 
+        bounds = self._chunks(len(o))
+        buffers = self._scratch(bounds)
+
         def trace(lo: int, hi: int) -> int:
-            unit, start32, dir32, tfar, status = _prepare_rays(
-                o[lo:hi], d[lo:hi], limit[lo:hi], eps
+            unit, start32, dir32, tfar = (b[: hi - lo] for b in buffers[lo])
+            status = _prepare_rays_into(
+                o[lo:hi], d[lo:hi], limit[lo:hi], eps, unit, start32, dir32, tfar
             )
             if status:
-                return int(status)
+                return status
             rays = (o[lo:hi], unit, start32, dir32, tfar, limit[lo:hi])
             for mesh, triangle_label in meshes:
                 mesh.keep_closer(rays, triangle_label, distance[lo:hi], label[lo:hi], eps)
             return 0
 
-        status = max(run_chunks(trace, self._chunks(len(o))))
+        status = max(run_chunks(trace, bounds))
         if status:
             raise ValueError(_RAY_ERRORS[status])
         return RayHits(distance, label >= 0, label)

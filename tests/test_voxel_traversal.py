@@ -24,7 +24,9 @@ def _traverse(start: np.ndarray, end: np.ndarray) -> tuple[np.ndarray, bool]:
 
 def _sampled_voxels(start: np.ndarray, end: np.ndarray) -> set[tuple[int, int, int]]:
     t = np.linspace(0.0, 1.0, N_SAMPLES)[:, None]
-    pts = start + t * (end - start)
+    # Measured from the nearer end, so both ends (and a zero-length segment) are exact, unlike
+    # start + t * (end - start), which can round past ``end`` at t = 1.
+    pts = np.where(t < 0.5, start + t * (end - start), end - (1.0 - t) * (end - start))
     idx = np.floor((pts - GRID_ORIGIN) / RESOLUTION).astype(np.int64)
     inside = np.all((idx >= 0) & (idx < SHAPE), axis=1)
     return {tuple(v) for v in idx[inside]}
@@ -76,6 +78,8 @@ def _check(start: np.ndarray, end: np.ndarray) -> None:
 @given(start=point, end=point)
 # Clipped start, unclipped end on a voxel face: start + 1.0 * (end - start) rounds below it.
 @example(start=np.array([0.0, 0.0, -0.99999]), end=np.array([0.0, 0.0, 0.25]))
+# An end a rounding error below a voxel face, reached from outside the grid.
+@example(start=np.array([-3.0, 0.0, 0.0]), end=np.array([-2.220446049250313e-16, 0.0, 0.0]))
 def test_traversal_matches_dense_sampling(start: np.ndarray, end: np.ndarray) -> None:
     _check(start, end)
 
