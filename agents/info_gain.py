@@ -28,7 +28,7 @@ from numpy.typing import NDArray
 
 from envs.occupancy import OccupancyMap
 from envs.sensor_model import SensorModel, endpoint_hit_probability, log_odds_entropy_bits
-from envs.voxel_kernels import BLOCK_SHIFT, traverse_segment, walk_advance, walk_setup
+from envs.voxel_kernels import touched_value, traverse_segment, walk_advance, walk_setup
 
 METRICS = (
     "entropy",
@@ -163,14 +163,10 @@ def _stopping_ray(
     )
     inverse_step = (len(entropy_table) - 1) / (clamp_max - clamp_min)
     last_row = len(hit_logit_table) - 1
-    i, j, k = index
     total = 0.0
     visited = 0
     for _ in range(count):
-        block = ((i >> BLOCK_SHIFT) * block_shape[1] + (j >> BLOCK_SHIFT)) * block_shape[2] + (
-            k >> BLOCK_SHIFT
-        )
-        value = log_odds[flat] if blocks[block] else np.float32(0.0)
+        value = touched_value(log_odds, blocks, block_shape, flat, index)
         visited += 1
         if not expected_loss:
             if value == 0.0:
@@ -178,6 +174,7 @@ def _stopping_ray(
             else:
                 total += _interpolate(entropy_table, clamp_min, inverse_step, np.float64(value))
         else:
+            i, j, k = index
             dx = grid_origin[0] + (i + 0.5) * resolution - start[0]
             dy = grid_origin[1] + (j + 0.5) * resolution - start[1]
             dz = grid_origin[2] + (k + 0.5) * resolution - start[2]
@@ -198,14 +195,8 @@ def _stopping_ray(
                     )
         if value >= threshold32:
             break
-        axis, crossing, left = walk_advance(crossing, spacing, left)
+        axis, crossing, left, index = walk_advance(crossing, spacing, left, index, direction)
         flat += stride[axis]
-        if axis == 0:
-            i += direction[0]
-        elif axis == 1:
-            j += direction[1]
-        else:
-            k += direction[2]
     return total, visited
 
 

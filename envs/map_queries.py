@@ -9,17 +9,59 @@
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+from numba import njit, prange
 from numpy.typing import ArrayLike, NDArray
 
 from envs.occupancy import OccupancyMap
 from envs.sensor_model import log_odds_entropy_bits
-from envs.voxel_kernels import traverse_segment
+from envs.voxel_kernels import touched_value, walk_advance, walk_setup
 
 
 @njit(cache=True)
+def _ray_summary(
+    log_odds: np.ndarray,
+    blocks: np.ndarray,
+    block_shape: np.ndarray,
+    start: np.ndarray,
+    end: np.ndarray,
+    grid_origin: np.ndarray,
+    resolution: float,
+    shape: np.ndarray,
+    threshold32: np.float32,
+) -> tuple[float, float, int]:
+    """One ray of :func:`_ray_summaries`: (mean entropy, unknown fraction, voxels visited).
+
+    The walk is fused with the summary and stops after the first voxel believed occupied;
+    voxels of untouched blocks are at the prior without a read of the grid.
+    """
+    count, _, flat, index, crossing, spacing, left, stride, direction = walk_setup(
+        start, end, grid_origin, resolution, shape
+    )
+    total = 0.0
+    unknown = 0
+    visited = 0
+    for _ in range(count):
+        value = touched_value(log_odds, blocks, block_shape, flat, index)
+        visited += 1
+        if value == 0.0:
+            total += 1.0
+            unknown += 1
+        else:
+            total += log_odds_entropy_bits(np.float64(value))
+        if value >= threshold32:
+            break
+        axis, crossing, left, index = walk_advance(crossing, spacing, left, index, direction)
+        flat += stride[axis]
+    if visited == 0:
+        return 0.0, 0.0, 0
+    return total / visited, unknown / visited, visited
+
+
+@njit(cache=True, parallel=True)
 def _ray_summaries(
     log_odds: np.ndarray,
+    blocks: np.ndarray,
+    block_shape: np.ndarray,
     starts: np.ndarray,
     ends: np.ndarray,
     grid_origin: np.ndarray,
@@ -32,26 +74,20 @@ def _ray_summaries(
     unknown_fraction = np.zeros(n)
     n_voxels = np.zeros(n, np.int64)
     threshold32 = np.float32(occupied_threshold)
-    buf = np.empty(int(shape[0] + shape[1] + shape[2]) + 3, np.int64)
-    for r in range(n):
-        count, _ = traverse_segment(starts[r], ends[r], grid_origin, resolution, shape, buf)
-        total = 0.0
-        unknown = 0
-        visited = 0
-        for v in range(count):
-            value = log_odds[buf[v]]
-            visited += 1
-            if value == 0.0:
-                total += 1.0
-                unknown += 1
-            else:
-                total += log_odds_entropy_bits(np.float64(value))
-            if value >= threshold32:
-                break
-        if visited > 0:
-            mean_entropy[r] = total / visited
-            unknown_fraction[r] = unknown / visited
-        n_voxels[r] = visited
+    n_chunks = min(n, 16)
+    for chunk in prange(n_chunks):
+        for r in range(chunk * n // n_chunks, (chunk + 1) * n // n_chunks):
+            mean_entropy[r], unknown_fraction[r], n_voxels[r] = _ray_summary(
+                log_odds,
+                blocks,
+                block_shape,
+                starts[r],
+                ends[r],
+                grid_origin,
+                resolution,
+                shape,
+                threshold32,
+            )
     return mean_entropy, unknown_fraction, n_voxels
 
 
@@ -69,8 +105,11 @@ def ray_entropy_summary(
     e = np.ascontiguousarray(ends, dtype=np.float64).reshape(-1, 3)
     if s.shape != e.shape:
         raise ValueError(f"starts {s.shape} and ends {e.shape} must have the same shape")
+    blocks = grid.touched_blocks
     return _ray_summaries(
         grid.log_odds.reshape(-1),
+        blocks.reshape(-1),
+        np.asarray(blocks.shape, dtype=np.int64),
         s,
         e,
         grid.grid_origin,

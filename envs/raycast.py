@@ -11,9 +11,10 @@ trimesh's ``ray_pyembree`` ``intersects_id`` with hit locations 2.1 M rays/s,
 (``embreex.rtcore_scene``) asking only for the hit triangle, and the distance is recomputed in
 float64 from that triangle's plane. ``embreex`` releases the GIL while Embree traces, so a large
 batch is split into contiguous chunks traced in parallel threads (:mod:`envs.threads`). The
-static scene and the robot are two Embree scenes, so :meth:`RayScene.update_robot` rebuilds only
-the robot's (about 2-4 ms; poses seen before come from a cache); a single combined scene would
-trace about 10 % faster but must be rebuilt whole whenever the robot moves.
+static scene and the robot are separate Embree scenes for queries against one of them, and one
+joint scene per robot pose answers queries against both in one pass;
+:meth:`RayScene.update_robot` rebuilds the robot's and the joint one (about 2 ms each), and
+poses seen before come from a cache.
 
 Conventions: world frame, metres. Ray directions need not be unit length; they are normalised, and
 distances are Euclidean distances from the ray origin. Embree works in float32, so every query skips
@@ -293,6 +294,15 @@ class _EmbreeMesh:
         return self.scene.run(start32, dir32, dists=tfar, query="OCCLUDED") != -1
 
 
+class _PosedRobot:
+    """The robot's Embree mesh at one pose and, when there is a static scene, one Embree mesh of
+    the robot and the static scene together (a query against both then traces once)."""
+
+    def __init__(self, robot: _EmbreeMesh, combined: _EmbreeMesh | None) -> None:
+        self.robot = robot
+        self.combined = combined
+
+
 class RayScene:
     """Embree ray caster over a static triangle mesh and the current pose of a robot.
 
@@ -309,9 +319,10 @@ class RayScene:
         Threads a large batch is split over (``None``: the cores this process may use); batches
         of under ``2 * MIN_RAYS_PER_THREAD`` rays run in the calling thread.
     robot_cache_size:
-        Robot poses whose Embree scenes are kept, most recently used first. A scripted motion
-        revisits the same configurations every episode, and a cached pose costs no rebuild.
-        Each entry holds about 0.3 MB for the shipped robot; 0 disables the cache.
+        Robot poses whose Embree scenes are kept, least recently used dropped first. A scripted
+        motion revisits the same configurations every episode, and a cached pose costs no
+        rebuild. Each entry holds about 0.3 MB for the shipped robot alone, 0.6 MB with a static
+        scene (robot and joint meshes); 0 disables the cache.
     """
 
     MIN_RAYS_PER_THREAD = 2048
@@ -339,14 +350,21 @@ class RayScene:
             self._static = _EmbreeMesh(vertices, np.asarray(static_mesh.faces, dtype=np.int64))
             self._static_label = np.full(len(static_mesh.faces), -1, dtype=np.int64)
         self._buffers: list[tuple[NDArray, ...]] = []
-        self._robot_mesh: _EmbreeMesh | None = None
-        self._robot_cache: OrderedDict[bytes, _EmbreeMesh] = OrderedDict()
+        self._posed: _PosedRobot | None = None
+        self._robot_cache: OrderedDict[bytes, _PosedRobot] = OrderedDict()
         self._robot_cache_size = int(robot_cache_size)
         self._face_link = np.zeros(0, dtype=np.int64)
         if robot is not None:
             self._face_link = np.ascontiguousarray(robot.face_link)
             self._robot_faces = np.ascontiguousarray(robot.collision_faces, dtype=np.int64)
             self._robot_faces32 = self._robot_faces.astype(np.int32)
+            if self._static is not None:
+                offset = len(self._static.vertices)
+                self._combined_faces = np.concatenate(
+                    [self._static.faces, self._robot_faces + offset]
+                )
+                self._combined_faces32 = self._combined_faces.astype(np.int32)
+                self._combined_label = np.concatenate([self._static_label, self._face_link])
         self.update_robot()
 
     def update_robot(self) -> None:
@@ -357,23 +375,31 @@ class RayScene:
         key = b"".join(
             a.tobytes() for a in (robot.base_position, robot.base_orientation, robot.joint_angles)
         )
-        mesh = self._robot_cache.pop(key, None)
-        if mesh is None:
+        posed = self._robot_cache.pop(key, None)
+        if posed is None:
             mesh = _EmbreeMesh(robot.collision_vertices(), self._robot_faces, self._robot_faces32)
+            combined = None
+            if self._static is not None:
+                vertices = np.concatenate([self._static.vertices, mesh.vertices])
+                combined = _EmbreeMesh(vertices, self._combined_faces, self._combined_faces32)
+            posed = _PosedRobot(mesh, combined)
         if self._robot_cache_size:
-            self._robot_cache[key] = mesh
+            self._robot_cache[key] = posed
             while len(self._robot_cache) > self._robot_cache_size:
                 self._robot_cache.popitem(last=False)
-        self._robot_mesh = mesh
+        self._posed = posed
 
     def _meshes(self, target: Target) -> list[tuple[_EmbreeMesh, NDArray[np.int64]]]:
         """The Embree meshes ``target`` selects, each with its per-triangle label."""
         check_target(target)
+        static, posed = self._static, self._posed
+        if target == "all" and posed is not None and posed.combined is not None:
+            return [(posed.combined, self._combined_label)]
         meshes = []
-        if self._static is not None and target != "robot":
-            meshes.append((self._static, self._static_label))
-        if self._robot_mesh is not None and target != "scene":
-            meshes.append((self._robot_mesh, self._face_link))
+        if static is not None and target != "robot":
+            meshes.append((static, self._static_label))
+        if posed is not None and target != "scene":
+            meshes.append((posed.robot, self._face_link))
         return meshes
 
     def _chunks(self, n: int) -> list[tuple[int, int]]:

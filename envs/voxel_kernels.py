@@ -115,22 +115,51 @@ def walk_setup(
 
 
 @njit(cache=True, inline="always")
-def walk_advance(crossing, spacing, left):  # noqa: ANN001, ANN201 - numba tuples
-    """One step of the walk: ``(axis, crossing, left)`` after crossing the nearest boundary.
+def walk_advance(crossing, spacing, left, index, direction):  # noqa: ANN001, ANN201 - tuples
+    """One step of the walk: ``(axis, crossing, left, index)`` after crossing the nearest
+    boundary, ``index`` being the new voxel's ``(i, j, k)``.
 
     Each axis steps exactly as often as its index differs between the segment's first and last
     voxels, so the walk ends in the end voxel whatever the rounding.
     """
     tx, ty, tz = crossing
     rx, ry, rz = left
+    i, j, k = index
     if tx <= ty and tx <= tz:
         rx -= 1
-        return 0, (tx + spacing[0] if rx > 0 else np.inf, ty, tz), (rx, ry, rz)
+        return (
+            0,
+            (tx + spacing[0] if rx > 0 else np.inf, ty, tz),
+            (rx, ry, rz),
+            (i + direction[0], j, k),
+        )
     if ty <= tz:
         ry -= 1
-        return 1, (tx, ty + spacing[1] if ry > 0 else np.inf, tz), (rx, ry, rz)
+        return (
+            1,
+            (tx, ty + spacing[1] if ry > 0 else np.inf, tz),
+            (rx, ry, rz),
+            (i, j + direction[1], k),
+        )
     rz -= 1
-    return 2, (tx, ty, tz + spacing[2] if rz > 0 else np.inf), (rx, ry, rz)
+    return (
+        2,
+        (tx, ty, tz + spacing[2] if rz > 0 else np.inf),
+        (rx, ry, rz),
+        (i, j, k + direction[2]),
+    )
+
+
+@njit(cache=True, inline="always")
+def touched_value(log_odds, blocks, block_shape, flat, index):  # noqa: ANN001, ANN201
+    """Log-odds of voxel ``flat`` at ``index`` (i, j, k), read only if its block is touched
+    (``blocks``/``block_shape``: :attr:`envs.occupancy.OccupancyMap.touched_blocks`); the
+    prior 0 otherwise. A block byte stays in cache where the float32 grid does not."""
+    i, j, k = index
+    block = ((i >> BLOCK_SHIFT) * block_shape[1] + (j >> BLOCK_SHIFT)) * block_shape[2] + (
+        k >> BLOCK_SHIFT
+    )
+    return log_odds[flat] if blocks[block] else np.float32(0.0)
 
 
 @njit(cache=True)
@@ -159,13 +188,13 @@ def traverse_segment(
         ``(count, end_inside)``: number of voxels written to ``out`` and whether ``end`` lies in
         the grid (then the last voxel written is the one containing ``end``).
     """
-    count, end_inside, flat, _, crossing, spacing, left, stride, _ = walk_setup(
+    count, end_inside, flat, index, crossing, spacing, left, stride, direction = walk_setup(
         start, end, grid_origin, resolution, shape
     )
     count = min(count, out.shape[0])
     for c in range(count):
         out[c] = flat
-        axis, crossing, left = walk_advance(crossing, spacing, left)
+        axis, crossing, left, index = walk_advance(crossing, spacing, left, index, direction)
         flat += stride[axis]
     return count, end_inside
 

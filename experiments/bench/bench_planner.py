@@ -1,8 +1,8 @@
 """Benchmark: planning time of the schedulers against one camera's render + map insertion.
 
-In one run on LadderScan (default config, K_max = 1): the mean time of our planner's ``act`` at
-M = 20, F = 1 %, Kriegel's at M = 15, F = 10 %, and one camera's render + insertion, over the
-states of one round-robin episode. Prints both ratios; last line
+In one run on LadderScan (default config, K_max = 1): the median time of our planner's ``act``
+at M = 20, F = 1 %, Kriegel's at M = 15, F = 10 %, and one camera's render + insertion, over
+the states of one round-robin episode, interleaved step by step. Prints both ratios; last line
 ``planner_vs_insert_ratio=X`` (our planning time / (render + insertion)).
 
     python -m experiments.bench.bench_planner [--steps 40]
@@ -33,32 +33,33 @@ def main(argv: Sequence[str] | None = None) -> None:
         for agent in (*planners.values(), driver):
             agent.reset(model, seed=0)
             agent.act(observation, model)  # compile / load kernels outside the timing
-        timings = {name: 0.0 for name in (*planners, "render", "insert")}
+        timings: dict[str, list[float]] = {name: [] for name in (*planners, "render", "insert")}
         rng = np.random.default_rng(0)
         for _ in range(args.steps):
             for name, agent in planners.items():
                 start = time.perf_counter()
                 agent.act(observation, model)
-                timings[name] += time.perf_counter() - start
+                timings[name].append(time.perf_counter() - start)
             action = driver.act(observation, model)
             k = int(np.flatnonzero(action)[0])
             start = time.perf_counter()
             frame = model.acquire(k, rng)
             middle = time.perf_counter()
             model.insert(frame)
-            timings["render"] += middle - start
-            timings["insert"] += time.perf_counter() - middle
+            timings["render"].append(middle - start)
+            timings["insert"].append(time.perf_counter() - middle)
             # Advance the episode (this re-acquires camera k; its cost is not counted).
             observation, *_ = env.step(action)
     finally:
         env.close()
-    mean = {name: t / args.steps for name, t in timings.items()}
-    essential = mean["render"] + mean["insert"]
-    print(f"render {1e3 * mean['render']:.1f} ms + insertion {1e3 * mean['insert']:.1f} ms")
-    print(f"ours (M=20, F=1%):     {1e3 * mean['ours']:.1f} ms per act")
-    print(f"kriegel (M=15, F=10%): {1e3 * mean['kriegel']:.1f} ms per act")
-    print(f"kriegel_vs_insert_ratio={mean['kriegel'] / essential:.2f}")
-    print(f"planner_vs_insert_ratio={mean['ours'] / essential:.2f}")
+    # Medians: a descheduled thread on a shared machine adds outliers to single steps.
+    median = {name: float(np.median(t)) for name, t in timings.items()}
+    essential = median["render"] + median["insert"]
+    print(f"render {1e3 * median['render']:.1f} ms + insertion {1e3 * median['insert']:.1f} ms")
+    print(f"ours (M=20, F=1%):     {1e3 * median['ours']:.1f} ms per act")
+    print(f"kriegel (M=15, F=10%): {1e3 * median['kriegel']:.1f} ms per act")
+    print(f"kriegel_vs_insert_ratio={median['kriegel'] / essential:.2f}")
+    print(f"planner_vs_insert_ratio={median['ours'] / essential:.2f}")
 
 
 if __name__ == "__main__":
