@@ -150,6 +150,27 @@ def test_incremental_metrics_equal_recomputation(seed: int, gaussian: bool) -> N
     entropy, surface = grid.recompute_metrics()
     assert grid.entropy == pytest.approx(entropy, abs=1e-6)
     assert grid.surface_count == surface
+    # The touched blocks are exactly the 4^3 blocks holding an updated voxel (30^3 voxels:
+    # the last block per axis is partial).
+    known = np.argwhere(grid.known_mask()) // 4
+    expected = np.zeros(grid.touched_blocks.shape, dtype=bool)
+    expected[tuple(known.T)] = True
+    np.testing.assert_array_equal(grid.touched_blocks.astype(bool), expected)
+    grid.reset()
+    assert not grid.touched_blocks.any() and grid.entropy == grid.n_voxels
+
+
+def test_fill_sets_a_uniform_belief_with_clamping_and_metrics() -> None:
+    model = SensorModel(resolution=0.25)
+    grid = OccupancyMap(size=1.0, sensor_model=model)
+    grid.fill(10.0)  # above the clamp: stored at clamp_max
+    assert np.all(grid.log_odds == np.float32(model.clamp_max_log_odds))
+    assert grid.surface_count == grid.n_voxels and grid.touched_blocks.all()
+    assert grid.entropy == pytest.approx(grid.n_voxels * _h(model.clamp_max), rel=1e-5)
+    grid.fill(0.0)
+    assert grid.entropy == grid.n_voxels and not grid.touched_blocks.any()
+    with pytest.raises(ValueError, match="log_odds must be finite"):
+        grid.fill(float("nan"))
 
 
 @settings(max_examples=40, deadline=None)

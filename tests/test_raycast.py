@@ -9,6 +9,7 @@ import trimesh
 from envs.raycast import RayScene
 from envs.raycast_pybullet import PyBulletRayScene
 from envs.robot import POSTURES, Robot
+from envs.threads import chunk_bounds, run_chunks
 
 HALF = np.array([0.3, 0.5, 0.2])  # half extents of the analytic test box (m)
 
@@ -227,3 +228,14 @@ def test_robot_pose_cache_returns_each_pose_exactly() -> None:
         RayScene(robot_cache_size=-1)
     with pytest.raises(ValueError, match="threads"):
         RayScene(threads=0)
+
+
+def test_chunk_bounds_cover_the_batch_in_order() -> None:
+    assert chunk_bounds(10, 4, 100) == [(0, 10)]  # small batches stay whole
+    assert chunk_bounds(0, 4, 100) == [(0, 0)]
+    bounds = chunk_bounds(1001, 3, 100)
+    assert bounds[0][0] == 0 and bounds[-1][1] == 1001 and len(bounds) == 3
+    assert all(a[1] == b[0] for a, b in zip(bounds, bounds[1:], strict=False))
+    assert run_chunks(lambda lo, hi: hi - lo, bounds) == [b - a for a, b in bounds]
+    with pytest.raises(ZeroDivisionError):  # a worker's exception reaches the caller
+        run_chunks(lambda lo, hi: 1 // (lo - lo), bounds)
