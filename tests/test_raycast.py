@@ -239,3 +239,23 @@ def test_chunk_bounds_cover_the_batch_in_order() -> None:
     assert run_chunks(lambda lo, hi: hi - lo, bounds) == [b - a for a, b in bounds]
     with pytest.raises(ZeroDivisionError):  # a worker's exception reaches the caller
         run_chunks(lambda lo, hi: 1 // (lo - lo), bounds)
+
+
+def test_joint_scene_equals_the_nearer_of_robot_and_scene(robot: Robot) -> None:
+    rng = np.random.default_rng(5)
+    origins, directions = _random_rays(rng, 4000, 2.5)
+    world = RayScene(_box_scene(), robot)
+    both = world.first_hit(origins, directions, 6.0)
+    alone = [world.first_hit(origins, directions, 6.0, target=t) for t in ("robot", "scene")]
+    np.testing.assert_allclose(
+        both.distance, np.minimum(alone[0].distance, alone[1].distance), rtol=0, atol=1e-9
+    )
+    robot_first = alone[0].distance < alone[1].distance
+    np.testing.assert_array_equal(both.hit_robot, robot_first)
+    np.testing.assert_array_equal(both.link_index[robot_first], alone[0].link_index[robot_first])
+    assert robot_first.any() and (np.isfinite(alone[1].distance) & ~robot_first).any()
+    ends = origins + 2.0 * directions
+    np.testing.assert_array_equal(
+        world.any_hit(origins, ends),
+        world.any_hit(origins, ends, target="robot") | world.any_hit(origins, ends, target="scene"),
+    )
