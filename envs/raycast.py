@@ -25,6 +25,7 @@ float64-accurate for the triangle that Embree found.
 
 from __future__ import annotations
 
+import threading
 from collections import OrderedDict
 from dataclasses import dataclass
 from typing import Literal
@@ -350,6 +351,7 @@ class RayScene:
             self._static = _EmbreeMesh(vertices, np.asarray(static_mesh.faces, dtype=np.int64))
             self._static_label = np.full(len(static_mesh.faces), -1, dtype=np.int64)
         self._buffers: list[tuple[NDArray, ...]] = []
+        self._buffers_lock = threading.Lock()
         self._posed: _PosedRobot | None = None
         self._robot_cache: OrderedDict[bytes, _PosedRobot] = OrderedDict()
         self._robot_cache_size = int(robot_cache_size)
@@ -440,7 +442,7 @@ class RayScene:
         label = np.full(len(o), -1, dtype=np.int64)
 
         bounds = self._chunks(len(o))
-        buffers = self._scratch(bounds)
+        buffers: dict[int, tuple[NDArray, ...]] = {}
 
         def trace(lo: int, hi: int) -> int:
             unit, start32, dir32, tfar = (b[: hi - lo] for b in buffers[lo])
@@ -454,7 +456,9 @@ class RayScene:
                 mesh.keep_closer(rays, triangle_label, distance[lo:hi], label[lo:hi], eps)
             return 0
 
-        status = max(run_chunks(trace, bounds))
+        with self._buffers_lock:  # the buffers are shared by all callers of this scene
+            buffers.update(self._scratch(bounds))
+            status = max(run_chunks(trace, bounds))
         if status:
             raise ValueError(_RAY_ERRORS[status])
         return RayHits(distance, label >= 0, label)

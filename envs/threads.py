@@ -10,6 +10,7 @@ fresh pool of their own.
 from __future__ import annotations
 
 import os
+import threading
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 from typing import TypeVar
@@ -19,6 +20,7 @@ __all__ = ["available_cores", "chunk_bounds", "run_chunks"]
 T = TypeVar("T")
 _pool: ThreadPoolExecutor | None = None
 _pool_size = 0
+_pool_lock = threading.Lock()
 
 
 def available_cores() -> int:
@@ -30,8 +32,8 @@ def available_cores() -> int:
 
 
 def _forget_pool() -> None:
-    global _pool, _pool_size
-    _pool, _pool_size = None, 0
+    global _pool, _pool_size, _pool_lock
+    _pool, _pool_size, _pool_lock = None, 0, threading.Lock()
 
 
 os.register_at_fork(after_in_child=_forget_pool)
@@ -53,11 +55,13 @@ def run_chunks(work: Callable[[int, int], T], bounds: list[tuple[int, int]]) -> 
     global _pool, _pool_size
     if len(bounds) == 1:
         return [work(*bounds[0])]
-    if _pool is None or _pool_size < len(bounds) - 1:
-        if _pool is not None:
-            _pool.shutdown(wait=False)
-        _pool_size = max(len(bounds) - 1, available_cores())
-        _pool = ThreadPoolExecutor(_pool_size, thread_name_prefix="envs-rays")
-    futures = [_pool.submit(work, *b) for b in bounds[1:]]
+    with _pool_lock:
+        if _pool is None or _pool_size < len(bounds) - 1:
+            if _pool is not None:
+                _pool.shutdown(wait=False)
+            _pool_size = max(len(bounds) - 1, available_cores())
+            _pool = ThreadPoolExecutor(_pool_size, thread_name_prefix="envs-rays")
+        pool = _pool
+    futures = [pool.submit(work, *b) for b in bounds[1:]]
     first = work(*bounds[0])
     return [first, *(f.result() for f in futures)]

@@ -259,3 +259,16 @@ def test_joint_scene_equals_the_nearer_of_robot_and_scene(robot: Robot) -> None:
         world.any_hit(origins, ends),
         world.any_hit(origins, ends, target="robot") | world.any_hit(origins, ends, target="scene"),
     )
+
+
+def test_concurrent_callers_of_one_scene_get_their_own_answers(robot: Robot) -> None:
+    from concurrent.futures import ThreadPoolExecutor
+
+    rng = np.random.default_rng(6)
+    batches = [_random_rays(rng, 3 * RayScene.MIN_RAYS_PER_THREAD + k, 2.5) for k in range(6)]
+    world = RayScene(_box_scene(), robot)
+    expected = [world.first_hit(o, d).distance for o, d in batches]
+    with ThreadPoolExecutor(3) as callers:
+        got = list(callers.map(lambda b: world.first_hit(*b).distance, batches))
+    for e, g in zip(expected, got, strict=True):
+        np.testing.assert_array_equal(e, g)
