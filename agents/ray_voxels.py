@@ -1,11 +1,11 @@
 """Which voxels each candidate ray would inform, and by how much (numba).
 
-:func:`agents.info_gain.ray_information` reduces each ray to one sum; a planner that reasons
-about several acquisitions in a row needs to know *which* voxels a view informs, so that two
+:func:`agents.info_gain.stopping_ray_information` reduces each ray to one sum; a planner that
+reasons about several acquisitions in a row needs to know *which* voxels a view informs, so that two
 views of the same voxels are not credited twice. :func:`ray_voxel_gains` walks the same rays
 with the same stopping rule (first voxel believed occupied, included) and returns, per ray, the
 flat indices of the voxels it visits and their expected entropy losses ([P] eq. 13, the kernel
-:func:`agents.info_gain.expected_entropy_loss`; 0 where the robot hides the voxel), in
+:func:`agents.voxel_loss.expected_entropy_loss`; 0 where the robot hides the voxel), in
 compressed-row form; a ray's entry count is the denominator of [P] eq. 9.
 """
 
@@ -18,9 +18,8 @@ import numpy as np
 from numba import njit, prange
 from numpy.typing import NDArray
 
-from agents.info_gain import TABLE_STEP, sensor_tables
+from agents.voxel_loss import TABLE_STEP, entropy_tables, known_voxel_loss, sensor_tables
 from envs.occupancy import OccupancyMap
-from envs.sensor_model import log_odds_entropy_bits
 from envs.voxel_kernels import traverse_segment
 
 
@@ -40,6 +39,8 @@ def _ray_voxel_gains(
     free_log_odds: float,
     clamp_min: float,
     clamp_max: float,
+    entropy_table: np.ndarray,
+    probability_table: np.ndarray,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     n = starts.shape[0]
     visited = np.zeros(n, np.int64)
@@ -75,16 +76,20 @@ def _ray_voxel_gains(
                 dz = grid_origin[2] + (k + 0.5) * resolution - starts[r, 2]
                 distance = math.sqrt(dx * dx + dy * dy + dz * dz)
                 if distance <= occluded_from[r]:
-                    # [P] eq. 13 with the range terms tabulated as in agents.info_gain
+                    # [P] eq. 13 with the same tables as agents.info_gain
                     row = min(int(distance / table_step), len(hit_logit) - 1)
                     if log_odds[flat] == 0.0:
                         gains[offsets[r] + c] = prior_loss[row]
                         continue
-                    lo = min(max(np.float64(log_odds[flat]), clamp_min), clamp_max)
-                    p = 1.0 / (1.0 + math.exp(-lo))
-                    delta = p * hit_logit[row] + (1.0 - p) * free_log_odds
-                    after = min(max(lo + delta, clamp_min), clamp_max)
-                    gains[offsets[r] + c] = log_odds_entropy_bits(lo) - log_odds_entropy_bits(after)
+                    gains[offsets[r] + c] = known_voxel_loss(
+                        np.float64(log_odds[flat]),
+                        hit_logit[row],
+                        free_log_odds,
+                        clamp_min,
+                        clamp_max,
+                        entropy_table,
+                        probability_table,
+                    )
     return visited, offsets, ids, gains
 
 
@@ -120,7 +125,7 @@ def ray_voxel_gains(
     ``occluded_from`` (R,) is the distance (m) along each ray beyond which the robot hides the
     voxels (inf or None: never). ``visited`` equals the counts of
     :func:`agents.info_gain.rays_information` with ``metric="expected_entropy_loss"``, and the
-    per-ray sums of ``gains`` its sums (up to the 1 mm range tabulation of p_hit).
+    per-ray sums of ``gains`` its sums (same tables, summed in another order).
     """
     model = grid.sensor_model
     n = len(starts)
@@ -139,5 +144,6 @@ def ray_voxel_gains(
         model.free_log_odds,
         model.clamp_min_log_odds,
         model.clamp_max_log_odds,
+        *entropy_tables(model),
     )
     return RayVoxelGains(visited, offsets, ids, gains)

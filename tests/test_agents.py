@@ -12,8 +12,9 @@ from scipy import stats
 
 import envs  # noqa: F401
 from agents import KriegelScheduler, RoundRobin, UCBEntropyScheduler, make_scheduler
-from agents.info_gain import camera_scores, expected_entropy_loss, rays_information
+from agents.info_gain import camera_scores, rays_information
 from agents.sampling import OrientationPrior, a_expj_sample, sample_pixel_sets
+from agents.voxel_loss import expected_entropy_loss
 from envs.occupancy import OccupancyMap
 from envs.sensor_model import SensorModel
 from experiments.harness import AgentSpec, RunSpec, run_episode

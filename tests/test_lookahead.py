@@ -8,9 +8,10 @@ import pytest
 
 import envs  # noqa: F401  (registers the environments)
 from agents import SCHEDULERS, make_scheduler
-from agents.info_gain import expected_entropy_loss, rays_information
+from agents.info_gain import rays_information
 from agents.lookahead import LookaheadScheduler, LookaheadSettings, _Views
 from agents.ray_voxels import ray_voxel_gains
+from agents.voxel_loss import expected_entropy_loss
 
 ENV_ID = "ManySensor/LadderScan-v0"
 
