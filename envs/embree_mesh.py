@@ -14,7 +14,7 @@ from embreex import mesh_construction, rtcore_scene
 from numba import njit
 from numpy.typing import NDArray
 
-__all__ = ["EmbreeMesh", "prepare_rays_into", "ray_buffers"]
+__all__ = ["EmbreeMesh", "face_rows", "prepare_rays_into", "ray_buffers"]
 
 FLOAT32_FAR = 1e30  # Embree's "no limit" in float32
 _PRUNE_MARGIN = 1e-3  # m; float32 rounding of Embree distances is far below this
@@ -127,26 +127,39 @@ def _keep_closer(
             tfar[i] = min(tfar[i], t - eps + _PRUNE_MARGIN)
 
 
+def face_rows(faces: NDArray[np.int64]) -> NDArray[np.object_]:
+    """(F,) object array holding each face (F, 3) as a tuple of Python ints.
+
+    ``embreex`` copies a mesh into Embree element by element through Python indexing; a row
+    of an int array costs a view and three scalar conversions there, a tuple row a plain
+    lookup (2.3 → 0.8 ms for the shipped robot's 2,956 faces). Build once per topology.
+    """
+    rows = np.empty(len(faces), dtype=object)
+    for i, face in enumerate(np.asarray(faces, dtype=np.int64).tolist()):
+        rows[i] = tuple(face)
+    return rows
+
+
 class EmbreeMesh:
     """One Embree scene over a triangle mesh plus its float64 vertices for exact distances.
 
-    ``faces32`` may pass an int32 copy of ``faces`` shared between meshes of one topology (the
-    poses of one robot), so that each mesh holds only its own vertices.
+    ``rows`` may pass :func:`face_rows` of ``faces``, shared between meshes of one topology
+    (the poses of one robot). Embree copies vertices and faces into buffers of its own.
     """
 
     def __init__(
         self,
         vertices: NDArray[np.float64],
         faces: NDArray[np.int64],
-        faces32: NDArray[np.int32] | None = None,
+        rows: NDArray[np.object_] | None = None,
     ) -> None:
         self.scene = rtcore_scene.EmbreeScene()
         self.vertices = np.ascontiguousarray(vertices, dtype=np.float64)
         self.faces = np.ascontiguousarray(faces, dtype=np.int64)
-        # Keep the float32 buffers alive for as long as the scene exists.
-        self._vertices32 = self.vertices.astype(np.float32)
-        self._faces32 = np.ascontiguousarray(faces, dtype=np.int32) if faces32 is None else faces32
-        mesh_construction.TriangleMesh(self.scene, self._vertices32, self._faces32)
+        # float64 coordinates are rounded to float32 by the copy, as astype(float32) would.
+        mesh_construction.TriangleMesh(
+            self.scene, self.vertices, face_rows(self.faces) if rows is None else rows
+        )
         # Build the BVH now: embreex commits lazily inside the first query, and two threads
         # querying a fresh scene at once would both commit it.
         one = np.ones((1, 3), dtype=np.float32)

@@ -34,7 +34,7 @@ import numpy as np
 import trimesh
 from numpy.typing import ArrayLike, NDArray
 
-from envs.embree_mesh import EmbreeMesh, prepare_rays_into, ray_buffers
+from envs.embree_mesh import EmbreeMesh, face_rows, prepare_rays_into, ray_buffers
 from envs.geometry import as_finite_array
 from envs.robot import Robot
 from envs.threads import available_cores, chunk_bounds, run_chunks
@@ -190,13 +190,13 @@ class RayScene:
         if robot is not None:
             self._face_link = np.ascontiguousarray(robot.face_link)
             self._robot_faces = np.ascontiguousarray(robot.collision_faces, dtype=np.int64)
-            self._robot_faces32 = self._robot_faces.astype(np.int32)
+            self._robot_rows = face_rows(self._robot_faces)
             if self._static is not None:
                 offset = len(self._static.vertices)
                 self._combined_faces = np.concatenate(
                     [self._static.faces, self._robot_faces + offset]
                 )
-                self._combined_faces32 = self._combined_faces.astype(np.int32)
+                self._combined_rows = face_rows(self._combined_faces)
                 self._combined_label = np.concatenate([self._static_label, self._face_link])
         self.update_robot()
 
@@ -210,11 +210,11 @@ class RayScene:
         )
         posed = self._robot_cache.pop(key, None)
         if posed is None:
-            mesh = EmbreeMesh(robot.collision_vertices(), self._robot_faces, self._robot_faces32)
+            mesh = EmbreeMesh(robot.collision_vertices(), self._robot_faces, self._robot_rows)
             combined = None
             if self._static is not None:
                 vertices = np.concatenate([self._static.vertices, mesh.vertices])
-                combined = EmbreeMesh(vertices, self._combined_faces, self._combined_faces32)
+                combined = EmbreeMesh(vertices, self._combined_faces, self._combined_rows)
             posed = _PosedRobot(mesh, combined)
         if self._robot_cache_size:
             self._robot_cache[key] = posed
