@@ -271,10 +271,11 @@ class Robot:
                 raise ValueError(
                     f"unknown joints {unknown}; valid joints: {list(self._joint_names)}"
                 )
-            for name, value in joint_angles.items():
-                angles[self._joint_lookup[name]] = float(
-                    as_finite_array(value, (), f"joint_angles[{name!r}]")
-                )
+            values = np.array([np.asarray(v, dtype=np.float64) for v in joint_angles.values()])
+            if values.ndim != 1 or not np.all(np.isfinite(values)):
+                name = next(n for n, v in joint_angles.items() if np.ndim(v) or not np.isfinite(v))
+                as_finite_array(joint_angles[name], (), f"joint_angles[{name!r}]")  # raises
+            angles[[self._joint_lookup[name] for name in joint_angles]] = values
         elif joint_angles is not None:
             angles = as_finite_array(joint_angles, (len(self._joint_names),), "joint_angles")
         link_from_world = _transform(position, orientation)
@@ -282,8 +283,12 @@ class Robot:
         pybullet.resetBasePositionAndOrientation(
             self._body, com[:3, 3], matrix_to_quaternion(com[:3, :3]), physicsClientId=self._client
         )
-        for index, angle in zip(self._joint_index, angles, strict=True):
-            pybullet.resetJointState(self._body, index, angle, physicsClientId=self._client)
+        pybullet.resetJointStatesMultiDof(
+            self._body,
+            self._joint_index,
+            [[a] for a in angles.tolist()],
+            physicsClientId=self._client,
+        )
         self._base_position = np.array(position)
         self._base_orientation = np.array(orientation)
         self._joint_angles = np.array(angles)

@@ -177,6 +177,16 @@ def test_errors(robot: Robot) -> None:
         robot.set_configuration(base_position=(0, np.nan, 0))
     with pytest.raises(ValueError, match="shape"):
         robot.set_configuration(base_orientation=(0, 0, 1))
+    joint = robot.joint_names[3]
+    before = robot.joint_angles
+    with pytest.raises(ValueError, match=rf"joint_angles\['{joint}'\] contains NaN"):
+        robot.set_configuration(joint_angles={robot.joint_names[0]: 0.1, joint: np.nan})
+    with pytest.raises(ValueError, match=rf"joint_angles\['{joint}'\] must have shape"):
+        robot.set_configuration(joint_angles={joint: [0.1, 0.2]})
+    np.testing.assert_array_equal(robot.joint_angles, before)  # a rejected call changes nothing
+    robot.set_configuration(joint_angles={joint: 0.25, robot.joint_names[0]: -0.5})
+    assert robot.joint_angles[3] == 0.25 and robot.joint_angles[0] == -0.5
+    robot.set_configuration(joint_angles=before)
 
 
 @pytest.mark.parametrize("urdf", ["laikago/laikago_toes_zup.urdf", "a1/a1.urdf"])
