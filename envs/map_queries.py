@@ -9,7 +9,7 @@
 from __future__ import annotations
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 from numpy.typing import ArrayLike, NDArray
 
 from envs.occupancy import OccupancyMap
@@ -57,7 +57,7 @@ def _ray_summary(
     return total / visited, unknown / visited, visited
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True)
 def _ray_summaries(
     log_odds: np.ndarray,
     blocks: np.ndarray,
@@ -74,20 +74,20 @@ def _ray_summaries(
     unknown_fraction = np.zeros(n)
     n_voxels = np.zeros(n, np.int64)
     threshold32 = np.float32(occupied_threshold)
-    n_chunks = min(n, 16)
-    for chunk in prange(n_chunks):
-        for r in range(chunk * n // n_chunks, (chunk + 1) * n // n_chunks):
-            mean_entropy[r], unknown_fraction[r], n_voxels[r] = _ray_summary(
-                log_odds,
-                blocks,
-                block_shape,
-                starts[r],
-                ends[r],
-                grid_origin,
-                resolution,
-                shape,
-                threshold32,
-            )
+    # One thread: an observation's few hundred rays take ~0.2 ms, about what waking the
+    # thread pool for a parallel loop costs.
+    for r in range(n):
+        mean_entropy[r], unknown_fraction[r], n_voxels[r] = _ray_summary(
+            log_odds,
+            blocks,
+            block_shape,
+            starts[r],
+            ends[r],
+            grid_origin,
+            resolution,
+            shape,
+            threshold32,
+        )
     return mean_entropy, unknown_fraction, n_voxels
 
 
