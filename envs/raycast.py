@@ -5,15 +5,15 @@
 ``pybullet.rayTestBatch`` and exists for cross-checks and benchmarks.
 
 Back-end choice, measured by ``python -m experiments.bench.bench_raycast`` (200k rays, robot
-standing in a small scene, 2 CPU cores): this class reaches 6.7 M rays/s on both cores,
-trimesh's ``ray_pyembree`` ``intersects_id`` with hit locations 2.1 M rays/s,
-``pybullet.rayTestBatch`` 0.3 M rays/s with all threads. Embree is called directly
+standing in a small scene, 2 CPU cores): this class reaches 7-8.5 M rays/s on both cores,
+trimesh's ``ray_pyembree`` ``intersects_id`` with hit locations 2.2 M rays/s,
+``pybullet.rayTestBatch`` 0.3-0.4 M rays/s with all threads. Embree is called directly
 (``embreex.rtcore_scene``) asking only for the hit triangle, and the distance is recomputed in
 float64 from that triangle's plane. ``embreex`` releases the GIL while Embree traces, so a large
 batch is split into contiguous chunks traced in parallel threads (:mod:`envs.threads`). The
 static scene and the robot are separate Embree scenes for queries against one of them, and one
 joint scene per robot pose answers queries against both in one pass;
-:meth:`RayScene.update_robot` rebuilds the robot's and the joint one (about 2 ms each), and
+:meth:`RayScene.update_robot` rebuilds the robot's and the joint one (~1.4 ms each), and
 poses seen before come from a cache.
 
 Conventions: world frame, metres. Ray directions need not be unit length; they are normalised, and
