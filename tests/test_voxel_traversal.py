@@ -32,10 +32,13 @@ def _sampled_voxels(start: np.ndarray, end: np.ndarray) -> set[tuple[int, int, i
     return {tuple(v) for v in idx[inside]}
 
 
-def _segment_touches_voxel(start: np.ndarray, end: np.ndarray, voxel: np.ndarray) -> bool:
-    """Slab test of the segment against the voxel's closed box, with a tiny tolerance."""
-    lo = GRID_ORIGIN + voxel * RESOLUTION - 1e-9
-    hi = lo + RESOLUTION + 2e-9
+def _segment_touches_voxel(
+    start: np.ndarray, end: np.ndarray, voxel: np.ndarray, margin: float = 1e-9
+) -> bool:
+    """Slab test of the segment against the voxel's closed box grown by ``margin`` (m) on every
+    side (shrunk for a negative margin)."""
+    lo = GRID_ORIGIN + voxel * RESOLUTION - margin
+    hi = lo + RESOLUTION + 2 * margin
     t0, t1 = 0.0, 1.0
     d = end - start
     for a in range(3):
@@ -63,7 +66,13 @@ def _check(start: np.ndarray, end: np.ndarray) -> None:
     if len(voxels) > 1:
         steps = np.abs(np.diff(voxels, axis=0)).sum(axis=1)
         assert np.all(steps == 1), "consecutive voxels must share a face"
-    missing = _sampled_voxels(start, end) - as_set
+    # A sample within rounding of a face can land in the voxel beyond it, so a sampled voxel
+    # must be visited when the segment also crosses its box shrunk by 1 nm.
+    missing = {
+        v
+        for v in _sampled_voxels(start, end) - as_set
+        if _segment_touches_voxel(start, end, np.array(v), margin=-1e-9)
+    }
     assert not missing, f"traversal skipped voxels the segment passes through: {missing}"
     for v in voxels:
         assert _segment_touches_voxel(start, end, v), f"voxel {v} is not on the segment"
@@ -80,6 +89,8 @@ def _check(start: np.ndarray, end: np.ndarray) -> None:
 @example(start=np.array([0.0, 0.0, -0.99999]), end=np.array([0.0, 0.0, 0.25]))
 # An end a rounding error below a voxel face, reached from outside the grid.
 @example(start=np.array([-3.0, 0.0, 0.0]), end=np.array([-2.220446049250313e-16, 0.0, 0.0]))
+# A start on a face and an end a rounding error beyond it: samples near the start round back.
+@example(start=np.array([0.0, 0.0, 0.0]), end=np.array([0.0, 1.0625, -2.220446049250313e-16]))
 def test_traversal_matches_dense_sampling(start: np.ndarray, end: np.ndarray) -> None:
     _check(start, end)
 
