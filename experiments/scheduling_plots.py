@@ -35,7 +35,9 @@ def plot_curves(
     """
     scenes = list(dict.fromkeys(r.env_id for r in results))
     agents = list(dict.fromkeys(r.agent for r in results))
-    figure, axes = plt.subplots(2, len(scenes), figsize=(5 * len(scenes), 7), squeeze=False)
+    figure, axes = plt.subplots(
+        2, len(scenes), figsize=(5 * len(scenes), 7), squeeze=False, layout="constrained"
+    )
     for col, env_id in enumerate(scenes):
         for agent in agents:
             runs = [r for r in results if r.env_id == env_id and r.agent == agent]
