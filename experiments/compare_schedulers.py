@@ -17,9 +17,9 @@ from pathlib import Path
 from typing import Any
 
 import envs
-from experiments.harness import BACKENDS, AgentSpec, RunSpec, run_all, summarise
-from experiments.results import markdown_table, results_dir, write_csv, write_text
-from experiments.scheduling_plots import curve_rows, plot_curves
+from experiments.harness import BACKENDS, AgentSpec
+from experiments.results import markdown_table, results_dir, write_text
+from experiments.scheduling_common import Condition, run_conditions
 
 DEFAULT_AGENTS = ("ours", "round_robin", "kriegel", "random")
 DISPLAY_COLUMNS = (
@@ -74,19 +74,10 @@ def run(
     out: Path,
     backend: str = "local",
 ) -> list[dict[str, Any]]:
-    specs = [
-        RunSpec(agent, env_id, seed, env_kwargs)
-        for env_id in _scene_ids(scenes)
-        for agent in agents
-        for seed in seeds
-    ]
-    results = run_all(specs, out, backend=backend)
-    rows = summarise(results)
-    write_csv(out / "summary.csv", rows, list(rows[0]))
-    curves = curve_rows(results)
-    write_csv(out / "curves.csv", curves, list(curves[0]))
-    plot_curves(results, "step", out / "curves_step.png")
-    plot_curves(results, "time", out / "curves_time.png")
+    conditions = [Condition(agent) for agent in agents]
+    _, rows = run_conditions(
+        conditions, _scene_ids(scenes), seeds, env_kwargs, out, backend, curves_from_start=False
+    )
     table = markdown_table(display_rows(rows), DISPLAY_COLUMNS)
     write_text(
         out / "summary.md",

@@ -80,11 +80,13 @@ def run_conditions(
     env_kwargs: Mapping[str, Any],
     out: Path,
     backend: str = "local",
+    curves_from_start: bool = True,
 ) -> tuple[list[RunResult], list[dict[str, Any]]]:
     """Run every condition × scene × seed; write runs, summary.csv, curves.csv and plots.
 
     Returns the results and the summary rows (:func:`~experiments.harness.summarise`) with
-    each condition's ``params`` merged in.
+    each condition's ``params`` merged in. ``curves_from_start``: see
+    :func:`~experiments.scheduling_plots.plot_curves` (``from_start``).
     """
     labels = [c.agent.label for c in conditions]
     if len(set(labels)) != len(labels):
@@ -101,8 +103,8 @@ def run_conditions(
     write_csv(out / "summary.csv", rows, list(rows[0]))
     curves = curve_rows(results)
     write_csv(out / "curves.csv", curves, list(curves[0]))
-    plot_curves(results, "step", out / "curves_step.png", from_start=True)
-    plot_curves(results, "time", out / "curves_time.png", from_start=True)
+    plot_curves(results, "step", out / "curves_step.png", from_start=curves_from_start)
+    plot_curves(results, "time", out / "curves_time.png", from_start=curves_from_start)
     return results, rows
 
 
