@@ -26,13 +26,7 @@ import numpy as np
 from numba import njit, prange
 from numpy.typing import NDArray
 
-from agents.voxel_loss import (
-    TABLE_STEP,
-    entropy_tables,
-    interpolate_table,
-    known_voxel_loss,
-    sensor_tables,
-)
+from agents.voxel_loss import LossTables, loss_tables, tabulated_entropy, voxel_loss
 from envs.occupancy import OccupancyMap
 from envs.sensor_model import log_odds_entropy_bits
 from envs.voxel_kernels import touched_value, traverse_segment, walk_advance, walk_setup
@@ -84,14 +78,7 @@ def _stopping_ray(
     shape: np.ndarray,
     expected_loss: bool,
     threshold32: np.float32,
-    free_log_odds: float,
-    clamp_min: float,
-    clamp_max: float,
-    hit_logit_table: np.ndarray,
-    unknown_loss_table: np.ndarray,
-    table_step: float,
-    entropy_table: np.ndarray,
-    probability_table: np.ndarray,
+    tables: LossTables,
 ) -> tuple[float, int]:
     """One ray of :func:`stopping_ray_information`: (sum, voxels visited).
 
@@ -102,40 +89,15 @@ def _stopping_ray(
     count, _, flat, index, crossing, spacing, left, stride, direction = walk_setup(
         start, end, grid_origin, resolution, shape
     )
-    inverse_step = (len(entropy_table) - 1) / (clamp_max - clamp_min)
-    last_row = len(hit_logit_table) - 1
     total = 0.0
     visited = 0
     for _ in range(count):
         value = touched_value(log_odds, blocks, block_shape, flat, index)
         visited += 1
-        if not expected_loss:
-            if value == 0.0:
-                total += 1.0
-            else:
-                total += interpolate_table(
-                    entropy_table, clamp_min, inverse_step, np.float64(value)
-                )
+        if expected_loss:
+            total += voxel_loss(value, index, start, grid_origin, resolution, occluded_from, tables)
         else:
-            i, j, k = index
-            dx = grid_origin[0] + (i + 0.5) * resolution - start[0]
-            dy = grid_origin[1] + (j + 0.5) * resolution - start[1]
-            dz = grid_origin[2] + (k + 0.5) * resolution - start[2]
-            distance = math.sqrt(dx * dx + dy * dy + dz * dz)
-            if distance <= occluded_from:
-                row = min(int(distance / table_step), last_row)
-                if value == 0.0:
-                    total += unknown_loss_table[row]
-                else:
-                    total += known_voxel_loss(
-                        np.float64(value),
-                        hit_logit_table[row],
-                        free_log_odds,
-                        clamp_min,
-                        clamp_max,
-                        entropy_table,
-                        probability_table,
-                    )
+            total += 1.0 if value == 0.0 else tabulated_entropy(np.float64(value), tables)
         if value >= threshold32:
             break
         axis, crossing, left, index = walk_advance(crossing, spacing, left, index, direction)
@@ -156,14 +118,7 @@ def stopping_ray_information(
     shape: np.ndarray,
     expected_loss: bool,
     occupied_threshold: float,
-    free_log_odds: float,
-    clamp_min: float,
-    clamp_max: float,
-    hit_logit_table: np.ndarray,
-    unknown_loss_table: np.ndarray,
-    table_step: float,
-    entropy_table: np.ndarray,
-    probability_table: np.ndarray,
+    tables: LossTables,
 ) -> tuple[np.ndarray, np.ndarray]:
     """Per ray (R,): sum over its voxels of ``expected_entropy_loss`` (``expected_loss``) or of
     ``entropy``, and the number of voxels visited, each walk stopping after the first voxel
@@ -173,9 +128,7 @@ def stopping_ray_information(
     (:attr:`envs.occupancy.OccupancyMap.touched_blocks`): voxels of untouched blocks are known
     to be at the prior without reading the grid. ``occluded_from`` (R,) is the distance (m)
     along each ray beyond which the robot hides the voxels (inf if it does not); only the
-    expected loss uses it. The range tables hold, every
-    ``table_step`` metres, the endpoint hit log-odds and the expected entropy loss of a voxel
-    at the prior (see :func:`sensor_tables`); the entropy tables are :func:`entropy_tables`.
+    expected loss uses it. ``tables``: :func:`agents.voxel_loss.loss_tables`.
     """
     n = starts.shape[0]
     sums = np.zeros(n)
@@ -196,14 +149,7 @@ def stopping_ray_information(
                 shape,
                 expected_loss,
                 threshold32,
-                free_log_odds,
-                clamp_min,
-                clamp_max,
-                hit_logit_table,
-                unknown_loss_table,
-                table_step,
-                entropy_table,
-                probability_table,
+                tables,
             )
     return sums, counts
 
@@ -300,12 +246,7 @@ def rays_information(
         shape,
         metric == "expected_entropy_loss",
         model.occupied_threshold_log_odds,
-        model.free_log_odds,
-        model.clamp_min_log_odds,
-        model.clamp_max_log_odds,
-        *sensor_tables(model),
-        TABLE_STEP,
-        *entropy_tables(model),
+        loss_tables(model),
     )
 
 

@@ -11,14 +11,13 @@ compressed-row form; a ray's entry count is the denominator of [P] eq. 9.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
 from numba import njit, prange
 from numpy.typing import NDArray
 
-from agents.voxel_loss import TABLE_STEP, entropy_tables, known_voxel_loss, sensor_tables
+from agents.voxel_loss import LossTables, loss_tables, voxel_loss
 from envs.occupancy import OccupancyMap
 from envs.voxel_kernels import traverse_segment
 
@@ -33,14 +32,7 @@ def _ray_voxel_gains(
     resolution: float,
     shape: np.ndarray,
     occupied_threshold: float,
-    hit_logit: np.ndarray,
-    prior_loss: np.ndarray,
-    table_step: float,
-    free_log_odds: float,
-    clamp_min: float,
-    clamp_max: float,
-    entropy_table: np.ndarray,
-    probability_table: np.ndarray,
+    tables: LossTables,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     n = starts.shape[0]
     visited = np.zeros(n, np.int64)
@@ -68,28 +60,17 @@ def _ray_voxel_gains(
             for c in range(visited[r]):
                 flat = buf[c]
                 ids[offsets[r] + c] = flat
-                i = flat // (ny * nz)
-                j = (flat // nz) % ny
-                k = flat % nz
-                dx = grid_origin[0] + (i + 0.5) * resolution - starts[r, 0]
-                dy = grid_origin[1] + (j + 0.5) * resolution - starts[r, 1]
-                dz = grid_origin[2] + (k + 0.5) * resolution - starts[r, 2]
-                distance = math.sqrt(dx * dx + dy * dy + dz * dz)
-                if distance <= occluded_from[r]:
-                    # [P] eq. 13 with the same tables as agents.info_gain
-                    row = min(int(distance / table_step), len(hit_logit) - 1)
-                    if log_odds[flat] == 0.0:
-                        gains[offsets[r] + c] = prior_loss[row]
-                        continue
-                    gains[offsets[r] + c] = known_voxel_loss(
-                        np.float64(log_odds[flat]),
-                        hit_logit[row],
-                        free_log_odds,
-                        clamp_min,
-                        clamp_max,
-                        entropy_table,
-                        probability_table,
-                    )
+                index = (flat // (ny * nz), (flat // nz) % ny, flat % nz)
+                # [P] eq. 13 with the same tables as agents.info_gain
+                gains[offsets[r] + c] = voxel_loss(
+                    log_odds[flat],
+                    index,
+                    starts[r],
+                    grid_origin,
+                    resolution,
+                    occluded_from[r],
+                    tables,
+                )
     return visited, offsets, ids, gains
 
 
@@ -139,11 +120,6 @@ def ray_voxel_gains(
         grid.resolution,
         np.asarray(grid.shape, dtype=np.int64),
         model.occupied_threshold_log_odds,
-        *sensor_tables(model),
-        TABLE_STEP,
-        model.free_log_odds,
-        model.clamp_min_log_odds,
-        model.clamp_max_log_odds,
-        *entropy_tables(model),
+        loss_tables(model),
     )
     return RayVoxelGains(visited, offsets, ids, gains)

@@ -9,6 +9,7 @@
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit
@@ -18,13 +19,17 @@ from envs.sensor_model import SensorModel, endpoint_hit_probability, log_odds_en
 
 __all__ = [
     "ENTROPY_TABLE_SIZE",
+    "LossTables",
     "TABLE_RANGE",
     "TABLE_STEP",
     "entropy_tables",
     "expected_entropy_loss",
     "interpolate_table",
     "known_voxel_loss",
+    "loss_tables",
     "sensor_tables",
+    "tabulated_entropy",
+    "voxel_loss",
 ]
 
 
@@ -66,16 +71,38 @@ def interpolate_table(table: np.ndarray, first: float, inverse_step: float, x: f
     return table[i] + f * (table[i + 1] - table[i])
 
 
+class LossTables(NamedTuple):
+    """What eq. 13 needs per voxel, as one argument of the compiled kernels.
+
+    Attributes:
+        free_log_odds, clamp_min, clamp_max: the sensor model's free update and clamping
+            thresholds (log-odds).
+        table_step: metres of range between entries of ``hit_log_odds`` and ``prior_loss``.
+        hit_log_odds: endpoint hit log-odds by range (:func:`sensor_tables`).
+        prior_loss: expected entropy loss of a voxel at the prior by range (bits).
+        entropy, probability: H(L) (bits) and σ(L) over the clamping range
+            (:func:`entropy_tables`).
+    """
+
+    free_log_odds: float
+    clamp_min: float
+    clamp_max: float
+    table_step: float
+    hit_log_odds: np.ndarray
+    prior_loss: np.ndarray
+    entropy: np.ndarray
+    probability: np.ndarray
+
+
 @njit(cache=True, inline="always")
-def known_voxel_loss(
-    log_odds: float,
-    hit_log_odds: float,
-    free_log_odds: float,
-    clamp_min: float,
-    clamp_max: float,
-    entropy_table: np.ndarray,
-    probability_table: np.ndarray,
-) -> float:
+def tabulated_entropy(log_odds: float, tables: LossTables) -> float:
+    """H(L) in bits from the table, for L inside the clamping range."""
+    inverse_step = (len(tables.entropy) - 1) / (tables.clamp_max - tables.clamp_min)
+    return interpolate_table(tables.entropy, tables.clamp_min, inverse_step, log_odds)
+
+
+@njit(cache=True, inline="always")
+def known_voxel_loss(log_odds: float, hit_log_odds: float, tables: LossTables) -> float:
     """[P] eq. 13 of a voxel with log-odds ``log_odds`` whose endpoint hit would add
     ``hit_log_odds``: ``H(L) − H(clamp(L + p·hit + (1 − p)·free))`` in bits.
 
@@ -83,22 +110,50 @@ def known_voxel_loss(
     inside the clamping range, which is where a clamping map keeps every voxel; others are
     computed exactly.
     """
-    inverse_step = (len(entropy_table) - 1) / (clamp_max - clamp_min)
-    if clamp_min <= log_odds <= clamp_max:
-        p = interpolate_table(probability_table, clamp_min, inverse_step, log_odds)
-        before = interpolate_table(entropy_table, clamp_min, inverse_step, log_odds)
+    low, high = tables.clamp_min, tables.clamp_max
+    if low <= log_odds <= high:
+        inverse_step = (len(tables.entropy) - 1) / (high - low)
+        p = interpolate_table(tables.probability, low, inverse_step, log_odds)
+        before = interpolate_table(tables.entropy, low, inverse_step, log_odds)
     else:
         p = 1.0 / (1.0 + math.exp(-log_odds))
         before = log_odds_entropy_bits(log_odds)
-    after = min(max(log_odds + p * hit_log_odds + (1.0 - p) * free_log_odds, clamp_min), clamp_max)
-    return before - interpolate_table(entropy_table, clamp_min, inverse_step, after)
+    after = min(max(log_odds + p * hit_log_odds + (1.0 - p) * tables.free_log_odds, low), high)
+    return before - tabulated_entropy(after, tables)
+
+
+@njit(cache=True, inline="always")
+def voxel_loss(
+    log_odds: np.float32,
+    index: tuple[int, int, int],
+    start: np.ndarray,
+    grid_origin: np.ndarray,
+    resolution: float,
+    occluded_from: float,
+    tables: LossTables,
+) -> float:
+    """Eq. 13 of voxel ``index`` (i, j, k) with log-odds ``log_odds`` seen from ``start`` (3,),
+    at the range of its centre; 0 beyond ``occluded_from`` metres (the robot hides it)."""
+    i, j, k = index
+    dx = grid_origin[0] + (i + 0.5) * resolution - start[0]
+    dy = grid_origin[1] + (j + 0.5) * resolution - start[1]
+    dz = grid_origin[2] + (k + 0.5) * resolution - start[2]
+    distance = math.sqrt(dx * dx + dy * dy + dz * dz)
+    if distance > occluded_from:
+        return 0.0
+    row = min(int(distance / tables.table_step), len(tables.hit_log_odds) - 1)
+    if log_odds == 0.0:
+        return tables.prior_loss[row]
+    return known_voxel_loss(np.float64(log_odds), tables.hit_log_odds[row], tables)
 
 
 TABLE_STEP = 0.001  # m of range between entries of the sensor tables
 TABLE_RANGE = 12.0  # m covered by the sensor tables (beyond: the last entry)
 ENTROPY_TABLE_SIZE = 16_385  # samples of H(L) and σ(L) over the clamping range
 _TABLES: dict[SensorModel, tuple[NDArray[np.float64], NDArray[np.float64]]] = {}
+_LOSS_TABLES: dict[SensorModel, LossTables] = {}
 _ENTROPY_TABLES: dict[SensorModel, tuple[NDArray[np.float64], NDArray[np.float64]]] = {}
+_LOSS_TABLES: dict[SensorModel, LossTables] = {}
 
 
 def entropy_tables(model: SensorModel) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
@@ -145,3 +200,17 @@ def sensor_tables(model: SensorModel) -> tuple[NDArray[np.float64], NDArray[np.f
         )
         _TABLES[model] = (np.log(hit / (1.0 - hit)), prior_loss)
     return _TABLES[model]
+
+
+def loss_tables(model: SensorModel) -> LossTables:
+    """The :class:`LossTables` of ``model`` (built once per sensor model)."""
+    if model not in _LOSS_TABLES:
+        _LOSS_TABLES[model] = LossTables(
+            model.free_log_odds,
+            model.clamp_min_log_odds,
+            model.clamp_max_log_odds,
+            TABLE_STEP,
+            *sensor_tables(model),
+            *entropy_tables(model),
+        )
+    return _LOSS_TABLES[model]
