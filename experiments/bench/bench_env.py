@@ -42,13 +42,21 @@ def time_steps(config: dict[str, Any], n_steps: int) -> list[tuple[float, float,
     The first episode poses the robot anew every step; the second finds every pose in the ray
     caster's pose cache, as every episode after the first does in training.
     """
-    env = SensorSchedulingEnv(scene="ladder_scan", episode_length=n_steps + 1, **config)
+
+    def make() -> SensorSchedulingEnv:
+        return SensorSchedulingEnv(scene="ladder_scan", episode_length=n_steps + 1, **config)
+
+    # Compile / load the kernels on a throwaway env, so the timed one starts with no poses.
+    warm_up = make()
+    try:
+        warm_up.reset(seed=0)
+        warm_up.step(_actions(1, warm_up.n_cameras)[0])
+    finally:
+        warm_up.close()
+    env = make()
     model = env.model
     episodes = []
     try:
-        env.reset(seed=0)
-        env.step(_actions(1, env.n_cameras)[0])  # compile / load kernels outside the timing
-        model._world._robot_cache.clear()
         for _ in range(2):
             env.reset(seed=0)
             rng = np.random.default_rng(0)
