@@ -124,8 +124,3 @@ def sample_pixel_sets(
     count = max(1, round(fraction * n_pixels))
     highs = np.arange(n_pixels - count, n_pixels) + 1  # exclusive bounds of Floyd's draws
     return _floyd_subsets(n_pixels, rng.integers(0, highs, size=(n_sets, count)))
-
-
-def sample_pixels(n_pixels: int, fraction: float, rng: np.random.Generator) -> NDArray[np.int64]:
-    """Flat indices of ``max(1, round(fraction · n_pixels))`` distinct pixels, uniformly."""
-    return sample_pixel_sets(n_pixels, fraction, 1, rng)[0]

@@ -24,7 +24,6 @@ __all__ = [
     "TABLE_STEP",
     "entropy_tables",
     "expected_entropy_loss",
-    "interpolate_table",
     "known_voxel_loss",
     "loss_tables",
     "sensor_tables",
@@ -63,7 +62,7 @@ def expected_entropy_loss(
 
 
 @njit(cache=True, inline="always")
-def interpolate_table(table: np.ndarray, first: float, inverse_step: float, x: float) -> float:
+def _interpolate(table: np.ndarray, first: float, inverse_step: float, x: float) -> float:
     """Linear interpolation in a table sampled every ``1 / inverse_step`` from ``first``."""
     u = (x - first) * inverse_step
     i = min(int(u), len(table) - 2)
@@ -98,7 +97,7 @@ class LossTables(NamedTuple):
 def tabulated_entropy(log_odds: float, tables: LossTables) -> float:
     """H(L) in bits from the table, for L inside the clamping range."""
     inverse_step = (len(tables.entropy) - 1) / (tables.clamp_max - tables.clamp_min)
-    return interpolate_table(tables.entropy, tables.clamp_min, inverse_step, log_odds)
+    return _interpolate(tables.entropy, tables.clamp_min, inverse_step, log_odds)
 
 
 @njit(cache=True, inline="always")
@@ -113,8 +112,8 @@ def known_voxel_loss(log_odds: float, hit_log_odds: float, tables: LossTables) -
     low, high = tables.clamp_min, tables.clamp_max
     if low <= log_odds <= high:
         inverse_step = (len(tables.entropy) - 1) / (high - low)
-        p = interpolate_table(tables.probability, low, inverse_step, log_odds)
-        before = interpolate_table(tables.entropy, low, inverse_step, log_odds)
+        p = _interpolate(tables.probability, low, inverse_step, log_odds)
+        before = _interpolate(tables.entropy, low, inverse_step, log_odds)
     else:
         p = 1.0 / (1.0 + math.exp(-log_odds))
         before = log_odds_entropy_bits(log_odds)
