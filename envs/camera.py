@@ -99,6 +99,9 @@ class DepthFrame:
         (3,) optical centre in the world frame.
     rotation:
         (3, 3) camera -> world rotation.
+    intrinsics:
+        The camera's :class:`DepthCameraIntrinsics` (its pixel grid, for
+        :meth:`envs.occupancy.OccupancyMap.insert_depth_frame`).
     """
 
     depth: NDArray[np.float64]
@@ -106,6 +109,7 @@ class DepthFrame:
     points_world: NDArray[np.float64]
     origin: NDArray[np.float64]
     rotation: NDArray[np.float64]
+    intrinsics: DepthCameraIntrinsics
 
 
 class DepthCamera:
@@ -166,6 +170,7 @@ class DepthCamera:
             points_world=points_camera @ r.T + origin,
             origin=origin,
             rotation=r,
+            intrinsics=k,
         )
 
 

@@ -12,13 +12,19 @@ clamping. The map keeps its total entropy (bits) and surface count up to date in
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from envs import frame_insertion
 from envs.sensor_model import SensorModel, log_odds_entropy_bits
 from envs.voxel_kernels import BLOCK_SHIFT, apply_marks, finite_bounds, mark_cloud
+
+if TYPE_CHECKING:
+    from envs.camera import DepthFrame
 
 INVALID_POINT_POLICIES = ("skip", "raise")
 
@@ -89,6 +95,7 @@ class OccupancyMap:
         self._marks = np.zeros(n_voxels, dtype=np.uint8)
         self._block_shape = -(-shape // (1 << BLOCK_SHIFT))
         self._blocks = np.zeros(int(np.prod(self._block_shape)), dtype=np.uint8)
+        self._ray_buffers: dict[tuple[int, int], frame_insertion.RayBuffers] = {}
         self._entropy = float(n_voxels)
         self._surface = 0
 
@@ -191,6 +198,29 @@ class OccupancyMap:
             self._entropy, self._surface = self.recompute_metrics()
 
     # ----------------------------------------------------------------------------- updates
+    @property
+    def update_parameters(
+        self,
+    ) -> tuple[float, float, float, float, float, bool, float, float, float]:
+        """The sensor model as the update kernels take it: ``(free_log_odds, clamp_min,
+        clamp_max, occupied_threshold, free_from_prior_entropy_change, gaussian,
+        axial_noise_coefficient, fixed_hit_probability, clamp_max_probability)``, log-odds for
+        the first four, bits for the fifth (see :func:`envs.voxel_kernels.apply_update`)."""
+        model = self.sensor_model
+        low, high = model.clamp_min_log_odds, model.clamp_max_log_odds
+        free_from_prior = np.float64(np.float32(min(max(model.free_log_odds, low), high)))
+        return (
+            model.free_log_odds,
+            low,
+            high,
+            model.occupied_threshold_log_odds,
+            float(log_odds_entropy_bits(free_from_prior)) - 1.0,
+            model.gaussian,
+            model.axial_noise_coefficient,
+            model.fixed_hit_probability,
+            model.clamp_max,
+        )
+
     def insert_point_cloud(
         self, origin: ArrayLike, points: ArrayLike, invalid_points: str = "skip"
     ) -> InsertionResult:
@@ -242,19 +272,129 @@ class OccupancyMap:
             origin_arr,
             self.grid_origin,
             model.resolution,
-            model.free_log_odds,
-            model.clamp_min_log_odds,
-            model.clamp_max_log_odds,
-            model.occupied_threshold_log_odds,
-            model.gaussian,
-            model.axial_noise_coefficient,
-            model.fixed_hit_probability,
-            model.clamp_max,
+            self.update_parameters,
         )
         self._entropy += d_entropy
         self._surface += int(d_surface)
         return InsertionResult(
             n_points, n_skipped, int(n_free), int(n_hit), float(d_entropy), int(d_surface)
+        )
+
+    def insert_depth_frame(self, frame: DepthFrame) -> InsertionResult:
+        """Integrate a depth camera's frame: the same update as :meth:`insert_point_cloud` of
+        ``frame.points_world`` from ``frame.origin``, found voxel by voxel
+        (:mod:`envs.frame_insertion`) instead of ray by ray, ~10× faster for a full frame.
+
+        The two differ only where a ray passes exactly through a voxel edge: the ray walk then
+        also frees one side neighbour.
+
+        Args:
+            frame: a :class:`~envs.camera.DepthFrame`; its ``points_world`` must lie on the rays
+                of its valid (finite-depth) pixels, in row-major pixel order, as
+                :meth:`envs.camera.DepthCamera.render` makes them.
+        """
+        intrinsics = frame.intrinsics
+        height, width = intrinsics.height, intrinsics.width
+        depth = np.asarray(frame.depth)
+        if depth.shape != (height, width):
+            raise ValueError(f"frame.depth must have shape {(height, width)}, got {depth.shape}")
+        pixels = np.flatnonzero(np.isfinite(depth).reshape(-1))
+        points = np.ascontiguousarray(frame.points_world, dtype=np.float64)
+        if points.shape != (len(pixels), 3):
+            raise ValueError(
+                f"frame.points_world must have shape ({len(pixels)}, 3), one row per finite "
+                f"depth pixel, got {points.shape}"
+            )
+        origin = _as_point(frame.origin, "frame.origin")
+        rotation = np.ascontiguousarray(frame.rotation, dtype=np.float64)
+        if rotation.shape != (3, 3):
+            raise ValueError(f"frame.rotation must have shape (3, 3), got {rotation.shape}")
+        res = self.resolution
+        start = (origin - self.grid_origin) / res
+        if not len(points) or not np.all((start >= 0) & (start < self._shape_arr)):
+            # The voxel walk needs the optical centre inside the grid; the ray walk does not.
+            return self.insert_point_cloud(origin, points, invalid_points="raise")
+        focal = (float(intrinsics.fx), float(intrinsics.fy))
+        image_shape = (height, width)
+        buffers = self._ray_buffers.get(image_shape)
+        if buffers is None:
+            buffers = self._ray_buffers[image_shape] = frame_insertion.RayBuffers.allocate(
+                height, width
+            )
+        n = len(points)
+        bad_row = frame_insertion.trace_frame(
+            self._marks,
+            points,
+            pixels,
+            origin,
+            rotation,
+            focal,
+            image_shape,
+            self.grid_origin,
+            res,
+            self._shape_arr,
+            buffers,
+        )
+        if bad_row >= 0:
+            hit_voxels = buffers.hit_voxels[:n]
+            self._marks[hit_voxels[hit_voxels >= 0]] = 0
+            if not np.all(np.isfinite(points[bad_row])):
+                raise ValueError(f"frame.points_world row {bad_row} is not finite")
+            raise ValueError(
+                f"frame.points_world row {bad_row} does not lie on the ray of its pixel "
+                f"{divmod(int(pixels[bad_row]), width)} (row, column); insert_point_cloud "
+                "takes any cloud"
+            )
+        # A voxel reaching within NEAR_DEPTH of the image plane holds no point farther along
+        # its ray than this (grid units): its depth extent over the most oblique pixel ray.
+        depth_extent = float(np.sum(np.abs(rotation[:, 2])))
+        slopes = ((width / 2 - 0.5) / focal[0], (height / 2 - 0.5) / focal[1])
+        near = (frame_insertion.NEAR_DEPTH + depth_extent) * math.hypot(1.0, *slopes) + 0.5
+        frame_insertion.walk_near(self._marks, start, buffers.rays, pixels, near, self._shape_arr)
+        box = self._touched_box(
+            origin, buffers.bounds[:, 0].min(axis=0), buffers.bounds[:, 1].max(axis=0)
+        )
+        update = self.update_parameters
+        far = frame_insertion.free_frustum_voxels(
+            self._log_odds,
+            self._marks,
+            self._blocks,
+            self._block_shape,
+            box[0],
+            box[1],
+            self._shape_arr,
+            start,
+            rotation,
+            focal,
+            image_shape,
+            buffers,
+            origin,
+            self.grid_origin,
+            res,
+            update,
+        )
+        centre = np.floor(start).astype(np.int64)
+        reach = math.ceil(near) + 2
+        last = self._shape_arr - 1
+        close = frame_insertion.settle_near(
+            self._log_odds,
+            self._marks,
+            self._blocks,
+            self._block_shape,
+            np.clip(centre - reach, 0, last),
+            np.clip(centre + reach, 0, last),
+            self._shape_arr,
+            origin,
+            self.grid_origin,
+            res,
+            update,
+        )
+        d_entropy = float(far[0] + close[0])
+        d_surface = int(far[1] + close[1])
+        self._entropy += d_entropy
+        self._surface += d_surface
+        return InsertionResult(
+            n, 0, int(far[2] + close[2]), int(far[3] + close[3]), d_entropy, d_surface
         )
 
     def _touched_box(

@@ -268,6 +268,60 @@ def mark_cloud(
             marks[flat] = HIT
 
 
+@njit(cache=True, inline="always")
+def hit_log_odds(index, origin, grid_origin, resolution, update):  # noqa: ANN001, ANN201
+    """Log-odds increment of an endpoint voxel at ``index`` (i, j, k): the inverse-sensor
+    probability at its centre's range from ``origin`` (world, metres); ``update`` as in
+    :func:`apply_update`."""
+    cx = grid_origin[0] + (index[0] + 0.5) * resolution - origin[0]
+    cy = grid_origin[1] + (index[1] + 0.5) * resolution - origin[1]
+    cz = grid_origin[2] + (index[2] + 0.5) * resolution - origin[2]
+    _, _, _, _, _, gaussian, axial_noise, fixed_hit, clamp_max_probability = update
+    p_hit = endpoint_hit_probability(
+        math.sqrt(cx * cx + cy * cy + cz * cz),
+        resolution,
+        axial_noise,
+        gaussian,
+        fixed_hit,
+        clamp_max_probability,
+    )
+    return math.log(p_hit / (1.0 - p_hit))
+
+
+@njit(cache=True, inline="always")
+def apply_update(log_odds, blocks, block_shape, flat, index, increment, free, update):  # noqa: ANN001, ANN201
+    """Add ``increment`` to voxel ``flat`` at ``index`` (i, j, k) with clamping, flag its block,
+    and return the ``(entropy change in bits, surface count change)``.
+
+    ``update`` is the tuple ``(free_log_odds, clamp_min, clamp_max, occupied_threshold,
+    free_from_prior_entropy_change, gaussian, axial_noise_coefficient, fixed_hit_probability,
+    clamp_max_probability)`` (log-odds for the first four, bits for the fifth), see
+    :meth:`envs.occupancy.OccupancyMap.update_parameters`; ``free`` says the increment is the
+    free update.
+    """
+    old32 = log_odds[flat]
+    stored = np.float32(min(max(np.float64(old32) + increment, update[1]), update[2]))
+    log_odds[flat] = stored
+    i, j, k = index
+    block = ((i >> BLOCK_SHIFT) * block_shape[1] + (j >> BLOCK_SHIFT)) * block_shape[2] + (
+        k >> BLOCK_SHIFT
+    )
+    # Reading first: threads updating neighbouring voxels would otherwise keep stealing the
+    # cache line of a block byte that is already set.
+    if blocks[block] == 0:
+        blocks[block] = 1
+    if old32 == 0.0 and free:
+        # The commonest update (a free update of a voxel at the prior) has a constant
+        # entropy change.
+        d_entropy = update[4]
+    else:
+        old_entropy = 1.0 if old32 == 0.0 else log_odds_entropy_bits(np.float64(old32))
+        d_entropy = log_odds_entropy_bits(np.float64(stored)) - old_entropy
+    # Compared in float32, the precision the grid stores, so P = P_occ exactly counts.
+    threshold32 = np.float32(update[3])
+    return d_entropy, int(stored >= threshold32) - int(old32 >= threshold32)
+
+
 @njit(cache=True, parallel=True)
 def apply_marks(
     log_odds: np.ndarray,
@@ -280,14 +334,7 @@ def apply_marks(
     origin: np.ndarray,
     grid_origin: np.ndarray,
     resolution: float,
-    free_log_odds: float,
-    clamp_min: float,
-    clamp_max: float,
-    occupied_threshold: float,
-    gaussian: bool,
-    axial_noise_coefficient: float,
-    fixed_hit_probability: float,
-    clamp_max_probability: float,
+    update: tuple,
 ) -> tuple[float, int, int, int]:
     """Pass two: apply each marked voxel's update once, clear its mark and flag its block.
 
@@ -295,17 +342,12 @@ def apply_marks(
     ``block_shape`` (3,); every block holding an updated voxel is set to 1.
 
     ``box_min``/``box_max`` (inclusive voxel indices) bound every marked voxel. A hit voxel's
-    inverse-sensor probability is evaluated at its centre's range from ``origin``. Log-odds
-    arrays hold float32 values; ``occupied_threshold`` is in log-odds.
+    inverse-sensor probability is evaluated at its centre's range from ``origin``; ``update``
+    as in :func:`apply_update`.
 
     Returns:
         ``(entropy_change_bits, surface_change, n_free_updates, n_hit_updates)``.
     """
-    # Compared in float32, the precision the grid stores, so P = P_occ exactly counts.
-    threshold32 = np.float32(occupied_threshold)
-    free_from_prior_entropy = log_odds_entropy_bits(
-        np.float64(np.float32(min(max(free_log_odds, clamp_min), clamp_max)))
-    )
     # One partial entropy sum per x-slab, added up in slab order afterwards: a parallel float
     # reduction would depend on how the threads split the work, and break determinism.
     slab_entropy = np.zeros(box_max[0] - box_min[0] + 1)
@@ -324,40 +366,16 @@ def apply_marks(
                 if mark == UNMARKED:
                     continue
                 marks[flat] = UNMARKED
-                old32 = log_odds[flat]
-                old = np.float64(old32)
                 if mark == HIT:
-                    cx = grid_origin[0] + (i + 0.5) * resolution - origin[0]
-                    cy = grid_origin[1] + (j + 0.5) * resolution - origin[1]
-                    cz = grid_origin[2] + (k + 0.5) * resolution - origin[2]
-                    p_hit = endpoint_hit_probability(
-                        math.sqrt(cx * cx + cy * cy + cz * cz),
-                        resolution,
-                        axial_noise_coefficient,
-                        gaussian,
-                        fixed_hit_probability,
-                        clamp_max_probability,
-                    )
-                    new = old + math.log(p_hit / (1.0 - p_hit))
+                    increment = hit_log_odds((i, j, k), origin, grid_origin, resolution, update)
                     n_hit += 1
                 else:
-                    new = old + free_log_odds
+                    increment = update[0]
                     n_free += 1
-                new = min(max(new, clamp_min), clamp_max)
-                stored = np.float32(new)
-                log_odds[flat] = stored
-                # Threads on neighbouring slabs may store the same 1 into one block byte.
-                blocks[
-                    ((i >> BLOCK_SHIFT) * block_shape[1] + (j >> BLOCK_SHIFT)) * block_shape[2]
-                    + (k >> BLOCK_SHIFT)
-                ] = 1
-                if old32 == 0.0 and mark == FREE:
-                    # The commonest update (a free update of a voxel at the prior) has a
-                    # constant entropy change.
-                    d_entropy += free_from_prior_entropy - 1.0
-                else:
-                    old_entropy = 1.0 if old32 == 0.0 else log_odds_entropy_bits(old)
-                    d_entropy += log_odds_entropy_bits(np.float64(stored)) - old_entropy
-                d_surface += int(stored >= threshold32) - int(old32 >= threshold32)
+                de, ds = apply_update(
+                    log_odds, blocks, block_shape, flat, (i, j, k), increment, mark == FREE, update
+                )
+                d_entropy += de
+                d_surface += ds
         slab_entropy[i - box_min[0]] = d_entropy
     return np.sum(slab_entropy), d_surface, n_free, n_hit

@@ -89,14 +89,14 @@ def run(scene_name: str, design: str | None, seed: int, out: Path) -> dict[str, 
         rng = np.random.default_rng(seed)
         # Compile the kernels once outside the timed loop (numba caches them on disk after).
         warm_up = rig.render(0, rays, noise=False)
-        OccupancyMap(size=1.0).insert_point_cloud(warm_up.origin, warm_up.points_world)
+        OccupancyMap(center=warm_up.origin, size=1.0).insert_depth_frame(warm_up)
         rows, frames = [], []
         render_time = insert_time = 0.0
         for k, sensor in enumerate(rig.design.sensors):
             t0 = time.perf_counter()
             frame = rig.render(k, rays, rng=rng, noise=True)
             t1 = time.perf_counter()
-            result = grid.insert_point_cloud(frame.origin, frame.points_world)
+            result = grid.insert_depth_frame(frame)
             t2 = time.perf_counter()
             render_time += t1 - t0
             insert_time += t2 - t1

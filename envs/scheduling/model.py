@@ -181,7 +181,7 @@ class SchedulingModel:
         return self.rig.render(k, self._world, rng=rng if noise else None, noise=noise)
 
     def insert(self, frame: DepthFrame) -> InsertionResult:
-        return self.grid.insert_point_cloud(frame.origin, frame.points_world)
+        return self.grid.insert_depth_frame(frame)
 
     def object_seen_fraction(self) -> float:
         """Share of the object-of-interest voxels with P ≥ P_occ (0 without an object)."""
