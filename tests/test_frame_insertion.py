@@ -76,7 +76,9 @@ def _assert_same_map(a: OccupancyMap, b: OccupancyMap) -> None:
 @pytest.mark.parametrize("endpoint_model", ["gaussian", "fixed"])
 def test_full_pico_flexx_frame_equals_the_ray_walk(endpoint_model: str) -> None:
     position = np.array([-1.2, 0.3, 0.2])
-    frame = _frame(tuple(position), look_at(position, (1.5, -0.4, -0.5)), DepthCameraIntrinsics(), 0)
+    frame = _frame(
+        tuple(position), look_at(position, (1.5, -0.4, -0.5)), DepthCameraIntrinsics(), 0
+    )
     assert len(frame.points_world) > 30_000
     a, b = _maps([frame], SensorModel(endpoint_model=endpoint_model), position, 15.0)
     _assert_same_map(a, b)
