@@ -28,7 +28,7 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit, prange
 
-from envs.voxel_kernels import FREE, HIT, UNMARKED, apply_update, hit_log_odds
+from envs.voxel_kernels import HIT, UNMARKED, apply_update, hit_log_odds
 
 NEAR_DEPTH = 0.1  # grid units: a voxel is projected when all its corners lie this far in front
 TILE_SHIFT = 3  # ray-length tiles of 8 × 8 pixels
@@ -36,6 +36,7 @@ PIXEL_TOLERANCE = 1e-3  # pixels: how far a point may project from its own pixel
 N_TASKS = 64  # parallel tasks of the frustum pass; fixed, so sums add up in a fixed order
 RAY_RECORD = 8  # floats per pixel in RayBuffers.rays
 LENGTH = 6  # where a record keeps the segment length
+SETTLED = np.uint8(3)  # mark of a near voxel already updated by settle_near
 _SLACK = 1e-9  # keeps the per-column interval bounds conservative under rounding
 
 
@@ -50,15 +51,19 @@ class RayBuffers(NamedTuple):
         hit_voxels: (H·W,) flat index of each point's voxel, -1 outside the grid (by point).
         tiles: (ceil(H/8), ceil(W/8)) longest segment per 8 × 8 pixel tile, -1 if none.
         bounds: (ceil(H/8), 2, 3) min/max world point per tile row of the image.
+        near: (B, B, B) uint8 over the box of voxels centred on the optical centre's voxel
+            (``B = 2·near_reach(...) + 1``): 1 where a ray's first voxels passed
+            (:func:`trace_frame`); all 0 between frames.
     """
 
     rays: np.ndarray
     hit_voxels: np.ndarray
     tiles: np.ndarray
     bounds: np.ndarray
+    near: np.ndarray
 
     @classmethod
-    def allocate(cls, height: int, width: int) -> RayBuffers:
+    def allocate(cls, height: int, width: int, near_box: int) -> RayBuffers:
         tile_rows = -(-height // (1 << TILE_SHIFT))
         tile_columns = -(-width // (1 << TILE_SHIFT))
         return cls(
@@ -66,7 +71,23 @@ class RayBuffers(NamedTuple):
             np.empty(height * width, np.int64),
             np.empty((tile_rows, tile_columns)),
             np.empty((tile_rows, 2, 3)),
+            np.zeros((near_box, near_box, near_box), np.uint8),
         )
+
+
+def near_length(height: int, width: int, fx: float, fy: float) -> float:
+    """Grid units along its ray past which no point of a voxel reaching within ``NEAR_DEPTH``
+    of the image plane lies: that voxel's depth extent (at most √3) over the most oblique
+    pixel ray, plus a margin."""
+    slope_x = (width / 2 - 0.5) / fx
+    slope_y = (height / 2 - 0.5) / fy
+    return (NEAR_DEPTH + math.sqrt(3.0)) * math.hypot(1.0, slope_x, slope_y) + 0.5
+
+
+def near_reach(length: float) -> int:
+    """Voxels from the optical centre's voxel (per axis) that a walk of ``length`` grid units
+    can reach; the near box is ``2·reach + 1`` voxels wide."""
+    return math.ceil(length) + 2
 
 
 @njit(cache=True, parallel=True)
@@ -81,9 +102,12 @@ def trace_frame(
     grid_origin: np.ndarray,
     resolution: float,
     shape: np.ndarray,
+    near_length: float,
     buffers: RayBuffers,
 ) -> int:
-    """Fill ``buffers`` for a frame's rays and mark every endpoint voxel in the grid HIT.
+    """Fill ``buffers`` for a frame's rays, mark every endpoint voxel in the grid HIT and, in
+    ``buffers.near``, every voxel each ray passes through in its first ``near_length`` grid
+    units (the whole ray when shorter).
 
     Args:
         marks: the map's flat uint8 mark grid.
@@ -96,15 +120,20 @@ def trace_frame(
         The first row whose point is not finite, does not project onto its pixel within
         ``PIXEL_TOLERANCE`` or lies behind the camera; -1 if none.
 
-    Segments are computed as :func:`envs.voxel_kernels.walk_setup` does.
+    Segments are computed as :func:`envs.voxel_kernels.walk_setup` does. All rays leave the
+    optical centre's voxel, so their first voxels are walked without clipping or division.
+    Threads only ever store HIT into ``marks`` and 1 into ``buffers.near``, so overlapping
+    stores agree.
     """
     n = points.shape[0]
     height, width = image_shape
-    rays, hit_voxels, tiles, bounds = buffers
+    rays, hit_voxels, tiles, bounds, near = buffers
     tile = 1 << TILE_SHIFT
     n_tile_rows = tiles.shape[0]
     first_bad = np.full(n_tile_rows, n, np.int64)
     start = (origin - grid_origin) / resolution
+    first = (int(math.floor(start[0])), int(math.floor(start[1])), int(math.floor(start[2])))
+    reach = (near.shape[0] - 1) // 2
     # Each tile row of the image is one task: its points are contiguous and its tiles its own.
     ranges = np.searchsorted(pixels, np.arange(n_tile_rows + 1) * (tile * width))
     for tile_row in prange(n_tile_rows):
@@ -158,15 +187,17 @@ def trace_frame(
             off_y = focal[1] * cy + (height / 2 - 0.5 - row) * cz
             if not (cz > 0.0 and abs(off_x) <= slack and abs(off_y) <= slack):
                 first_bad[tile_row] = min(first_bad[tile_row], r)
+            stop = min(1.0, near_length / length) if length > 0.0 else 0.0
+            _walk_first_voxels(near, reach, first, start, rays, p, stop, shape)
     bad = first_bad.min() if n_tile_rows else n
     return -1 if bad >= n else bad
 
 
 @njit(cache=True, inline="always")
-def _walk_first_voxels(marks, first, start, rays, p, stop, shape) -> None:  # noqa: ANN001
-    """Mark FREE (unless marked) the voxels the segment of pixel ``p`` passes through for
-    parameters in ``[0, stop)`` (1 = its endpoint), starting in voxel ``first`` (i, j, k) and
-    leaving the walk when it leaves the grid."""
+def _walk_first_voxels(near, reach, first, start, rays, p, stop, shape) -> None:  # noqa: ANN001
+    """Set ``near`` (the box of ``2·reach + 1`` voxels centred on voxel ``first``) to 1 at the
+    voxels the segment of pixel ``p`` passes through for parameters in ``[0, stop)`` (1 = its
+    endpoint), starting in ``first`` (i, j, k) and leaving the walk when it leaves the grid."""
     i, j, k = first
     tx = ty = tz = np.inf
     if rays[p, 0] != 0.0:
@@ -176,9 +207,9 @@ def _walk_first_voxels(marks, first, start, rays, p, stop, shape) -> None:  # no
     if rays[p, 2] != 0.0:
         tz = ((k + 1 if rays[p, 2] > 0.0 else k) - start[2]) * rays[p, 5]
     while True:
-        flat = (i * shape[1] + j) * shape[2] + k
-        if marks[flat] == UNMARKED:
-            marks[flat] = FREE
+        a, b, c = i - first[0] + reach, j - first[1] + reach, k - first[2] + reach
+        if near[a, b, c] == 0:
+            near[a, b, c] = 1
         if tx <= ty and tx <= tz:
             if tx >= stop:
                 return
@@ -200,33 +231,6 @@ def _walk_first_voxels(marks, first, start, rays, p, stop, shape) -> None:  # no
             tz += abs(rays[p, 5])
             if k < 0 or k >= shape[2]:
                 return
-
-
-@njit(cache=True, parallel=True)
-def walk_near(
-    marks: np.ndarray,
-    start: np.ndarray,
-    rays: np.ndarray,
-    pixels: np.ndarray,
-    near_length: float,
-    shape: np.ndarray,
-) -> None:
-    """Mark FREE (unless marked) every voxel the ray of each pixel in ``pixels`` passes
-    through in its first ``near_length`` grid units (the whole ray when shorter). ``start``
-    (3,): the optical centre in grid units, inside the grid; ``rays`` from
-    :func:`trace_frame`.
-
-    All rays leave the optical centre's voxel, so the walk needs no clipping and no division.
-    """
-    first = (int(math.floor(start[0])), int(math.floor(start[1])), int(math.floor(start[2])))
-    n = pixels.shape[0]
-    n_chunks = min(n, N_TASKS)
-    for chunk in prange(n_chunks):
-        for r in range(chunk * n // n_chunks, (chunk + 1) * n // n_chunks):
-            p = pixels[r]
-            length = rays[p, LENGTH]
-            stop = min(1.0, near_length / length) if length > 0.0 else 0.0
-            _walk_first_voxels(marks, first, start, rays, p, stop, shape)
 
 
 @njit(cache=True, inline="always")
@@ -291,6 +295,24 @@ def _pixel_range(low, high, inv_near, inv_far, focal, centre, size):  # noqa: AN
 
 
 @njit(cache=True)
+def _segment_box(bounds, start, grid_origin, resolution, shape):  # noqa: ANN001, ANN202
+    """Inclusive voxel-index box (two (3,) arrays) of the optical centre (``start``, grid
+    units, inside the grid) and every point (``bounds`` of :class:`RayBuffers`), clipped to
+    the grid: it holds every segment."""
+    box_min = np.empty(3, np.int64)
+    box_max = np.empty(3, np.int64)
+    for a in range(3):
+        low = start[a]
+        high = start[a]
+        for row in range(bounds.shape[0]):
+            low = min(low, (bounds[row, 0, a] - grid_origin[a]) / resolution)
+            high = max(high, (bounds[row, 1, a] - grid_origin[a]) / resolution)
+        box_min[a] = min(max(int(math.floor(low)), 0), shape[a] - 1)
+        box_max[a] = min(max(int(math.floor(high)), 0), shape[a] - 1)
+    return box_min, box_max
+
+
+@njit(cache=True)
 def _longest(tiles: np.ndarray) -> float:
     """The longest segment of the frame (its tiles' maximum), serially."""
     longest = -1.0
@@ -338,8 +360,6 @@ def free_frustum_voxels(
     marks: np.ndarray,
     blocks: np.ndarray,
     block_shape: np.ndarray,
-    box_min: np.ndarray,
-    box_max: np.ndarray,
     shape: np.ndarray,
     start: np.ndarray,
     rotation: np.ndarray,
@@ -353,11 +373,9 @@ def free_frustum_voxels(
 ) -> tuple[float, int, int, int]:
     """Apply the occupied update to every HIT voxel and the free update to every unmarked
     voxel that a frame's ray enters, among the voxels whose corners all lie at least
-    ``NEAR_DEPTH`` in front of the camera; FREE marks (:func:`walk_near`) are left to
-    :func:`settle_near`.
+    ``NEAR_DEPTH`` in front of the camera; SETTLED voxels (:func:`settle_near`) are skipped.
 
     Args:
-        box_min, box_max: (3,) inclusive voxel-index box holding every segment.
         start: (3,) optical centre in grid units; rotation: (3, 3) camera → world.
         buffers: filled by :func:`trace_frame` for the frame.
         origin: (3,) optical centre (m), grid_origin (3,) and resolution (m) of the map.
@@ -366,7 +384,7 @@ def free_frustum_voxels(
     Returns:
         ``(entropy_change_bits, surface_change, n_free_updates, n_hit_updates)``.
     """
-    rays, _, tiles, _ = buffers
+    rays, tiles = buffers.rays, buffers.tiles
     height, width = image_shape
     fx, fy = focal
     centre_x = width / 2 - 0.5
@@ -387,6 +405,7 @@ def free_frustum_voxels(
     extent_z = _box_extent(axes, np.array([0.0, 0.0, 1.0]))
     max_length = _longest(tiles)
     half_diagonal = 0.5 * (axes[0] + axes[1] + axes[2])
+    box_min, box_max = _segment_box(buffers.bounds, start, grid_origin, resolution, shape)
     n_y = box_max[1] - box_min[1] + 1
     n_columns = (box_max[0] - box_min[0] + 1) * n_y
     # Columns are dealt out round-robin to a fixed number of tasks: the frustum widens with
@@ -441,7 +460,7 @@ def free_frustum_voxels(
                     d_surface += ds
                     n_hit += 1
                     continue
-                if mark == FREE:
+                if mark != UNMARKED:  # SETTLED
                     continue
                 mx = mx0 + k * axes[2, 0]
                 my = my0 + k * axes[2, 1]
@@ -512,27 +531,41 @@ def settle_near(
     marks: np.ndarray,
     blocks: np.ndarray,
     block_shape: np.ndarray,
-    box_min: np.ndarray,
-    box_max: np.ndarray,
+    near: np.ndarray,
+    start: np.ndarray,
     shape: np.ndarray,
     origin: np.ndarray,
     grid_origin: np.ndarray,
     resolution: float,
     update: tuple,
+    discard: bool,
 ) -> tuple[float, int, int, int]:
-    """Apply and clear the marks left in the small box around the optical centre after
-    :func:`free_frustum_voxels`: FREE from :func:`walk_near`, HIT where the frustum pass does
-    not reach. Returns ``(entropy_change_bits, surface_change, n_free, n_hit)``."""
+    """Update the voxels of the near box (``near``, centred on the voxel of ``start``, the
+    optical centre in grid units) before :func:`free_frustum_voxels` runs: HIT voxels get the
+    occupied update, voxels a ray's first steps passed the free update; both are marked
+    SETTLED (:func:`clear_settled` clears them) and ``near`` is cleared. With ``discard``
+    nothing is updated or marked: a rejected frame leaves no trace.
+
+    Returns ``(entropy_change_bits, surface_change, n_free, n_hit)``.
+    """
+    reach = (near.shape[0] - 1) // 2
+    first = (int(math.floor(start[0])), int(math.floor(start[1])), int(math.floor(start[2])))
     d_entropy = 0.0
     d_surface = 0
     n_free = 0
     n_hit = 0
-    for i in range(box_min[0], box_max[0] + 1):
-        for j in range(box_min[1], box_max[1] + 1):
-            for k in range(box_min[2], box_max[2] + 1):
+    for a in range(near.shape[0]):
+        i = first[0] - reach + a
+        for b in range(near.shape[1]):
+            j = first[1] - reach + b
+            for c in range(near.shape[2]):
+                k = first[2] - reach + c
+                passed = near[a, b, c] == 1
+                near[a, b, c] = 0
+                if discard or not (0 <= i < shape[0] and 0 <= j < shape[1] and 0 <= k < shape[2]):
+                    continue
                 flat = (i * shape[1] + j) * shape[2] + k
-                mark = marks[flat]
-                if mark == HIT:
+                if marks[flat] == HIT:
                     de, ds = _apply_hit(
                         log_odds,
                         marks,
@@ -546,14 +579,26 @@ def settle_near(
                         update,
                     )
                     n_hit += 1
-                elif mark == FREE:
-                    marks[flat] = UNMARKED
+                elif passed:
                     de, ds = apply_update(
                         log_odds, blocks, block_shape, flat, (i, j, k), update[0], True, update
                     )
                     n_free += 1
                 else:
                     continue
+                marks[flat] = SETTLED
                 d_entropy += de
                 d_surface += ds
     return d_entropy, d_surface, n_free, n_hit
+
+
+@njit(cache=True)
+def clear_settled(marks: np.ndarray, reach: int, start: np.ndarray, shape: np.ndarray) -> None:
+    """Clear the SETTLED marks of the near box (``2·reach + 1`` voxels around ``start``)."""
+    first = (int(math.floor(start[0])), int(math.floor(start[1])), int(math.floor(start[2])))
+    for i in range(max(first[0] - reach, 0), min(first[0] + reach + 1, shape[0])):
+        for j in range(max(first[1] - reach, 0), min(first[1] + reach + 1, shape[1])):
+            for k in range(max(first[2] - reach, 0), min(first[2] + reach + 1, shape[2])):
+                flat = (i * shape[1] + j) * shape[2] + k
+                if marks[flat] == SETTLED:
+                    marks[flat] = UNMARKED

@@ -12,7 +12,6 @@ clamping. The map keeps its total entropy (bits) and surface count up to date in
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -95,7 +94,8 @@ class OccupancyMap:
         self._marks = np.zeros(n_voxels, dtype=np.uint8)
         self._block_shape = -(-shape // (1 << BLOCK_SHIFT))
         self._blocks = np.zeros(int(np.prod(self._block_shape)), dtype=np.uint8)
-        self._ray_buffers: dict[tuple[int, int], frame_insertion.RayBuffers] = {}
+        self._ray_buffers: dict[tuple, frame_insertion.RayBuffers] = {}
+        self._update = self._compute_update_parameters()
         self._entropy = float(n_voxels)
         self._surface = 0
 
@@ -206,6 +206,12 @@ class OccupancyMap:
         clamp_max, occupied_threshold, free_from_prior_entropy_change, gaussian,
         axial_noise_coefficient, fixed_hit_probability, clamp_max_probability)``, log-odds for
         the first four, bits for the fifth (see :func:`envs.voxel_kernels.apply_update`)."""
+        return self._update
+
+    def _compute_update_parameters(
+        self,
+    ) -> tuple[float, float, float, float, float, bool, float, float, float]:
+        """:attr:`update_parameters` of the (frozen) sensor model, computed once."""
         model = self.sensor_model
         low, high = model.clamp_min_log_odds, model.clamp_max_log_odds
         free_from_prior = np.float64(np.float32(min(max(model.free_log_odds, low), high)))
@@ -272,7 +278,7 @@ class OccupancyMap:
             origin_arr,
             self.grid_origin,
             model.resolution,
-            self.update_parameters,
+            self._update,
         )
         self._entropy += d_entropy
         self._surface += int(d_surface)
@@ -316,12 +322,14 @@ class OccupancyMap:
             return self.insert_point_cloud(origin, points, invalid_points="raise")
         focal = (float(intrinsics.fx), float(intrinsics.fy))
         image_shape = (height, width)
-        buffers = self._ray_buffers.get(image_shape)
+        near = frame_insertion.near_length(height, width, *focal)
+        reach = frame_insertion.near_reach(near)
+        buffers = self._ray_buffers.get((image_shape, focal))
         if buffers is None:
-            buffers = self._ray_buffers[image_shape] = frame_insertion.RayBuffers.allocate(
-                height, width
-            )
+            buffers = frame_insertion.RayBuffers.allocate(height, width, 2 * reach + 1)
+            self._ray_buffers[(image_shape, focal)] = buffers
         n = len(points)
+        update = self._update
         bad_row = frame_insertion.trace_frame(
             self._marks,
             points,
@@ -333,7 +341,22 @@ class OccupancyMap:
             self.grid_origin,
             res,
             self._shape_arr,
+            near,
             buffers,
+        )
+        close = frame_insertion.settle_near(
+            self._log_odds,
+            self._marks,
+            self._blocks,
+            self._block_shape,
+            buffers.near,
+            start,
+            self._shape_arr,
+            origin,
+            self.grid_origin,
+            res,
+            update,
+            bad_row >= 0,
         )
         if bad_row >= 0:
             hit_voxels = buffers.hit_voxels[:n]
@@ -345,23 +368,11 @@ class OccupancyMap:
                 f"{divmod(int(pixels[bad_row]), width)} (row, column); insert_point_cloud "
                 "takes any cloud"
             )
-        # A voxel reaching within NEAR_DEPTH of the image plane holds no point farther along
-        # its ray than this (grid units): its depth extent over the most oblique pixel ray.
-        depth_extent = float(np.sum(np.abs(rotation[:, 2])))
-        slopes = ((width / 2 - 0.5) / focal[0], (height / 2 - 0.5) / focal[1])
-        near = (frame_insertion.NEAR_DEPTH + depth_extent) * math.hypot(1.0, *slopes) + 0.5
-        frame_insertion.walk_near(self._marks, start, buffers.rays, pixels, near, self._shape_arr)
-        box = self._touched_box(
-            origin, buffers.bounds[:, 0].min(axis=0), buffers.bounds[:, 1].max(axis=0)
-        )
-        update = self.update_parameters
         far = frame_insertion.free_frustum_voxels(
             self._log_odds,
             self._marks,
             self._blocks,
             self._block_shape,
-            box[0],
-            box[1],
             self._shape_arr,
             start,
             rotation,
@@ -373,22 +384,7 @@ class OccupancyMap:
             res,
             update,
         )
-        centre = np.floor(start).astype(np.int64)
-        reach = math.ceil(near) + 2
-        last = self._shape_arr - 1
-        close = frame_insertion.settle_near(
-            self._log_odds,
-            self._marks,
-            self._blocks,
-            self._block_shape,
-            np.clip(centre - reach, 0, last),
-            np.clip(centre + reach, 0, last),
-            self._shape_arr,
-            origin,
-            self.grid_origin,
-            res,
-            update,
-        )
+        frame_insertion.clear_settled(self._marks, reach, start, self._shape_arr)
         d_entropy = float(far[0] + close[0])
         d_surface = int(far[1] + close[1])
         self._entropy += d_entropy
