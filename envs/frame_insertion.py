@@ -33,6 +33,7 @@ from envs.voxel_kernels import HIT, UNMARKED, apply_update, hit_log_odds
 NEAR_DEPTH = 0.1  # grid units: a voxel is projected when all its corners lie this far in front
 TILE_SHIFT = 3  # ray-length tiles of 8 × 8 pixels
 PIXEL_TOLERANCE = 1e-3  # pixels: how far a point may project from its own pixel centre
+COLUMN_RUN = 16  # consecutive voxel columns per run of the frustum pass
 N_TASKS = 64  # parallel tasks of the frustum pass; fixed, so sums add up in a fixed order
 RAY_RECORD = 8  # floats per pixel in RayBuffers.rays
 LENGTH = 6  # where a record keeps the segment length
@@ -75,13 +76,16 @@ class RayBuffers(NamedTuple):
         )
 
 
-def near_length(height: int, width: int, fx: float, fy: float) -> float:
+def near_length(
+    height: int, width: int, fx: float, fy: float, depth_extent: float = math.sqrt(3.0)
+) -> float:
     """Grid units along its ray past which no point of a voxel reaching within ``NEAR_DEPTH``
-    of the image plane lies: that voxel's depth extent (at most √3) over the most oblique
-    pixel ray, plus a margin."""
+    of the image plane lies: ``NEAR_DEPTH`` plus the voxel's ``depth_extent`` (its extent
+    along the optical axis, ``Σ_a |R[a, 2]|`` for rotation R, at most √3), over the most
+    oblique pixel ray, plus a margin for rounding."""
     slope_x = (width / 2 - 0.5) / fx
     slope_y = (height / 2 - 0.5) / fy
-    return (NEAR_DEPTH + math.sqrt(3.0)) * math.hypot(1.0, slope_x, slope_y) + 0.5
+    return (NEAR_DEPTH + depth_extent) * math.hypot(1.0, slope_x, slope_y) + 0.01
 
 
 def near_reach(length: float) -> int:
@@ -140,8 +144,8 @@ def trace_frame(
         for p in range(tile_row * tile * width, min(height, (tile_row + 1) * tile) * width):
             rays[p, LENGTH] = -1.0
         tiles[tile_row] = -1.0
-        bounds[tile_row, 0] = np.inf
-        bounds[tile_row, 1] = -np.inf
+        low_x = low_y = low_z = np.inf
+        high_x = high_y = high_z = -np.inf
         for r in range(ranges[tile_row], ranges[tile_row + 1]):
             if not (
                 np.isfinite(points[r, 0])
@@ -155,9 +159,10 @@ def trace_frame(
             flat = 0
             inside = True
             length2 = 0.0
+            low_x, high_x = min(low_x, points[r, 0]), max(high_x, points[r, 0])
+            low_y, high_y = min(low_y, points[r, 1]), max(high_y, points[r, 1])
+            low_z, high_z = min(low_z, points[r, 2]), max(high_z, points[r, 2])
             for a in range(3):
-                bounds[tile_row, 0, a] = min(bounds[tile_row, 0, a], points[r, a])
-                bounds[tile_row, 1, a] = max(bounds[tile_row, 1, a], points[r, a])
                 end = (points[r, a] - grid_origin[a]) / resolution
                 d = end - start[a]
                 rays[p, a] = d
@@ -189,6 +194,12 @@ def trace_frame(
                 first_bad[tile_row] = min(first_bad[tile_row], r)
             stop = min(1.0, near_length / length) if length > 0.0 else 0.0
             _walk_first_voxels(near, reach, first, start, rays, p, stop, shape)
+        bounds[tile_row, 0, 0], bounds[tile_row, 0, 1], bounds[tile_row, 0, 2] = low_x, low_y, low_z
+        bounds[tile_row, 1, 0], bounds[tile_row, 1, 1], bounds[tile_row, 1, 2] = (
+            high_x,
+            high_y,
+            high_z,
+        )
     bad = first_bad.min() if n_tile_rows else n
     return -1 if bad >= n else bad
 
@@ -313,6 +324,19 @@ def _segment_box(bounds, start, grid_origin, resolution, shape):  # noqa: ANN001
 
 
 @njit(cache=True)
+def _dealt_columns(task: int, n_tasks: int, n_columns: int) -> np.ndarray:
+    """Column indices of ``task``: runs of ``COLUMN_RUN`` consecutive columns, every
+    ``n_tasks``-th run."""
+    columns = np.empty(n_columns // n_tasks + COLUMN_RUN, np.int64)
+    count = 0
+    for run_start in range(task * COLUMN_RUN, n_columns, n_tasks * COLUMN_RUN):
+        for c in range(run_start, min(run_start + COLUMN_RUN, n_columns)):
+            columns[count] = c
+            count += 1
+    return columns[:count]
+
+
+@njit(cache=True)
 def _longest(tiles: np.ndarray) -> float:
     """The longest segment of the frame (its tiles' maximum), serially."""
     longest = -1.0
@@ -408,8 +432,9 @@ def free_frustum_voxels(
     box_min, box_max = _segment_box(buffers.bounds, start, grid_origin, resolution, shape)
     n_y = box_max[1] - box_min[1] + 1
     n_columns = (box_max[0] - box_min[0] + 1) * n_y
-    # Columns are dealt out round-robin to a fixed number of tasks: the frustum widens with
-    # depth, so contiguous ranges of columns would give one thread most of the work.
+    # Runs of columns are dealt out round-robin to a fixed number of tasks: the frustum widens
+    # with depth, so contiguous ranges of columns would give one thread most of the work, and
+    # single columns would defeat the prefetcher (each column is a few cache lines).
     n_tasks = min(n_columns, N_TASKS)
     task_entropy = np.zeros(n_tasks)
     task_surface = np.zeros(n_tasks, np.int64)
@@ -420,7 +445,7 @@ def free_frustum_voxels(
         d_surface = 0
         n_free = 0
         n_hit = 0
-        for c in range(task, n_columns, n_tasks):
+        for c in _dealt_columns(task, n_tasks, n_columns):
             i = box_min[0] + c // n_y
             j = box_min[1] + c % n_y
             # Camera coordinates of the centre of voxel (i, j, 0); each k adds axes[2].
@@ -602,3 +627,99 @@ def clear_settled(marks: np.ndarray, reach: int, start: np.ndarray, shape: np.nd
                 flat = (i * shape[1] + j) * shape[2] + k
                 if marks[flat] == SETTLED:
                     marks[flat] = UNMARKED
+
+
+@njit(cache=True)
+def valid_pixels(depth: np.ndarray) -> np.ndarray:
+    """Flat indices (row-major) of the finite pixels of a (H, W) depth image."""
+    flat = depth.ravel()
+    pixels = np.empty(flat.shape[0], np.int64)
+    count = 0
+    for p in range(flat.shape[0]):
+        if np.isfinite(flat[p]):
+            pixels[count] = p
+            count += 1
+    return pixels[:count]
+
+
+@njit(cache=True)
+def insert_frame(
+    grid: tuple,
+    points: np.ndarray,
+    pixels: np.ndarray,
+    origin: np.ndarray,
+    rotation: np.ndarray,
+    focal: tuple[float, float],
+    image_shape: tuple[int, int],
+    near_length: float,
+    buffers: RayBuffers,
+    update: tuple,
+) -> tuple[int, float, int, int, int]:
+    """Insert one frame: :func:`trace_frame`, :func:`settle_near`, :func:`free_frustum_voxels`,
+    :func:`clear_settled`, in one call (each call from Python costs tens of microseconds).
+
+    Args:
+        grid: ``(log_odds, marks, blocks, block_shape, shape, grid_origin, resolution)`` of
+            the map (flat arrays as in :mod:`envs.voxel_kernels`).
+        points, pixels, origin, rotation, focal, image_shape, near_length: as
+            :func:`trace_frame`; the optical centre must lie inside the grid.
+        buffers: scratch for frames of this size; update: as
+            :func:`envs.voxel_kernels.apply_update`.
+
+    Returns:
+        ``(bad_row, entropy_change_bits, surface_change, n_free_updates, n_hit_updates)``;
+        with ``bad_row >= 0`` (see :func:`trace_frame`) the map is left as it was.
+    """
+    log_odds, marks, blocks, block_shape, shape, grid_origin, resolution = grid
+    start = (origin - grid_origin) / resolution
+    bad_row = trace_frame(
+        marks,
+        points,
+        pixels,
+        origin,
+        rotation,
+        focal,
+        image_shape,
+        grid_origin,
+        resolution,
+        shape,
+        near_length,
+        buffers,
+    )
+    near = settle_near(
+        log_odds,
+        marks,
+        blocks,
+        block_shape,
+        buffers.near,
+        start,
+        shape,
+        origin,
+        grid_origin,
+        resolution,
+        update,
+        bad_row >= 0,
+    )
+    if bad_row >= 0:
+        for r in range(points.shape[0]):
+            if buffers.hit_voxels[r] >= 0:
+                marks[buffers.hit_voxels[r]] = UNMARKED
+        return bad_row, 0.0, 0, 0, 0
+    far = free_frustum_voxels(
+        log_odds,
+        marks,
+        blocks,
+        block_shape,
+        shape,
+        start,
+        rotation,
+        focal,
+        image_shape,
+        buffers,
+        origin,
+        grid_origin,
+        resolution,
+        update,
+    )
+    clear_settled(marks, (buffers.near.shape[0] - 1) // 2, start, shape)
+    return -1, far[0] + near[0], far[1] + near[1], far[2] + near[2], far[3] + near[3]

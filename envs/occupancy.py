@@ -304,7 +304,7 @@ class OccupancyMap:
         depth = np.asarray(frame.depth)
         if depth.shape != (height, width):
             raise ValueError(f"frame.depth must have shape {(height, width)}, got {depth.shape}")
-        pixels = np.flatnonzero(np.isfinite(depth).reshape(-1))
+        pixels = frame_insertion.valid_pixels(np.ascontiguousarray(depth, dtype=np.float64))
         points = np.ascontiguousarray(frame.points_world, dtype=np.float64)
         if points.shape != (len(pixels), 3):
             raise ValueError(
@@ -322,45 +322,37 @@ class OccupancyMap:
             return self.insert_point_cloud(origin, points, invalid_points="raise")
         focal = (float(intrinsics.fx), float(intrinsics.fy))
         image_shape = (height, width)
-        near = frame_insertion.near_length(height, width, *focal)
-        reach = frame_insertion.near_reach(near)
+        # The near box is sized for any rotation; the walk goes as far as this one needs.
+        reach = frame_insertion.near_reach(frame_insertion.near_length(height, width, *focal))
+        near = frame_insertion.near_length(
+            height, width, *focal, depth_extent=float(np.abs(rotation[:, 2]).sum())
+        )
         buffers = self._ray_buffers.get((image_shape, focal))
         if buffers is None:
             buffers = frame_insertion.RayBuffers.allocate(height, width, 2 * reach + 1)
             self._ray_buffers[(image_shape, focal)] = buffers
-        n = len(points)
-        update = self._update
-        bad_row = frame_insertion.trace_frame(
+        grid = (
+            self._log_odds,
             self._marks,
+            self._blocks,
+            self._block_shape,
+            self._shape_arr,
+            self.grid_origin,
+            res,
+        )
+        bad_row, d_entropy, d_surface, n_free, n_hit = frame_insertion.insert_frame(
+            grid,
             points,
             pixels,
             origin,
             rotation,
             focal,
             image_shape,
-            self.grid_origin,
-            res,
-            self._shape_arr,
             near,
             buffers,
-        )
-        close = frame_insertion.settle_near(
-            self._log_odds,
-            self._marks,
-            self._blocks,
-            self._block_shape,
-            buffers.near,
-            start,
-            self._shape_arr,
-            origin,
-            self.grid_origin,
-            res,
-            update,
-            bad_row >= 0,
+            self._update,
         )
         if bad_row >= 0:
-            hit_voxels = buffers.hit_voxels[:n]
-            self._marks[hit_voxels[hit_voxels >= 0]] = 0
             if not np.all(np.isfinite(points[bad_row])):
                 raise ValueError(f"frame.points_world row {bad_row} is not finite")
             raise ValueError(
@@ -368,30 +360,9 @@ class OccupancyMap:
                 f"{divmod(int(pixels[bad_row]), width)} (row, column); insert_point_cloud "
                 "takes any cloud"
             )
-        far = frame_insertion.free_frustum_voxels(
-            self._log_odds,
-            self._marks,
-            self._blocks,
-            self._block_shape,
-            self._shape_arr,
-            start,
-            rotation,
-            focal,
-            image_shape,
-            buffers,
-            origin,
-            self.grid_origin,
-            res,
-            update,
-        )
-        frame_insertion.clear_settled(self._marks, reach, start, self._shape_arr)
-        d_entropy = float(far[0] + close[0])
-        d_surface = int(far[1] + close[1])
         self._entropy += d_entropy
         self._surface += d_surface
-        return InsertionResult(
-            n, 0, int(far[2] + close[2]), int(far[3] + close[3]), d_entropy, d_surface
-        )
+        return InsertionResult(len(points), 0, n_free, n_hit, d_entropy, d_surface)
 
     def _touched_box(
         self,
