@@ -358,19 +358,24 @@ def ordered_sum(values: np.ndarray) -> float:
 @njit(cache=True, inline="always")
 def _any_ray_enters(start, rays, tiles, width, rect, i, j, k) -> bool:  # noqa: ANN001
     """Whether a ray of a pixel in ``rect`` (first/last column, first/last row) passes through
-    voxel ``(i, j, k)``; no pixel is tested when the tiles show no such ray is long enough to
-    reach the voxel."""
+    voxel ``(i, j, k)``. Only rays long enough to reach the voxel can, so tiles whose longest
+    ray falls short are skipped whole, and so are short rays in the others."""
     col0, col1, row0, row1 = rect
-    nearest = 0.0
-    for a, index in ((0, i), (1, j), (2, k)):
-        gap = max(index - start[a], start[a] - index - 1.0, 0.0)
-        nearest += gap * gap
-    reach = -1.0
+    gap_x = max(i - start[0], start[0] - i - 1.0, 0.0)
+    gap_y = max(j - start[1], start[1] - j - 1.0, 0.0)
+    gap_z = max(k - start[2], start[2] - k - 1.0, 0.0)
+    nearest = math.sqrt(gap_x * gap_x + gap_y * gap_y + gap_z * gap_z)
+    size = 1 << TILE_SHIFT
     for ty in range(row0 >> TILE_SHIFT, (row1 >> TILE_SHIFT) + 1):
         for tx in range(col0 >> TILE_SHIFT, (col1 >> TILE_SHIFT) + 1):
-            reach = max(reach, tiles[ty, tx])
-    if reach < 0.0 or reach * reach < nearest:
-        return False
+            if tiles[ty, tx] < nearest:
+                continue
+            for row in range(max(row0, ty * size), min(row1, ty * size + size - 1) + 1):
+                for col in range(max(col0, tx * size), min(col1, tx * size + size - 1) + 1):
+                    p = row * width + col
+                    if rays[p, LENGTH] >= nearest and _enters(start, rays, p, i, j, k):
+                        return True
+    return False
     for row in range(row0, row1 + 1):
         for col in range(col0, col1 + 1):
             if _enters(start, rays, row * width + col, i, j, k):
