@@ -376,28 +376,17 @@ def _any_ray_enters(start, rays, tiles, width, rect, i, j, k) -> bool:  # noqa: 
                     if rays[p, LENGTH] >= nearest and _enters(start, rays, p, i, j, k):
                         return True
     return False
-    for row in range(row0, row1 + 1):
-        for col in range(col0, col1 + 1):
-            if _enters(start, rays, row * width + col, i, j, k):
-                return True
-    return False
 
 
 @njit(cache=True, parallel=True)
 def free_frustum_voxels(
-    log_odds: np.ndarray,
-    marks: np.ndarray,
-    blocks: np.ndarray,
-    block_shape: np.ndarray,
-    shape: np.ndarray,
+    grid: tuple,
     start: np.ndarray,
     rotation: np.ndarray,
     focal: tuple[float, float],
     image_shape: tuple[int, int],
     buffers: RayBuffers,
     origin: np.ndarray,
-    grid_origin: np.ndarray,
-    resolution: float,
     update: tuple,
 ) -> tuple[float, int, int, int]:
     """Apply the occupied update to every HIT voxel and the free update to every unmarked
@@ -405,14 +394,16 @@ def free_frustum_voxels(
     ``NEAR_DEPTH`` in front of the camera; SETTLED voxels (:func:`settle_near`) are skipped.
 
     Args:
+        grid: the map, as :func:`insert_frame` takes it.
         start: (3,) optical centre in grid units; rotation: (3, 3) camera → world.
         buffers: filled by :func:`trace_frame` for the frame.
-        origin: (3,) optical centre (m), grid_origin (3,) and resolution (m) of the map.
+        origin: (3,) optical centre (m).
         update: as :func:`envs.voxel_kernels.apply_update`.
 
     Returns:
         ``(entropy_change_bits, surface_change, n_free_updates, n_hit_updates)``.
     """
+    log_odds, marks, blocks, block_shape, shape, grid_origin, resolution = grid
     rays, tiles = buffers.rays, buffers.tiles
     height, width = image_shape
     fx, fy = focal
@@ -474,18 +465,7 @@ def free_frustum_voxels(
                 flat = row_offset + k
                 mark = marks[flat]
                 if mark == HIT:
-                    de, ds = _apply_hit(
-                        log_odds,
-                        marks,
-                        blocks,
-                        block_shape,
-                        flat,
-                        (i, j, k),
-                        origin,
-                        grid_origin,
-                        resolution,
-                        update,
-                    )
+                    de, ds = _apply_hit(grid, flat, (i, j, k), origin, update)
                     d_entropy += de
                     d_surface += ds
                     n_hit += 1
@@ -545,11 +525,11 @@ def free_frustum_voxels(
     return ordered_sum(task_entropy), task_surface.sum(), task_free.sum(), task_hit.sum()
 
 
-@njit(cache=True, inline="always")
-def _apply_hit(
-    log_odds, marks, blocks, block_shape, flat, index, origin, grid_origin, resolution, update
-):  # noqa: ANN001, ANN202, E501
-    """Apply the occupied update to HIT voxel ``flat`` at ``index`` and clear its mark."""
+@njit(cache=True)
+def _apply_hit(grid, flat, index, origin, update):  # noqa: ANN001, ANN202
+    """Apply the occupied update to HIT voxel ``flat`` at ``index`` of ``grid`` (as
+    :func:`insert_frame` takes it) and clear its mark."""
+    log_odds, marks, blocks, block_shape, _, grid_origin, resolution = grid
     marks[flat] = UNMARKED
     increment = hit_log_odds(index, origin, grid_origin, resolution, update)
     return apply_update(log_odds, blocks, block_shape, flat, index, increment, False, update)
@@ -557,16 +537,10 @@ def _apply_hit(
 
 @njit(cache=True)
 def settle_near(
-    log_odds: np.ndarray,
-    marks: np.ndarray,
-    blocks: np.ndarray,
-    block_shape: np.ndarray,
+    grid: tuple,
     near: np.ndarray,
     start: np.ndarray,
-    shape: np.ndarray,
     origin: np.ndarray,
-    grid_origin: np.ndarray,
-    resolution: float,
     update: tuple,
     discard: bool,
 ) -> tuple[float, int, int, int]:
@@ -576,8 +550,10 @@ def settle_near(
     SETTLED (:func:`clear_settled` clears them) and ``near`` is cleared. With ``discard``
     nothing is updated or marked: a rejected frame leaves no trace.
 
-    Returns ``(entropy_change_bits, surface_change, n_free, n_hit)``.
+    ``grid`` as :func:`insert_frame` takes it. Returns ``(entropy_change_bits,
+    surface_change, n_free, n_hit)``.
     """
+    log_odds, marks, blocks, block_shape, shape, _, _ = grid
     reach = (near.shape[0] - 1) // 2
     first = (int(math.floor(start[0])), int(math.floor(start[1])), int(math.floor(start[2])))
     d_entropy = 0.0
@@ -596,18 +572,7 @@ def settle_near(
                     continue
                 flat = (i * shape[1] + j) * shape[2] + k
                 if marks[flat] == HIT:
-                    de, ds = _apply_hit(
-                        log_odds,
-                        marks,
-                        blocks,
-                        block_shape,
-                        flat,
-                        (i, j, k),
-                        origin,
-                        grid_origin,
-                        resolution,
-                        update,
-                    )
+                    de, ds = _apply_hit(grid, flat, (i, j, k), origin, update)
                     n_hit += 1
                 elif passed:
                     de, ds = apply_update(
@@ -691,40 +656,12 @@ def insert_frame(
         near_length,
         buffers,
     )
-    near = settle_near(
-        log_odds,
-        marks,
-        blocks,
-        block_shape,
-        buffers.near,
-        start,
-        shape,
-        origin,
-        grid_origin,
-        resolution,
-        update,
-        bad_row >= 0,
-    )
+    near = settle_near(grid, buffers.near, start, origin, update, bad_row >= 0)
     if bad_row >= 0:
         for r in range(points.shape[0]):
             if buffers.hit_voxels[r] >= 0:
                 marks[buffers.hit_voxels[r]] = UNMARKED
         return bad_row, 0.0, 0, 0, 0
-    far = free_frustum_voxels(
-        log_odds,
-        marks,
-        blocks,
-        block_shape,
-        shape,
-        start,
-        rotation,
-        focal,
-        image_shape,
-        buffers,
-        origin,
-        grid_origin,
-        resolution,
-        update,
-    )
+    far = free_frustum_voxels(grid, start, rotation, focal, image_shape, buffers, origin, update)
     clear_settled(marks, (buffers.near.shape[0] - 1) // 2, start, shape)
     return -1, far[0] + near[0], far[1] + near[1], far[2] + near[2], far[3] + near[3]

@@ -4,7 +4,9 @@ The map is a cube of log-odds voxels (float32) in the world frame, prior P = 0.5
 Each call to :meth:`OccupancyMap.insert_point_cloud` integrates one camera's cloud: endpoint
 voxels get an occupied update from the sensor model, voxels crossed before them a free update,
 each voxel at most once per cloud with hits winning over free (OctoMap's semantics), with
-clamping. The map keeps its total entropy (bits) and surface count up to date incrementally:
+clamping. :meth:`OccupancyMap.insert_depth_frame` does the same for a depth camera's frame,
+using its pixel grid to test each voxel once instead of walking every ray. The map keeps its
+total entropy (bits) and surface count up to date incrementally:
 
 - map entropy ``IG_t = Σ_i H(P_t(m_i))`` in bits ([P] eq. 18),
 - surface coverage ``SC_t = #{i : P_t(m_i) ≥ P_occ}`` ([P] eq. 20).
@@ -289,7 +291,9 @@ class OccupancyMap:
     def insert_depth_frame(self, frame: DepthFrame) -> InsertionResult:
         """Integrate a depth camera's frame: the same update as :meth:`insert_point_cloud` of
         ``frame.points_world`` from ``frame.origin``, found voxel by voxel
-        (:mod:`envs.frame_insertion`) instead of ray by ray, ~10× faster for a full frame.
+        (:mod:`envs.frame_insertion`) instead of ray by ray: 2–3× faster for a full
+        224 × 171 frame at 2–4 m (``experiments.bench.bench_map``), about as fast for the
+        short-range frames of the scheduling scenes.
 
         The two differ only where a ray passes exactly through a voxel edge: the ray walk then
         also frees one side neighbour.
