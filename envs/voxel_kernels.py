@@ -268,6 +268,16 @@ def mark_cloud(
             marks[flat] = HIT
 
 
+@njit(cache=True)
+def ordered_sum(values: np.ndarray) -> float:
+    """Sum in index order: inside a parallel kernel ``np.sum`` becomes a reduction whose order
+    depends on how the threads split it, which would break determinism."""
+    total = 0.0
+    for v in values:
+        total += v
+    return total
+
+
 @njit(cache=True, inline="always")
 def hit_log_odds(index, origin, grid_origin, resolution, update):  # noqa: ANN001, ANN201
     """Log-odds increment of an endpoint voxel at ``index`` (i, j, k): the inverse-sensor
@@ -348,8 +358,7 @@ def apply_marks(
     Returns:
         ``(entropy_change_bits, surface_change, n_free_updates, n_hit_updates)``.
     """
-    # One partial entropy sum per x-slab, added up in slab order afterwards: a parallel float
-    # reduction would depend on how the threads split the work, and break determinism.
+    # One partial entropy sum per x-slab, added up in slab order afterwards (ordered_sum).
     slab_entropy = np.zeros(box_max[0] - box_min[0] + 1)
     d_surface = 0
     n_free = 0
@@ -378,4 +387,4 @@ def apply_marks(
                 d_entropy += de
                 d_surface += ds
         slab_entropy[i - box_min[0]] = d_entropy
-    return np.sum(slab_entropy), d_surface, n_free, n_hit
+    return ordered_sum(slab_entropy), d_surface, n_free, n_hit
