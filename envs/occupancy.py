@@ -98,6 +98,16 @@ class OccupancyMap:
         self._blocks = np.zeros(int(np.prod(self._block_shape)), dtype=np.uint8)
         self._ray_buffers: dict[tuple, frame_insertion.RayBuffers] = {}
         self._update = self._compute_update_parameters()
+        # The map as the depth-frame kernels take it (the arrays are only ever changed in place).
+        self._kernel_grid = (
+            self._log_odds,
+            self._marks,
+            self._blocks,
+            self._block_shape,
+            self._shape_arr,
+            self.grid_origin,
+            self.sensor_model.resolution,
+        )
         self._entropy = float(n_voxels)
         self._surface = 0
 
@@ -326,26 +336,19 @@ class OccupancyMap:
             return self.insert_point_cloud(origin, points, invalid_points="raise")
         focal = (float(intrinsics.fx), float(intrinsics.fy))
         image_shape = (height, width)
-        # The near box is sized for any rotation; the walk goes as far as this one needs.
-        reach = frame_insertion.near_reach(frame_insertion.near_length(height, width, *focal))
+        buffers = self._ray_buffers.get((image_shape, focal))
+        if buffers is None:
+            # The near box is sized for any rotation; the walk goes as far as this one needs.
+            longest = frame_insertion.near_length(height, width, *focal)
+            buffers = frame_insertion.RayBuffers.allocate(
+                height, width, 2 * frame_insertion.near_reach(longest) + 1
+            )
+            self._ray_buffers[(image_shape, focal)] = buffers
         near = frame_insertion.near_length(
             height, width, *focal, depth_extent=float(np.abs(rotation[:, 2]).sum())
         )
-        buffers = self._ray_buffers.get((image_shape, focal))
-        if buffers is None:
-            buffers = frame_insertion.RayBuffers.allocate(height, width, 2 * reach + 1)
-            self._ray_buffers[(image_shape, focal)] = buffers
-        grid = (
-            self._log_odds,
-            self._marks,
-            self._blocks,
-            self._block_shape,
-            self._shape_arr,
-            self.grid_origin,
-            res,
-        )
         bad_row, d_entropy, d_surface, n_free, n_hit = frame_insertion.insert_frame(
-            grid,
+            self._kernel_grid,
             points,
             pixels,
             origin,
