@@ -29,6 +29,7 @@ from numba import njit, prange
 from envs.frustum_voxels import (
     LENGTH,
     NEAR_DEPTH,
+    PIXEL_TOLERANCE,
     RAY_RECORD,
     TILE_SHIFT,
     apply_hit,
@@ -36,7 +37,6 @@ from envs.frustum_voxels import (
 )
 from envs.voxel_kernels import HIT, UNMARKED, apply_update
 
-PIXEL_TOLERANCE = 1e-3  # pixels: how far a point may project from its own pixel centre
 SETTLED = np.uint8(3)  # mark of a near voxel already updated by settle_near
 
 
@@ -48,6 +48,8 @@ class RayBuffers(NamedTuple):
             segment's componentwise inverse (3, inf for a zero component), its length (grid
             units; -1 for a pixel without a point) and padding, so that one pixel's record is
             one 64-byte cache line.
+        lengths: (H·W,) each pixel's segment length, as in ``rays``: a compact copy for the
+            tests that need no more (one frame's records outgrow a core's L2 cache).
         hit_voxels: (H·W,) flat index of each point's voxel, -1 outside the grid (by point).
         tiles: (ceil(H/8), ceil(W/8)) longest segment per 8 × 8 pixel tile, -1 if none.
         bounds: (ceil(H/8), 2, 3) min/max world point per tile row of the image.
@@ -57,6 +59,7 @@ class RayBuffers(NamedTuple):
     """
 
     rays: np.ndarray
+    lengths: np.ndarray
     hit_voxels: np.ndarray
     tiles: np.ndarray
     bounds: np.ndarray
@@ -68,6 +71,7 @@ class RayBuffers(NamedTuple):
         tile_columns = -(-width // (1 << TILE_SHIFT))
         return cls(
             np.empty((height * width, RAY_RECORD)),
+            np.empty(height * width),
             np.empty(height * width, np.int64),
             np.empty((tile_rows, tile_columns)),
             np.empty((tile_rows, 2, 3)),
@@ -134,7 +138,7 @@ def trace_frame(
     _, marks, _, _, shape, grid_origin, resolution = grid
     n = points.shape[0]
     height, width = image_shape
-    rays, hit_voxels, tiles, bounds, near = buffers
+    rays, lengths, hit_voxels, tiles, bounds, near = buffers
     tile = 1 << TILE_SHIFT
     n_tile_rows = tiles.shape[0]
     first_bad = np.full(n_tile_rows, n, np.int64)
@@ -146,6 +150,7 @@ def trace_frame(
     for tile_row in prange(n_tile_rows):
         for p in range(tile_row * tile * width, min(height, (tile_row + 1) * tile) * width):
             rays[p, LENGTH] = -1.0
+            lengths[p] = -1.0
         tiles[tile_row] = -1.0
         low_x = low_y = low_z = np.inf
         high_x = high_y = high_z = -np.inf
@@ -179,6 +184,7 @@ def trace_frame(
                 marks[flat] = HIT  # threads may store the same HIT into one byte
             length = math.sqrt(length2)
             rays[p, LENGTH] = length
+            lengths[p] = length
             row, column = divmod(p, width)
             tiles[tile_row, column >> TILE_SHIFT] = max(
                 tiles[tile_row, column >> TILE_SHIFT], length
@@ -288,7 +294,7 @@ def settle_near(
                     n_hit += 1
                 elif passed:
                     de, ds = apply_update(
-                        log_odds, blocks, block_shape, flat, (i, j, k), update[0], True, update
+                        log_odds, blocks, block_shape, flat, (i, j, k), update[0], update[4], update
                     )
                     n_free += 1
                 else:
@@ -370,6 +376,7 @@ def insert_frame(
         focal,
         image_shape,
         buffers.rays,
+        buffers.lengths,
         buffers.tiles,
         buffers.bounds,
         origin,

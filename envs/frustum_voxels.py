@@ -25,6 +25,7 @@ from numba import njit, prange
 
 from envs.voxel_kernels import HIT, UNMARKED, apply_update, hit_log_odds, ordered_sum
 
+PIXEL_TOLERANCE = 1e-3  # pixels: how far a frame's point may project from its own pixel centre
 NEAR_DEPTH = 0.1  # grid units: a voxel is projected when all its corners lie this far in front
 TILE_SHIFT = 3  # ray-length tiles of 8 × 8 pixels
 RAY_RECORD = 8  # floats per pixel record: segment (3), its inverse (3), length, padding
@@ -115,6 +116,19 @@ def _segment_box(bounds, start, grid_origin, resolution, shape):  # noqa: ANN001
 
 
 @njit(cache=True)
+def centre_ray_depth(fx: float, fy: float) -> float:
+    """Depth (grid units, along the optical axis) up to which the ray of the pixel nearest a
+    voxel centre's projection passes through the voxel's inscribed ball (radius 0.5).
+
+    Through each image axis that ray's point projects within half a pixel plus
+    ``PIXEL_TOLERANCE`` (checked by :func:`envs.frame_insertion.trace_frame`) of the centre's
+    projection, so at depth z the ray passes within ``z·(0.5 + tolerance)·hypot(1/fx, 1/fy)``
+    of the centre; both bounds are rounded the safe way.
+    """
+    return (0.5 - 1e-6) / ((0.5 + 2 * PIXEL_TOLERANCE) * math.hypot(1.0 / fx, 1.0 / fy))
+
+
+@njit(cache=True)
 def _dealt_columns(task: int, n_tasks: int, n_columns: int) -> np.ndarray:
     """Column indices of ``task``: runs of ``COLUMN_RUN`` consecutive columns, every
     ``n_tasks``-th run."""
@@ -137,10 +151,11 @@ def _longest(tiles: np.ndarray) -> float:
 
 
 @njit(cache=True, inline="always")
-def _any_ray_enters(start, rays, tiles, width, rect, i, j, k) -> bool:  # noqa: ANN001
+def _any_ray_enters(start, rays, lengths, tiles, width, rect, i, j, k) -> bool:  # noqa: ANN001
     """Whether a ray of a pixel in ``rect`` (first/last column, first/last row) passes through
     voxel ``(i, j, k)``. Only rays long enough to reach the voxel can, so tiles whose longest
-    ray falls short are skipped whole, and so are short rays in the others."""
+    ray falls short are skipped whole, and so are short rays in the others (by their compact
+    lengths, without reading their records)."""
     col0, col1, row0, row1 = rect
     gap_x = max(i - start[0], start[0] - i - 1.0, 0.0)
     gap_y = max(j - start[1], start[1] - j - 1.0, 0.0)
@@ -154,7 +169,7 @@ def _any_ray_enters(start, rays, tiles, width, rect, i, j, k) -> bool:  # noqa: 
             for row in range(max(row0, ty * size), min(row1, ty * size + size - 1) + 1):
                 for col in range(max(col0, tx * size), min(col1, tx * size + size - 1) + 1):
                     p = row * width + col
-                    if rays[p, LENGTH] >= nearest and _enters(start, rays, p, i, j, k):
+                    if lengths[p] >= nearest and _enters(start, rays, p, i, j, k):
                         return True
     return False
 
@@ -167,6 +182,7 @@ def free_frustum_voxels(
     focal: tuple[float, float],
     image_shape: tuple[int, int],
     rays: np.ndarray,
+    lengths: np.ndarray,
     tiles: np.ndarray,
     bounds: np.ndarray,
     origin: np.ndarray,
@@ -180,7 +196,7 @@ def free_frustum_voxels(
     Args:
         grid: the map, as :func:`envs.frame_insertion.insert_frame` takes it.
         start: (3,) optical centre in grid units; rotation: (3, 3) camera → world.
-        rays, tiles, bounds: the frame's, as :class:`envs.frame_insertion.RayBuffers` holds
+        rays, lengths, tiles, bounds: the frame's, as :class:`envs.frame_insertion.RayBuffers` holds
             them.
         origin: (3,) optical centre (m).
         update: as :func:`envs.voxel_kernels.apply_update`.
@@ -204,10 +220,14 @@ def free_frustum_voxels(
     for p in range(4):
         plane_extent[p] = _box_extent(axes, planes[p])
         plane_slope[p] = planes[p] @ axes[2]
-    extent_x = _box_extent(axes, np.array([1.0, 0.0, 0.0]))
-    extent_y = _box_extent(axes, np.array([0.0, 1.0, 0.0]))
-    extent_z = _box_extent(axes, np.array([0.0, 0.0, 1.0]))
+    # Rows of an identity, not np.array literals: numba fails to compile those in this
+    # function when it is called directly from Python.
+    unit = np.eye(3)
+    extent_x = _box_extent(axes, unit[0])
+    extent_y = _box_extent(axes, unit[1])
+    extent_z = _box_extent(axes, unit[2])
     max_length = _longest(tiles)
+    through_depth = centre_ray_depth(fx, fy)
     half_diagonal = 0.5 * (axes[0] + axes[1] + axes[2])
     box_min, box_max = _segment_box(bounds, start, grid_origin, resolution, shape)
     n_y = box_max[1] - box_min[1] + 1
@@ -263,15 +283,24 @@ def free_frustum_voxels(
                 if near <= NEAR_DEPTH:
                     continue
                 # The ray of the pixel looking at the voxel's centre first: it frees most
-                # voxels at once.
+                # voxels at once. Up to ``through_depth`` that ray passes through the voxel's
+                # inscribed ball, so it enters the voxel if it reaches the centre's distance;
+                # only the compact lengths are read then.
                 inv_mid = 1.0 / mz
-                mid_col = min(
-                    max(int(math.floor(fx * mx * inv_mid + centre_x + 0.5)), 0), width - 1
-                )
-                mid_row = min(
-                    max(int(math.floor(fy * my * inv_mid + centre_y + 0.5)), 0), height - 1
-                )
-                free = _enters(start, rays, mid_row * width + mid_col, i, j, k)
+                mid_col = int(math.floor(fx * mx * inv_mid + centre_x + 0.5))
+                mid_row = int(math.floor(fy * my * inv_mid + centre_y + 0.5))
+                if 0 <= mid_col < width and 0 <= mid_row < height:
+                    p = mid_row * width + mid_col
+                    reach = lengths[p]
+                    free = (
+                        mz <= through_depth
+                        and reach > 0.0
+                        and reach * reach >= mx * mx + my * my + mz * mz + _SLACK
+                    ) or _enters(start, rays, p, i, j, k)
+                else:
+                    mid_col = min(max(mid_col, 0), width - 1)
+                    mid_row = min(max(mid_row, 0), height - 1)
+                    free = _enters(start, rays, mid_row * width + mid_col, i, j, k)
                 if not free:
                     inv_near = 1.0 / near
                     inv_far = 1.0 / (mz + extent_z)
@@ -287,6 +316,7 @@ def free_frustum_voxels(
                         and _any_ray_enters(
                             start,
                             rays,
+                            lengths,
                             tiles,
                             width,
                             (col0, col1, row0, row1),
@@ -297,7 +327,7 @@ def free_frustum_voxels(
                     )
                 if free:
                     de, ds = apply_update(
-                        log_odds, blocks, block_shape, flat, (i, j, k), update[0], True, update
+                        log_odds, blocks, block_shape, flat, (i, j, k), update[0], update[4], update
                     )
                     d_entropy += de
                     d_surface += ds
@@ -317,4 +347,4 @@ def apply_hit(grid, flat, index, origin, update):  # noqa: ANN001, ANN202
     log_odds, marks, blocks, block_shape, _, grid_origin, resolution = grid
     marks[flat] = UNMARKED
     increment = hit_log_odds(index, origin, grid_origin, resolution, update)
-    return apply_update(log_odds, blocks, block_shape, flat, index, increment, False, update)
+    return apply_update(log_odds, blocks, block_shape, flat, index, increment, update[10], update)

@@ -14,6 +14,7 @@ total entropy (bits) and surface count up to date incrementally:
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -22,7 +23,14 @@ from numpy.typing import ArrayLike, NDArray
 
 from envs import frame_insertion
 from envs.sensor_model import SensorModel, log_odds_entropy_bits
-from envs.voxel_kernels import BLOCK_SHIFT, apply_marks, finite_bounds, mark_cloud
+from envs.voxel_kernels import (
+    BLOCK_SHIFT,
+    apply_marks,
+    finite_bounds,
+    from_prior_entropy_change,
+    mark_cloud,
+    probability_log_odds,
+)
 
 if TYPE_CHECKING:
     from envs.camera import DepthFrame
@@ -211,32 +219,36 @@ class OccupancyMap:
 
     # ----------------------------------------------------------------------------- updates
     @property
-    def update_parameters(
-        self,
-    ) -> tuple[float, float, float, float, float, bool, float, float, float]:
+    def update_parameters(self) -> tuple:
         """The sensor model as the update kernels take it: ``(free_log_odds, clamp_min,
         clamp_max, occupied_threshold, free_from_prior_entropy_change, gaussian,
-        axial_noise_coefficient, fixed_hit_probability, clamp_max_probability)``, log-odds for
-        the first four, bits for the fifth (see :func:`envs.voxel_kernels.apply_update`)."""
+        axial_noise_coefficient, fixed_hit_probability, clamp_max_probability,
+        fixed_hit_log_odds, fixed_hit_from_prior_entropy_change)`` (see
+        :func:`envs.voxel_kernels.apply_update`)."""
         return self._update
 
-    def _compute_update_parameters(
-        self,
-    ) -> tuple[float, float, float, float, float, bool, float, float, float]:
-        """:attr:`update_parameters` of the (frozen) sensor model, computed once."""
+    def _compute_update_parameters(self) -> tuple:
+        """:attr:`update_parameters` of the (frozen) sensor model, computed once, by the
+        kernels' own functions so the constants equal what they would compute per voxel."""
         model = self.sensor_model
         low, high = model.clamp_min_log_odds, model.clamp_max_log_odds
-        free_from_prior = np.float64(np.float32(min(max(model.free_log_odds, low), high)))
+        if model.gaussian:
+            fixed_hit_log_odds = fixed_hit_change = math.nan
+        else:
+            fixed_hit_log_odds = probability_log_odds(model.fixed_hit_probability)
+            fixed_hit_change = from_prior_entropy_change(fixed_hit_log_odds, low, high)
         return (
             model.free_log_odds,
             low,
             high,
             model.occupied_threshold_log_odds,
-            float(log_odds_entropy_bits(free_from_prior)) - 1.0,
+            from_prior_entropy_change(model.free_log_odds, low, high),
             model.gaussian,
             model.axial_noise_coefficient,
             model.fixed_hit_probability,
             model.clamp_max,
+            fixed_hit_log_odds,
+            fixed_hit_change,
         )
 
     def insert_point_cloud(

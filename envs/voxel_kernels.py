@@ -283,31 +283,44 @@ def hit_log_odds(index, origin, grid_origin, resolution, update):  # noqa: ANN00
     """Log-odds increment of an endpoint voxel at ``index`` (i, j, k): the inverse-sensor
     probability at its centre's range from ``origin`` (world, metres); ``update`` as in
     :func:`apply_update`."""
+    if not update[5]:  # the fixed model's constant
+        return update[9]
     cx = grid_origin[0] + (index[0] + 0.5) * resolution - origin[0]
     cy = grid_origin[1] + (index[1] + 0.5) * resolution - origin[1]
     cz = grid_origin[2] + (index[2] + 0.5) * resolution - origin[2]
-    _, _, _, _, _, gaussian, axial_noise, fixed_hit, clamp_max_probability = update
-    p_hit = endpoint_hit_probability(
-        math.sqrt(cx * cx + cy * cy + cz * cz),
-        resolution,
-        axial_noise,
-        gaussian,
-        fixed_hit,
-        clamp_max_probability,
+    distance = math.sqrt(cx * cx + cy * cy + cz * cz)
+    return probability_log_odds(
+        endpoint_hit_probability(distance, resolution, update[6], True, update[7], update[8])
     )
-    return math.log(p_hit / (1.0 - p_hit))
 
 
 @njit(cache=True, inline="always")
-def apply_update(log_odds, blocks, block_shape, flat, index, increment, free, update):  # noqa: ANN001, ANN201
+def probability_log_odds(p: float) -> float:
+    """``ln(p / (1 − p))``."""
+    return math.log(p / (1.0 - p))
+
+
+@njit(cache=True)
+def from_prior_entropy_change(increment: float, clamp_min: float, clamp_max: float) -> float:
+    """Entropy change (bits) of adding ``increment`` (log-odds) to a voxel at the prior P = 0.5,
+    computed as :func:`apply_update` computes it."""
+    stored = np.float32(min(max(increment, clamp_min), clamp_max))
+    return log_odds_entropy_bits(np.float64(stored)) - 1.0
+
+
+@njit(cache=True, inline="always")
+def apply_update(log_odds, blocks, block_shape, flat, index, increment, prior_change, update):  # noqa: ANN001, ANN201
     """Add ``increment`` to voxel ``flat`` at ``index`` (i, j, k) with clamping, flag its block,
     and return the ``(entropy change in bits, surface count change)``.
 
     ``update`` is the tuple ``(free_log_odds, clamp_min, clamp_max, occupied_threshold,
     free_from_prior_entropy_change, gaussian, axial_noise_coefficient, fixed_hit_probability,
-    clamp_max_probability)`` (log-odds for the first four, bits for the fifth), see
-    :meth:`envs.occupancy.OccupancyMap.update_parameters`; ``free`` says the increment is the
-    free update.
+    clamp_max_probability, fixed_hit_log_odds, fixed_hit_from_prior_entropy_change)``
+    (log-odds for the first four and the tenth, bits for the fifth and last, NaN for the last
+    two under the Gaussian model), see
+    :meth:`envs.occupancy.OccupancyMap.update_parameters`. ``prior_change`` is this update's
+    entropy change on a voxel at the prior if known (the commonest case, with no
+    transcendental call then), else NaN.
     """
     old32 = log_odds[flat]
     stored = np.float32(min(max(np.float64(old32) + increment, update[1]), update[2]))
@@ -320,10 +333,8 @@ def apply_update(log_odds, blocks, block_shape, flat, index, increment, free, up
     # cache line of a block byte that is already set.
     if blocks[block] == 0:
         blocks[block] = 1
-    if old32 == 0.0 and free:
-        # The commonest update (a free update of a voxel at the prior) has a constant
-        # entropy change.
-        d_entropy = update[4]
+    if old32 == 0.0 and not math.isnan(prior_change):
+        d_entropy = prior_change
     else:
         old_entropy = 1.0 if old32 == 0.0 else log_odds_entropy_bits(np.float64(old32))
         d_entropy = log_odds_entropy_bits(np.float64(stored)) - old_entropy
@@ -381,8 +392,9 @@ def apply_marks(
                 else:
                     increment = update[0]
                     n_free += 1
+                prior_change = update[4] if mark == FREE else update[10]
                 de, ds = apply_update(
-                    log_odds, blocks, block_shape, flat, (i, j, k), increment, mark == FREE, update
+                    log_odds, blocks, block_shape, flat, (i, j, k), increment, prior_change, update
                 )
                 d_entropy += de
                 d_surface += ds
