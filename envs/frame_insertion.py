@@ -27,10 +27,8 @@ import numpy as np
 from numba import njit, prange
 
 from envs.frustum_voxels import (
-    LENGTH,
     NEAR_DEPTH,
     PIXEL_TOLERANCE,
-    RAY_RECORD,
     TILE_SHIFT,
     apply_hit,
     free_frustum_voxels,
@@ -44,12 +42,9 @@ class RayBuffers(NamedTuple):
     """Scratch of one frame's rays, kept between frames of the same size.
 
     Attributes:
-        rays: (H·W, 8) per pixel: its segment (point − optical centre, grid units, 3), the
-            segment's componentwise inverse (3, inf for a zero component), its length (grid
-            units; -1 for a pixel without a point) and padding, so that one pixel's record is
-            one 64-byte cache line.
-        lengths: (H·W,) each pixel's segment length, as in ``rays``: a compact copy for the
-            tests that need no more (one frame's records outgrow a core's L2 cache).
+        segments: (H·W, 3) per pixel its segment, point − optical centre (grid units).
+        lengths: (H·W,) each pixel's segment length (grid units), -1 for a pixel without a
+            point. Most of the voxel pass's tests need no more, so it is kept apart.
         hit_voxels: (H·W,) flat index of each point's voxel, -1 outside the grid (by point).
         tiles: (ceil(H/8), ceil(W/8)) longest segment per 8 × 8 pixel tile, -1 if none.
         bounds: (ceil(H/8), 2, 3) min/max world point per tile row of the image.
@@ -58,7 +53,7 @@ class RayBuffers(NamedTuple):
             (:func:`trace_frame`); all 0 between frames.
     """
 
-    rays: np.ndarray
+    segments: np.ndarray
     lengths: np.ndarray
     hit_voxels: np.ndarray
     tiles: np.ndarray
@@ -70,7 +65,7 @@ class RayBuffers(NamedTuple):
         tile_rows = -(-height // (1 << TILE_SHIFT))
         tile_columns = -(-width // (1 << TILE_SHIFT))
         return cls(
-            np.empty((height * width, RAY_RECORD)),
+            np.empty((height * width, 3)),
             np.empty(height * width),
             np.empty(height * width, np.int64),
             np.empty((tile_rows, tile_columns)),
@@ -138,7 +133,7 @@ def trace_frame(
     _, marks, _, _, shape, grid_origin, resolution = grid
     n = points.shape[0]
     height, width = image_shape
-    rays, lengths, hit_voxels, tiles, bounds, near = buffers
+    segments, lengths, hit_voxels, tiles, bounds, near = buffers
     tile = 1 << TILE_SHIFT
     n_tile_rows = tiles.shape[0]
     first_bad = np.full(n_tile_rows, n, np.int64)
@@ -149,7 +144,6 @@ def trace_frame(
     ranges = np.searchsorted(pixels, np.arange(n_tile_rows + 1) * (tile * width))
     for tile_row in prange(n_tile_rows):
         for p in range(tile_row * tile * width, min(height, (tile_row + 1) * tile) * width):
-            rays[p, LENGTH] = -1.0
             lengths[p] = -1.0
         tiles[tile_row] = -1.0
         low_x = low_y = low_z = np.inf
@@ -173,8 +167,7 @@ def trace_frame(
             for a in range(3):
                 end = (points[r, a] - grid_origin[a]) / resolution
                 d = end - start[a]
-                rays[p, a] = d
-                rays[p, 3 + a] = 1.0 / d if d != 0.0 else np.inf
+                segments[p, a] = d
                 length2 += d * d
                 g = math.floor(end)
                 inside = inside and 0 <= g < shape[a]
@@ -183,7 +176,6 @@ def trace_frame(
             if inside:
                 marks[flat] = HIT  # threads may store the same HIT into one byte
             length = math.sqrt(length2)
-            rays[p, LENGTH] = length
             lengths[p] = length
             row, column = divmod(p, width)
             tiles[tile_row, column >> TILE_SHIFT] = max(
@@ -202,7 +194,7 @@ def trace_frame(
             if not (cz > 0.0 and abs(off_x) <= slack and abs(off_y) <= slack):
                 first_bad[tile_row] = min(first_bad[tile_row], r)
             stop = min(1.0, near_length / length) if length > 0.0 else 0.0
-            _walk_first_voxels(near, reach, first, start, rays, p, stop, shape)
+            _walk_first_voxels(near, reach, first, start, segments[p], stop, shape)
         bounds[tile_row, 0, 0], bounds[tile_row, 0, 1], bounds[tile_row, 0, 2] = low_x, low_y, low_z
         bounds[tile_row, 1, 0], bounds[tile_row, 1, 1], bounds[tile_row, 1, 2] = (
             high_x,
@@ -214,18 +206,23 @@ def trace_frame(
 
 
 @njit(cache=True, inline="always")
-def _walk_first_voxels(near, reach, first, start, rays, p, stop, shape) -> None:  # noqa: ANN001
+def _walk_first_voxels(near, reach, first, start, segment, stop, shape) -> None:  # noqa: ANN001
     """Set ``near`` (the box of ``2·reach + 1`` voxels centred on voxel ``first``) to 1 at the
-    voxels the segment of pixel ``p`` passes through for parameters in ``[0, stop)`` (1 = its
-    endpoint), starting in ``first`` (i, j, k) and leaving the walk when it leaves the grid."""
+    voxels ``segment`` (3,) (grid units, from ``start``) passes through for parameters in
+    ``[0, stop)`` (1 = its endpoint), starting in ``first`` (i, j, k) and leaving the walk
+    when it leaves the grid."""
     i, j, k = first
+    dx, dy, dz = segment[0], segment[1], segment[2]
+    step_x = abs(1.0 / dx) if dx != 0.0 else np.inf
+    step_y = abs(1.0 / dy) if dy != 0.0 else np.inf
+    step_z = abs(1.0 / dz) if dz != 0.0 else np.inf
     tx = ty = tz = np.inf
-    if rays[p, 0] != 0.0:
-        tx = ((i + 1 if rays[p, 0] > 0.0 else i) - start[0]) * rays[p, 3]
-    if rays[p, 1] != 0.0:
-        ty = ((j + 1 if rays[p, 1] > 0.0 else j) - start[1]) * rays[p, 4]
-    if rays[p, 2] != 0.0:
-        tz = ((k + 1 if rays[p, 2] > 0.0 else k) - start[2]) * rays[p, 5]
+    if dx != 0.0:
+        tx = ((i + 1 if dx > 0.0 else i) - start[0]) * (1.0 / dx)
+    if dy != 0.0:
+        ty = ((j + 1 if dy > 0.0 else j) - start[1]) * (1.0 / dy)
+    if dz != 0.0:
+        tz = ((k + 1 if dz > 0.0 else k) - start[2]) * (1.0 / dz)
     while True:
         a, b, c = i - first[0] + reach, j - first[1] + reach, k - first[2] + reach
         if near[a, b, c] == 0:
@@ -233,22 +230,22 @@ def _walk_first_voxels(near, reach, first, start, rays, p, stop, shape) -> None:
         if tx <= ty and tx <= tz:
             if tx >= stop:
                 return
-            i += 1 if rays[p, 0] > 0.0 else -1
-            tx += abs(rays[p, 3])
+            i += 1 if dx > 0.0 else -1
+            tx += step_x
             if i < 0 or i >= shape[0]:
                 return
         elif ty <= tz:
             if ty >= stop:
                 return
-            j += 1 if rays[p, 1] > 0.0 else -1
-            ty += abs(rays[p, 4])
+            j += 1 if dy > 0.0 else -1
+            ty += step_y
             if j < 0 or j >= shape[1]:
                 return
         else:
             if tz >= stop:
                 return
-            k += 1 if rays[p, 2] > 0.0 else -1
-            tz += abs(rays[p, 5])
+            k += 1 if dz > 0.0 else -1
+            tz += step_z
             if k < 0 or k >= shape[2]:
                 return
 
@@ -375,7 +372,7 @@ def insert_frame(
         rotation,
         focal,
         image_shape,
-        buffers.rays,
+        buffers.segments,
         buffers.lengths,
         buffers.tiles,
         buffers.bounds,

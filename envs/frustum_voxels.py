@@ -28,31 +28,30 @@ from envs.voxel_kernels import HIT, UNMARKED, apply_update, hit_log_odds, ordere
 PIXEL_TOLERANCE = 1e-3  # pixels: how far a frame's point may project from its own pixel centre
 NEAR_DEPTH = 0.1  # grid units: a voxel is projected when all its corners lie this far in front
 TILE_SHIFT = 3  # ray-length tiles of 8 × 8 pixels
-RAY_RECORD = 8  # floats per pixel record: segment (3), its inverse (3), length, padding
-LENGTH = 6  # where a record keeps the segment length (-1 for a pixel without a point)
 COLUMN_RUN = 16  # consecutive voxel columns per run of the pass
 N_TASKS = 64  # parallel tasks of the pass; fixed, so sums add up in a fixed order
 _SLACK = 1e-9  # keeps the per-column interval bounds conservative under rounding
 
 
 @njit(cache=True, inline="always")
-def _enters(start, rays, p, i, j, k) -> bool:  # noqa: ANN001
+def _enters(start, segments, lengths, p, i, j, k) -> bool:  # noqa: ANN001
     """Whether the segment of pixel ``p`` (grid units, from ``start``) passes through voxel
     ``(i, j, k)`` with positive length; False for a pixel without a point."""
-    if rays[p, LENGTH] < 0.0:
+    if lengths[p] < 0.0:
         return False
-    low, high = _span(start[0], rays[p, 0], rays[p, 3], i, 0.0, 1.0)
-    low, high = _span(start[1], rays[p, 1], rays[p, 4], j, low, high)
-    low, high = _span(start[2], rays[p, 2], rays[p, 5], k, low, high)
+    low, high = _span(start[0], segments[p, 0], i, 0.0, 1.0)
+    low, high = _span(start[1], segments[p, 1], j, low, high)
+    low, high = _span(start[2], segments[p, 2], k, low, high)
     return low < high
 
 
 @njit(cache=True, inline="always")
-def _span(s, d, inv, index, low, high):  # noqa: ANN001, ANN202
-    """Narrow the parameter interval ``[low, high)`` of a segment from ``s`` along ``d``
-    (inverse ``inv``) on one axis to where it lies in ``[index, index + 1)``."""
+def _span(s, d, index, low, high):  # noqa: ANN001, ANN202
+    """Narrow the parameter interval ``[low, high)`` of a segment from ``s`` along ``d`` on one
+    axis to where it lies in ``[index, index + 1)``."""
     if d == 0.0:
         return (low, high) if index <= s < index + 1 else (1.0, 0.0)
+    inv = 1.0 / d
     t0 = (index - s) * inv
     t1 = t0 + inv
     return max(low, min(t0, t1)), min(high, max(t0, t1))
@@ -151,11 +150,11 @@ def _longest(tiles: np.ndarray) -> float:
 
 
 @njit(cache=True, inline="always")
-def _any_ray_enters(start, rays, lengths, tiles, width, rect, i, j, k) -> bool:  # noqa: ANN001
+def _any_ray_enters(start, segments, lengths, tiles, width, rect, i, j, k) -> bool:  # noqa: ANN001
     """Whether a ray of a pixel in ``rect`` (first/last column, first/last row) passes through
     voxel ``(i, j, k)``. Only rays long enough to reach the voxel can, so tiles whose longest
-    ray falls short are skipped whole, and so are short rays in the others (by their compact
-    lengths, without reading their records)."""
+    ray falls short are skipped whole, and so are short rays in the others (by their
+    lengths, without reading their segments)."""
     col0, col1, row0, row1 = rect
     gap_x = max(i - start[0], start[0] - i - 1.0, 0.0)
     gap_y = max(j - start[1], start[1] - j - 1.0, 0.0)
@@ -169,7 +168,7 @@ def _any_ray_enters(start, rays, lengths, tiles, width, rect, i, j, k) -> bool: 
             for row in range(max(row0, ty * size), min(row1, ty * size + size - 1) + 1):
                 for col in range(max(col0, tx * size), min(col1, tx * size + size - 1) + 1):
                     p = row * width + col
-                    if lengths[p] >= nearest and _enters(start, rays, p, i, j, k):
+                    if lengths[p] >= nearest and _enters(start, segments, lengths, p, i, j, k):
                         return True
     return False
 
@@ -181,7 +180,7 @@ def free_frustum_voxels(
     rotation: np.ndarray,
     focal: tuple[float, float],
     image_shape: tuple[int, int],
-    rays: np.ndarray,
+    segments: np.ndarray,
     lengths: np.ndarray,
     tiles: np.ndarray,
     bounds: np.ndarray,
@@ -196,8 +195,8 @@ def free_frustum_voxels(
     Args:
         grid: the map, as :func:`envs.frame_insertion.insert_frame` takes it.
         start: (3,) optical centre in grid units; rotation: (3, 3) camera → world.
-        rays, lengths, tiles, bounds: the frame's, as :class:`envs.frame_insertion.RayBuffers` holds
-            them.
+        segments, lengths, tiles, bounds: the frame's, as
+            :class:`envs.frame_insertion.RayBuffers` holds them.
         origin: (3,) optical centre (m).
         update: as :func:`envs.voxel_kernels.apply_update`.
 
@@ -284,8 +283,7 @@ def free_frustum_voxels(
                     continue
                 # The ray of the pixel looking at the voxel's centre first: it frees most
                 # voxels at once. Up to ``through_depth`` that ray passes through the voxel's
-                # inscribed ball, so it enters the voxel if it reaches the centre's distance;
-                # only the compact lengths are read then.
+                # inscribed ball, so it enters the voxel if it reaches the centre's distance.
                 inv_mid = 1.0 / mz
                 mid_col = int(math.floor(fx * mx * inv_mid + centre_x + 0.5))
                 mid_row = int(math.floor(fy * my * inv_mid + centre_y + 0.5))
@@ -296,11 +294,11 @@ def free_frustum_voxels(
                         mz <= through_depth
                         and reach > 0.0
                         and reach * reach >= mx * mx + my * my + mz * mz + _SLACK
-                    ) or _enters(start, rays, p, i, j, k)
+                    ) or _enters(start, segments, lengths, p, i, j, k)
                 else:
                     mid_col = min(max(mid_col, 0), width - 1)
                     mid_row = min(max(mid_row, 0), height - 1)
-                    free = _enters(start, rays, mid_row * width + mid_col, i, j, k)
+                    free = _enters(start, segments, lengths, mid_row * width + mid_col, i, j, k)
                 if not free:
                     inv_near = 1.0 / near
                     inv_far = 1.0 / (mz + extent_z)
@@ -315,7 +313,7 @@ def free_frustum_voxels(
                         and row0 <= row1
                         and _any_ray_enters(
                             start,
-                            rays,
+                            segments,
                             lengths,
                             tiles,
                             width,
