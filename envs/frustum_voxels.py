@@ -150,16 +150,22 @@ def _longest(tiles: np.ndarray) -> float:
 
 
 @njit(cache=True, inline="always")
-def _any_ray_enters(start, segments, lengths, tiles, width, rect, i, j, k) -> bool:  # noqa: ANN001
-    """Whether a ray of a pixel in ``rect`` (first/last column, first/last row) passes through
-    voxel ``(i, j, k)``. Only rays long enough to reach the voxel can, so tiles whose longest
-    ray falls short are skipped whole, and so are short rays in the others (by their
-    lengths, without reading their segments)."""
-    col0, col1, row0, row1 = rect
+def _nearest_distance(start, i, j, k) -> float:  # noqa: ANN001
+    """Distance (grid units) from ``start`` to the nearest point of voxel ``(i, j, k)``: a
+    segment must be longer to enter it."""
     gap_x = max(i - start[0], start[0] - i - 1.0, 0.0)
     gap_y = max(j - start[1], start[1] - j - 1.0, 0.0)
     gap_z = max(k - start[2], start[2] - k - 1.0, 0.0)
-    nearest = math.sqrt(gap_x * gap_x + gap_y * gap_y + gap_z * gap_z)
+    return math.sqrt(gap_x * gap_x + gap_y * gap_y + gap_z * gap_z)
+
+
+@njit(cache=True, inline="always")
+def _any_ray_enters(start, segments, lengths, tiles, width, rect, nearest, i, j, k) -> bool:  # noqa: ANN001
+    """Whether a ray of a pixel in ``rect`` (first/last column, first/last row) passes through
+    voxel ``(i, j, k)``, ``nearest`` (:func:`_nearest_distance`) away. Only rays long enough
+    to reach the voxel can, so tiles whose longest ray falls short are skipped whole, and so
+    are short rays in the others (by their lengths, without reading their segments)."""
+    col0, col1, row0, row1 = rect
     size = 1 << TILE_SHIFT
     for ty in range(row0 >> TILE_SHIFT, (row1 >> TILE_SHIFT) + 1):
         for tx in range(col0 >> TILE_SHIFT, (col1 >> TILE_SHIFT) + 1):
@@ -287,18 +293,22 @@ def free_frustum_voxels(
                 inv_mid = 1.0 / mz
                 mid_col = int(math.floor(fx * mx * inv_mid + centre_x + 0.5))
                 mid_row = int(math.floor(fy * my * inv_mid + centre_y + 0.5))
-                if 0 <= mid_col < width and 0 <= mid_row < height:
-                    p = mid_row * width + mid_col
-                    reach = lengths[p]
-                    free = (
-                        mz <= through_depth
-                        and reach > 0.0
-                        and reach * reach >= mx * mx + my * my + mz * mz + _SLACK
-                    ) or _enters(start, segments, lengths, p, i, j, k)
-                else:
-                    mid_col = min(max(mid_col, 0), width - 1)
-                    mid_row = min(max(mid_row, 0), height - 1)
-                    free = _enters(start, segments, lengths, mid_row * width + mid_col, i, j, k)
+                inside = 0 <= mid_col < width and 0 <= mid_row < height
+                mid_col = min(max(mid_col, 0), width - 1)
+                mid_row = min(max(mid_row, 0), height - 1)
+                p = mid_row * width + mid_col
+                reach = lengths[p]
+                free = (
+                    inside
+                    and mz <= through_depth
+                    and reach > 0.0
+                    and reach * reach >= mx * mx + my * my + mz * mz + _SLACK
+                )
+                if not free:
+                    # Behind a surface, most often: a ray too short to reach the voxel's
+                    # nearest point cannot enter it.
+                    nearest = _nearest_distance(start, i, j, k)
+                    free = reach >= nearest and _enters(start, segments, lengths, p, i, j, k)
                 if not free:
                     inv_near = 1.0 / near
                     inv_far = 1.0 / (mz + extent_z)
@@ -318,6 +328,7 @@ def free_frustum_voxels(
                             tiles,
                             width,
                             (col0, col1, row0, row1),
+                            nearest,
                             i,
                             j,
                             k,
