@@ -11,6 +11,10 @@ import importlib
 from collections.abc import Iterator, Mapping
 from typing import TYPE_CHECKING, Any
 
+from envs.kernel_cache import refresh_kernel_cache
+
+refresh_kernel_cache()  # the kernels' numba cache must match their sources
+
 if TYPE_CHECKING:
     from agents.base import Scheduler
 

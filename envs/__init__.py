@@ -13,6 +13,10 @@ import os
 import numba
 from gymnasium.envs.registration import register
 
+from envs.kernel_cache import refresh_kernel_cache
+
+refresh_kernel_cache()  # before any cached kernel loads
+
 # Vector environments fork worker processes; GNU OpenMP, numba's default threading layer here,
 # crashes a forked child once the parent has run a parallel kernel. Choose a fork-safe layer
 # (TBB when installed, as the project declares; else numba's workqueue) unless the user picked one.

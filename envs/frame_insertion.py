@@ -169,8 +169,8 @@ def trace_frame(
                 d = end - start[a]
                 segments[p, a] = d
                 length2 += d * d
-                g = math.floor(end)
-                inside = inside and 0 <= g < shape[a]
+                g = np.floor(end)  # a float: a point far outside is beyond any int64
+                inside = inside and 0.0 <= g < shape[a]
                 flat = flat * shape[a] + int(g) if inside else 0
             hit_voxels[r] = flat if inside else -1
             if inside:

@@ -2,7 +2,8 @@
 
 For each voxel column of the box holding the frame's segments, the frustum planes give the
 range of voxels a ray can enter. Each of those is tested against the ray of the pixel looking
-at its centre first (it frees most voxels at once); if that ray misses, the voxel's box is
+at its centre first (it frees most voxels at once, by its length alone wherever that ray must
+cross the voxel's inscribed ball: see :func:`centre_ray_depth`); if that ray misses, the box is
 projected into the image and the pixels whose centres fall in the projection's bounding
 rectangle are tested (only their rays can enter the box), tile by tile, skipping the 8 × 8
 pixel tiles whose rays all stop short of the voxel (voxels behind surfaces). A voxel is free
@@ -59,11 +60,20 @@ def _span(s, d, index, low, high):  # noqa: ANN001, ANN202
 
 @njit(cache=True, inline="always")
 def _interval(value: float, slope: float, k_low: int, k_high: int) -> tuple[int, int]:
-    """Narrow ``[k_low, k_high]`` to the k with ``value + slope·k >= 0`` (conservatively)."""
+    """Narrow ``[k_low, k_high]`` to the k with ``value + slope·k >= 0`` (conservatively).
+
+    The bound is compared as a float before it becomes an index: a nearly flat slope puts it
+    far outside any int64 (converting such a float is undefined)."""
     if slope > 0.0:
-        return max(k_low, math.ceil(-value / slope - _SLACK)), k_high
+        bound = np.ceil(-value / slope - _SLACK)
+        if bound > k_high:
+            return 1, 0
+        return (int(bound) if bound > k_low else k_low), k_high
     if slope < 0.0:
-        return k_low, min(k_high, math.floor(-value / slope + _SLACK))
+        bound = np.floor(-value / slope + _SLACK)
+        if bound < k_low:
+            return 1, 0
+        return k_low, (int(bound) if bound < k_high else k_high)
     return (k_low, k_high) if value >= -_SLACK else (1, 0)
 
 
@@ -109,8 +119,9 @@ def _segment_box(bounds, start, grid_origin, resolution, shape):  # noqa: ANN001
         for row in range(bounds.shape[0]):
             low = min(low, (bounds[row, 0, a] - grid_origin[a]) / resolution)
             high = max(high, (bounds[row, 1, a] - grid_origin[a]) / resolution)
-        box_min[a] = min(max(int(math.floor(low)), 0), shape[a] - 1)
-        box_max[a] = min(max(int(math.floor(high)), 0), shape[a] - 1)
+        # Clamped as floats: a point far outside the grid is beyond any int64.
+        box_min[a] = int(min(max(np.floor(low), 0.0), shape[a] - 1.0))
+        box_max[a] = int(min(max(np.floor(high), 0.0), shape[a] - 1.0))
     return box_min, box_max
 
 

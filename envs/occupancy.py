@@ -318,7 +318,8 @@ class OccupancyMap:
         short-range frames of the scheduling scenes.
 
         The two differ only where a ray passes exactly through a voxel edge: the ray walk then
-        also frees one side neighbour.
+        also frees one side neighbour. Frames whose optical centre lies outside the grid or
+        within a few voxels of its border are inserted by the ray walk.
 
         Args:
             frame: a :class:`~envs.camera.DepthFrame`; its ``points_world`` must lie on the rays
@@ -341,11 +342,6 @@ class OccupancyMap:
         rotation = np.ascontiguousarray(frame.rotation, dtype=np.float64)
         if rotation.shape != (3, 3):
             raise ValueError(f"frame.rotation must have shape (3, 3), got {rotation.shape}")
-        res = self.resolution
-        start = (origin - self.grid_origin) / res
-        if not len(points) or not np.all((start >= 0) & (start < self._shape_arr)):
-            # The voxel walk needs the optical centre inside the grid; the ray walk does not.
-            return self.insert_point_cloud(origin, points, invalid_points="raise")
         focal = (float(intrinsics.fx), float(intrinsics.fy))
         image_shape = (height, width)
         buffers = self._ray_buffers.get((image_shape, focal))
@@ -356,6 +352,13 @@ class OccupancyMap:
                 height, width, 2 * frame_insertion.near_reach(longest) + 1
             )
             self._ray_buffers[(image_shape, focal)] = buffers
+        reach = (buffers.near.shape[0] - 1) // 2
+        first = np.floor((origin - self.grid_origin) / self.resolution)
+        if not len(points) or not np.all((first >= reach) & (first + reach < self._shape_arr)):
+            # The voxel pass needs the box around the optical centre whose voxels it walks
+            # inside the grid: where rays leave the grid right away, the ray walk's clipping
+            # settles ties at the border. The ray walk takes any origin.
+            return self.insert_point_cloud(origin, points, invalid_points="raise")
         near = frame_insertion.near_length(
             height, width, *focal, depth_extent=float(np.abs(rotation[:, 2]).sum())
         )

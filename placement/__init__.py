@@ -16,3 +16,7 @@ Modules, in pipeline order:
   design by sensor count, design files (:mod:`placement.design`); ``python -m placement``.
 - :mod:`placement.baselines` — [P] Fig. 5 designs on our robot; :mod:`placement.plotting`.
 """
+
+from envs.kernel_cache import refresh_kernel_cache
+
+refresh_kernel_cache()  # the kernels' numba cache must match their sources

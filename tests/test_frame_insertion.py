@@ -111,6 +111,30 @@ def test_full_pico_flexx_frame_equals_the_ray_walk(endpoint_model: str) -> None:
     offset=(0.0, 0.0, 0.0),
     seed=0,
 )
+@example(  # a nearly flat slope in the frustum's column ranges (overflowed int64 once)
+    position=(0.0, 0.0, 0.0),
+    quaternion=(0.0, 0.5, 0.5, 1.4697724626066199e-69),
+    width=4,
+    height=3,
+    fov=(1.0, 1.0),
+    max_range=1.0,
+    resolution=0.05,
+    size=1.0,
+    offset=(0.0, 0.0, 0.0),
+    seed=0,
+)
+@example(  # on a voxel corner in the grid's bottom face, looking out of the grid
+    position=(0.0, 0.0, 0.0),
+    quaternion=(0.0, 1.0, 0.0, 0.0),
+    width=4,
+    height=3,
+    fov=(1.0, 1.0),
+    max_range=1.0,
+    resolution=0.05,
+    size=1.0,
+    offset=(0.0, 0.0, 0.5),
+    seed=0,
+)
 def test_random_frames_equal_the_ray_walk(
     position: tuple[float, float, float],
     quaternion: tuple[float, float, float, float],
