@@ -150,7 +150,6 @@ TABLE_STEP = 0.001  # m of range between entries of the sensor tables
 TABLE_RANGE = 12.0  # m covered by the sensor tables (beyond: the last entry)
 ENTROPY_TABLE_SIZE = 16_385  # samples of H(L) and σ(L) over the clamping range
 _TABLES: dict[SensorModel, tuple[NDArray[np.float64], NDArray[np.float64]]] = {}
-_LOSS_TABLES: dict[SensorModel, LossTables] = {}
 _ENTROPY_TABLES: dict[SensorModel, tuple[NDArray[np.float64], NDArray[np.float64]]] = {}
 _LOSS_TABLES: dict[SensorModel, LossTables] = {}
 

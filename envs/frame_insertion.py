@@ -126,7 +126,8 @@ def trace_frame(
         ``PIXEL_TOLERANCE`` or lies behind the camera; -1 if none.
 
     Segments are computed as :func:`envs.voxel_kernels.walk_setup` does. All rays leave the
-    optical centre's voxel, so their first voxels are walked without clipping or division.
+    optical centre's voxel, whose near box lies inside the grid, so their first voxels are
+    walked without clipping.
     Threads only ever store HIT into ``marks`` and 1 into ``buffers.near``, so overlapping
     stores agree.
     """
@@ -347,7 +348,8 @@ def insert_frame(
         grid: ``(log_odds, marks, blocks, block_shape, shape, grid_origin, resolution)`` of
             the map (flat arrays as in :mod:`envs.voxel_kernels`).
         points, pixels, origin, rotation, focal, image_shape, near_length: as
-            :func:`trace_frame`; the optical centre must lie inside the grid.
+            :func:`trace_frame`; the near box around the optical centre's voxel must lie
+            inside the grid.
         buffers: scratch for frames of this size; update: as
             :func:`envs.voxel_kernels.apply_update`.
 

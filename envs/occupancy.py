@@ -218,18 +218,14 @@ class OccupancyMap:
             self._entropy, self._surface = self.recompute_metrics()
 
     # ----------------------------------------------------------------------------- updates
-    @property
-    def update_parameters(self) -> tuple:
-        """The sensor model as the update kernels take it: ``(free_log_odds, clamp_min,
-        clamp_max, occupied_threshold, free_from_prior_entropy_change, gaussian,
-        axial_noise_coefficient, fixed_hit_probability, clamp_max_probability,
-        fixed_hit_log_odds, fixed_hit_from_prior_entropy_change)`` (see
-        :func:`envs.voxel_kernels.apply_update`)."""
-        return self._update
-
     def _compute_update_parameters(self) -> tuple:
-        """:attr:`update_parameters` of the (frozen) sensor model, computed once, by the
-        kernels' own functions so the constants equal what they would compute per voxel."""
+        """The (frozen) sensor model as the update kernels take it, computed once:
+        ``(free_log_odds, clamp_min, clamp_max, occupied_threshold,
+        free_from_prior_entropy_change, gaussian, axial_noise_coefficient,
+        fixed_hit_probability, clamp_max_probability, fixed_hit_log_odds,
+        fixed_hit_from_prior_entropy_change)`` (see :func:`envs.voxel_kernels.apply_update`),
+        by the kernels' own functions so the constants equal what they would compute per
+        voxel."""
         model = self.sensor_model
         low, high = model.clamp_min_log_odds, model.clamp_max_log_odds
         if model.gaussian:

@@ -317,9 +317,9 @@ def apply_update(log_odds, blocks, block_shape, flat, index, increment, prior_ch
     free_from_prior_entropy_change, gaussian, axial_noise_coefficient, fixed_hit_probability,
     clamp_max_probability, fixed_hit_log_odds, fixed_hit_from_prior_entropy_change)``
     (log-odds for the first four and the tenth, bits for the fifth and last, NaN for the last
-    two under the Gaussian model), see
-    :meth:`envs.occupancy.OccupancyMap.update_parameters`. ``prior_change`` is this update's
-    entropy change on a voxel at the prior if known (the commonest case, with no
+    two under the Gaussian model), built by
+    :meth:`envs.occupancy.OccupancyMap._compute_update_parameters`. ``prior_change`` is this
+    update's entropy change on a voxel at the prior if known (the commonest case, with no
     transcendental call then), else NaN.
     """
     old32 = log_odds[flat]

@@ -84,6 +84,19 @@ def test_full_pico_flexx_frame_equals_the_ray_walk(endpoint_model: str) -> None:
     _assert_same_map(a, b)
 
 
+# A 4 × 3-pixel camera on a voxel corner of a 1 m, 0.05 m grid: the pinned edge cases below.
+_TINY_CAMERA_AT_ORIGIN = {
+    "position": (0.0, 0.0, 0.0),
+    "width": 4,
+    "height": 3,
+    "fov": (1.0, 1.0),
+    "max_range": 1.0,
+    "resolution": 0.05,
+    "size": 1.0,
+    "seed": 0,
+}
+
+
 @settings(max_examples=40, deadline=None)
 @given(
     position=st.tuples(*[st.floats(-1.2, 1.2)] * 2, st.floats(-0.9, 0.9)),
@@ -112,28 +125,12 @@ def test_full_pico_flexx_frame_equals_the_ray_walk(endpoint_model: str) -> None:
     seed=0,
 )
 @example(  # a nearly flat slope in the frustum's column ranges (overflowed int64 once)
-    position=(0.0, 0.0, 0.0),
+    **_TINY_CAMERA_AT_ORIGIN,
     quaternion=(0.0, 0.5, 0.5, 1.4697724626066199e-69),
-    width=4,
-    height=3,
-    fov=(1.0, 1.0),
-    max_range=1.0,
-    resolution=0.05,
-    size=1.0,
     offset=(0.0, 0.0, 0.0),
-    seed=0,
 )
 @example(  # on a voxel corner in the grid's bottom face, looking out of the grid
-    position=(0.0, 0.0, 0.0),
-    quaternion=(0.0, 1.0, 0.0, 0.0),
-    width=4,
-    height=3,
-    fov=(1.0, 1.0),
-    max_range=1.0,
-    resolution=0.05,
-    size=1.0,
-    offset=(0.0, 0.0, 0.5),
-    seed=0,
+    **_TINY_CAMERA_AT_ORIGIN, quaternion=(0.0, 1.0, 0.0, 0.0), offset=(0.0, 0.0, 0.5)
 )
 def test_random_frames_equal_the_ray_walk(
     position: tuple[float, float, float],
