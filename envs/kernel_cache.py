@@ -31,15 +31,20 @@ def kernel_sources(root: Path) -> list[Path]:
     return files
 
 
-def sources_digest(root: Path) -> str:
-    """SHA-256 over the relative paths and contents of :func:`kernel_sources`."""
+def files_digest(root: Path, files: list[Path]) -> str:
+    """SHA-256 over the paths (relative to ``root``) and contents of ``files``, in order."""
     digest = hashlib.sha256()
-    for path in kernel_sources(root):
+    for path in files:
         digest.update(path.relative_to(root).as_posix().encode())
         digest.update(b"\0")
         digest.update(path.read_bytes())
         digest.update(b"\0")
     return digest.hexdigest()
+
+
+def sources_digest(root: Path) -> str:
+    """:func:`files_digest` of :func:`kernel_sources`."""
+    return files_digest(root, kernel_sources(root))
 
 
 def refresh_kernel_cache(root: Path | None = None) -> bool:

@@ -1,9 +1,11 @@
 """Evaluation harness: schedulers × scenes × seeds on the scheduling environment.
 
 Each run is one episode of one scheduler on one environment id with one seed; its result (the
-paper's metrics and per-step curves) is written atomically to ``<out>/runs/<key>.json``, so an
-interrupted sweep resumes where it stopped, and runs can be fanned out over a Ray cluster
-(``backend="ray"``). The same seeds give identical results.
+paper's metrics and per-step curves) is written atomically to ``<out>/runs/<key>.json`` with
+the specification and code version that made it, so an interrupted sweep resumes where it
+stopped, a stored run is reused only for the same agent settings, environment overrides and
+code (:func:`experiments.provenance.code_version`), and runs can be fanned out over a Ray
+cluster (``backend="ray"``). The same seeds give identical results.
 
 Metrics per run: IG/S (mean map entropy per step, bits; lower is better), the entropy reduction
 per step ``H_0 − IG/S`` (bits; higher is better), SC/S (mean surface voxels per step), the time
@@ -26,6 +28,7 @@ from tqdm import tqdm
 import envs  # noqa: F401  (registers the environments)
 from agents import make_scheduler
 from agents.base import Scheduler
+from experiments.provenance import code_version
 from experiments.results import write_text
 
 BACKENDS = ("local", "ray")
@@ -56,6 +59,20 @@ class RunSpec:
     def key(self) -> str:
         scene = self.env_id.split("/")[-1]
         return f"{self.agent.label}__{scene}__seed{self.seed}"
+
+    def provenance(self) -> dict[str, Any]:
+        """What a stored run must match to be reused: the full specification (JSON values)
+        and the code version."""
+        spec = {
+            "scheduler": self.agent.scheduler,
+            "settings": dict(self.agent.settings),
+            "env_id": self.env_id,
+            "seed": self.seed,
+            "env_kwargs": dict(self.env_kwargs),
+            "code": code_version(),
+        }
+        # Through JSON and back, so tuples, paths and numbers compare as they are stored.
+        return json.loads(json.dumps(spec, sort_keys=True, default=str))
 
 
 @dataclass
@@ -117,23 +134,53 @@ def run_episode(spec: RunSpec, agent_factory: Callable[[], Scheduler] | None = N
     )
 
 
-def _load(path: Path) -> RunResult:
-    return RunResult(**json.loads(path.read_text()))
+def _stored(path: Path, spec: RunSpec) -> RunResult | None:
+    """The run stored at ``path`` if it was made by ``spec`` with this code, else None."""
+    try:
+        stored = json.loads(path.read_text())
+    except (OSError, ValueError):
+        return None
+    if not isinstance(stored, dict) or stored.get("provenance") != spec.provenance():
+        return None
+    return RunResult(**stored["result"])
+
+
+def load_runs(out: Path) -> list[RunResult]:
+    """Every run stored under ``out/runs`` (sorted by key), whatever made it: for analysis of
+    a finished sweep; :func:`run_all` is what checks that stored runs match their specs."""
+    return [
+        RunResult(**json.loads(path.read_text())["result"])
+        for path in sorted((out / "runs").glob("*.json"))
+    ]
 
 
 def run_all(
     specs: Iterable[RunSpec], out: Path, backend: str = "local", progress: bool = True
 ) -> list[RunResult]:
-    """Run every spec not already stored under ``out/runs`` and return all results in order."""
+    """Run every spec not already stored under ``out/runs`` and return all results in order.
+
+    A stored run made by another specification or another code version under the same key is
+    recomputed and overwritten (the count is printed).
+    """
     if backend not in BACKENDS:
         raise ValueError(f"backend must be one of {BACKENDS}, got {backend!r}")
     specs = list(specs)
+    by_key: dict[str, dict[str, Any]] = {}
+    for spec in specs:
+        if by_key.setdefault(spec.key, spec.provenance()) != spec.provenance():
+            raise ValueError(f"two different runs share the key {spec.key!r}: relabel an agent")
     runs_dir = out / "runs"
     runs_dir.mkdir(parents=True, exist_ok=True)
-    todo = [s for s in specs if not (runs_dir / f"{s.key}.json").exists()]
+    paths = [runs_dir / f"{s.key}.json" for s in specs]
+    found = [_stored(path, spec) for path, spec in zip(paths, specs, strict=True)]
+    todo = list({s.key: s for s, r in zip(specs, found, strict=True) if r is None}.values())
+    outdated = sum((runs_dir / f"{s.key}.json").exists() for s in todo)
+    if outdated:
+        print(f"{outdated} stored runs in {runs_dir} came from other settings or code: rerunning")
 
     def store(spec: RunSpec, result: RunResult) -> None:
-        write_text(runs_dir / f"{spec.key}.json", json.dumps(asdict(result)))
+        record = {"provenance": spec.provenance(), "result": asdict(result)}
+        write_text(runs_dir / f"{spec.key}.json", json.dumps(record))
 
     bar = tqdm(total=len(todo), desc="episodes", disable=not progress or not todo)
     if backend == "ray":
@@ -146,7 +193,12 @@ def run_all(
             store(spec, run_episode(spec))
             bar.update()
     bar.close()
-    return [_load(runs_dir / f"{s.key}.json") for s in specs]
+    # Read back, so fresh and reused runs come out alike (JSON types).
+    stored = [_stored(path, spec) for path, spec in zip(paths, specs, strict=True)]
+    missing = [s.key for s, r in zip(specs, stored, strict=True) if r is None]
+    if missing:
+        raise RuntimeError(f"runs {missing} were not stored under {runs_dir}")
+    return stored  # type: ignore[return-value]
 
 
 def _run_on_ray(specs: list[RunSpec]) -> Iterable[tuple[RunSpec, RunResult]]:

@@ -40,8 +40,9 @@ def test_eval_rl_quick_then_notebook(tmp_path: Path, monkeypatch) -> None:
     assert set(rows) == {"ppo", "ppo_sampled", "round_robin", "random"}
     assert all(int(r["seeds"]) == 2 for r in rows.values())
     assert len(list((out / "runs").glob("ppo__LadderScan-v0__seed*.json"))) == 2
-    runs = json.loads((out / "runs" / "ppo__LadderScan-v0__seed0.json").read_text())
-    assert len(runs["map_entropy"]) == 40  # --quick episodes
+    stored = json.loads((out / "runs" / "ppo__LadderScan-v0__seed0.json").read_text())
+    assert len(stored["result"]["map_entropy"]) == 40  # --quick episodes
+    assert set(stored["provenance"]["settings"]) == {"model"}  # the deterministic policy
     for name in ("curves_step.png", "curves_time.png", "summary.md", "training_curves.png"):
         assert (out / name).exists(), name
 
