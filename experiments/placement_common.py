@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from envs.robot import Robot
+from experiments.provenance import PLACEMENT_CODE, code_version
 from placement.baselines import BASELINES, baseline_design, evaluate_designs
 from placement.config import PlacementConfig, load_config
 from placement.coverage import CoverageResult
@@ -44,12 +45,17 @@ def settings(args: argparse.Namespace) -> RunSettings:
 
 
 def ensure_run(folder: Path, spec: RunSpec) -> tuple[dict, dict[str, np.ndarray]]:
-    """``run.json`` content and populations of ``spec``, run, resumed or reused in ``folder``."""
+    """``run.json`` content and populations of ``spec``, run, resumed or reused in ``folder``.
+
+    A finished run is reused only if the same spec and code (:data:`PLACEMENT_CODE`) made it,
+    else it is recomputed from scratch; an interrupted run resumes from its checkpoint.
+    """
+    resume = (folder / "checkpoint.pkl").is_file()
     if (folder / "run.json").is_file():
         stored, info, populations = load_run(folder)
-        if stored == spec:
+        if stored == spec and info.get("code_version") == code_version(PLACEMENT_CODE):
             return info, populations
-    resume = (folder / "checkpoint.pkl").is_file()
+        resume = False  # the checkpoint is that finished run's
     try:
         execute(spec, folder, resume=resume)
     except ValueError as exc:

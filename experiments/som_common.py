@@ -2,9 +2,10 @@
 one-sided t-tests, box plots and Markdown reports, all written atomically.
 
 Every experiment is a list of independent tasks (dicts of JSON-able parameters with a unique
-``key``); ``run_tasks`` skips the keys already in the CSV, runs the rest with progress output and
-rewrites the CSV (temporary file + os.replace) after each finished task, so an interrupted run
-resumes where it stopped.
+``key``); ``run_tasks`` skips the tasks whose rows are already in the CSV, made from the same
+parameters by the same code (each row carries a ``task_digest``), runs the rest with progress
+output and rewrites the CSV (temporary file + os.replace) after each finished task, so an
+interrupted run resumes where it stopped.
 """
 
 from __future__ import annotations
@@ -12,6 +13,8 @@ from __future__ import annotations
 import argparse
 import csv
 import functools
+import hashlib
+import json
 import os
 import tempfile
 from collections.abc import Callable, Iterable
@@ -32,9 +35,16 @@ from agents.som.generator import EnvConfig, random_environment  # noqa: E402
 from agents.som.plan import Plan  # noqa: E402
 from agents.som.planner import SOMConfig  # noqa: E402
 from agents.som.problem import Problem  # noqa: E402
+from experiments.provenance import ROOT, code_version  # noqa: E402
 
 Row = dict[str, Any]
 Task = dict[str, Any]
+
+# The SOM planner and every SOM experiment module (their task functions and method tables).
+SOM_CODE = (
+    "agents/som",
+    *(p.relative_to(ROOT).as_posix() for p in sorted(ROOT.glob("experiments/som_*.py"))),
+)
 
 
 @dataclass(frozen=True)
@@ -125,17 +135,34 @@ def _ray_map(fn: Callable[[Task], list[Row]], tasks: list[Task]) -> Iterable[lis
         yield ray.get(done[0])
 
 
+def task_digest(task: Task, code: str) -> str:
+    """Short digest of a task's parameters (JSON) and the code version that runs it."""
+    text = json.dumps(task, sort_keys=True, default=str) + code
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
 def run_tasks(
     csv_path: Path, tasks: list[Task], fn: Callable[[Task], list[Row]], backend: str = "local"
 ) -> list[Row]:
-    """Run the tasks whose ``key`` is not yet in the CSV; returns the rows of all the tasks (old
-    and new) as read back from the CSV, i.e. with string values."""
-    rows = read_rows(csv_path)
+    """Run the tasks that have no rows in the CSV from the same parameters and code; returns the
+    rows of all the tasks (old and new) as read back from the CSV, i.e. with string values.
+
+    Rows of a task's key made from other parameters or by other code are dropped and the task
+    rerun (the count is printed); rows of keys not in ``tasks`` are kept.
+    """
+    code = code_version(SOM_CODE)
+    digests = {t["key"]: task_digest(t, code) for t in tasks}
+    stored = read_rows(csv_path)
+    rows = [
+        r for r in stored if digests.get(r["key"], r.get("task_digest")) == r.get("task_digest")
+    ]
+    if len(rows) < len(stored):
+        print(f"{len(stored) - len(rows)} rows in {csv_path} came from other settings or code")
     done = {r["key"] for r in rows}
     todo = [t for t in tasks if t["key"] not in done]
     results = map(fn, todo) if backend == "local" else _ray_map(fn, todo)
     for new in tqdm(results, total=len(todo), desc=csv_path.parent.name, unit="task"):
-        rows.extend(new)
+        rows.extend({**r, "task_digest": digests[r["key"]]} for r in new)
         write_rows(csv_path, rows)
     keys = {t["key"] for t in tasks}
     # Re-read so that resumed and fresh rows alike come back as CSV strings.

@@ -1,5 +1,6 @@
-"""Optimisation runs on disk: ``run.json`` (inputs, wall time, machine load), ``population.npz``
-(initial and final populations), ``front.csv`` and the checkpoint, all written atomically."""
+"""Optimisation runs on disk: ``run.json`` (inputs, code version, wall time, machine load),
+``population.npz`` (initial and final populations), ``front.csv`` and the checkpoint, all
+written atomically."""
 
 from __future__ import annotations
 
@@ -13,6 +14,7 @@ from typing import Any
 
 import numpy as np
 
+from experiments.provenance import PLACEMENT_CODE, code_version
 from experiments.results import write_csv, write_text
 from placement.config import load_config
 from placement.optimize import RunResult, RunSettings, run_nsga2
@@ -80,6 +82,7 @@ def store(
         "config_path": spec.config_path,
         "tasks": list(spec.tasks) if spec.tasks else None,
         "symmetric": spec.symmetric,
+        "code_version": code_version(PLACEMENT_CODE),
         "n_candidates": len(pipeline.candidates),
         "n_parents": pipeline.symmetry.n_parents,
         "n_var": pipeline.problem.n_var,

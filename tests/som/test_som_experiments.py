@@ -25,6 +25,25 @@ def test_run_tasks_resumes_and_writes_atomically(tmp_path):
     assert [p.name for p in path.parent.iterdir()] == ["rows.csv"]  # no temp files left
 
 
+def test_run_tasks_reruns_tasks_of_other_parameters_or_code(tmp_path, monkeypatch):
+    calls = []
+
+    def fn(task):
+        calls.append(task["key"])
+        return [{"key": task["key"], "value": task["x"] * 2}]
+
+    path = tmp_path / "rows.csv"
+    run_tasks(path, [{"key": "a", "x": 1}, {"key": "b", "x": 2}], fn)
+    rows = run_tasks(path, [{"key": "a", "x": 5}], fn)  # same key, other parameters
+    assert calls == ["a", "b", "a"] and [int(r["value"]) for r in rows] == [10]
+    assert sorted(r["key"] for r in som_common.read_rows(path)) == ["a", "b"]  # b is kept
+    run_tasks(path, [{"key": "a", "x": 5}], fn)
+    assert calls == ["a", "b", "a"]
+    monkeypatch.setattr(som_common, "code_version", lambda paths: "an edited tree")
+    run_tasks(path, [{"key": "a", "x": 5}], fn)
+    assert calls == ["a", "b", "a", "a"]
+
+
 def test_ray_backend_without_ray_is_a_clear_error(tmp_path, monkeypatch):
     import builtins
 

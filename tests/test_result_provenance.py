@@ -1,4 +1,4 @@
-"""The harness reuses a stored run only for the same specification and code version."""
+"""Stored experiment results are reused only for the same specification and code version."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ import pytest
 
 import experiments.harness as harness
 from experiments.harness import AgentSpec, RunSpec, run_all
-from experiments.provenance import ROOT, code_files, code_version
+from experiments.provenance import ROOT, SCHEDULING_CODE, code_files, code_version
 
 FAST = {"image_scale": 0.4, "resolution": 0.1}
 
@@ -80,8 +80,31 @@ def test_different_runs_sharing_a_key_are_refused(tmp_path: Path) -> None:
 
 
 def test_code_version_covers_sources_and_data_but_not_caches() -> None:
-    names = {path.relative_to(ROOT).as_posix() for path in code_files()}
+    names = {path.relative_to(ROOT).as_posix() for path in code_files(SCHEDULING_CODE)}
     assert {"agents/info_gain.py", "envs/assets/warec_like.urdf", "experiments/harness.py"} <= names
     assert "envs/scenes/ladder_scan.json" in names
     assert not any("__pycache__" in name or name.endswith(".md") for name in names)
-    assert len(code_version()) == 64
+    assert len(code_version()) == 64 and code_version() != code_version(("agents/som",))
+    with pytest.raises(FileNotFoundError, match="nowhere"):
+        code_files(("nowhere",))
+
+
+def test_placement_runs_are_reused_only_from_the_same_code(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import experiments.placement_common as common
+    from placement.optimize import RunSettings
+    from placement.runs import RunSpec as PlacementSpec
+
+    spec = PlacementSpec(RunSettings(pop_size=8, generations=2, seed=0, checkpoint_every=1))
+    stored_code = {"code_version": common.code_version(common.PLACEMENT_CODE)}
+    calls: list[bool] = []
+    monkeypatch.setattr(common, "load_run", lambda folder: (spec, dict(stored_code), {}))
+    monkeypatch.setattr(common, "execute", lambda s, folder, resume: calls.append(resume))
+    (tmp_path / "checkpoint.pkl").write_bytes(b"")
+    common.ensure_run(tmp_path, spec)  # interrupted: no run.json yet
+    (tmp_path / "run.json").write_text("{}")
+    common.ensure_run(tmp_path, spec)  # finished by this code: reused
+    stored_code["code_version"] = "an older tree"
+    common.ensure_run(tmp_path, spec)  # finished by other code: rerun from scratch
+    assert calls == [True, False]
