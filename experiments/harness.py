@@ -146,12 +146,11 @@ def _stored(path: Path, spec: RunSpec) -> RunResult | None:
 
 
 def load_runs(out: Path) -> list[RunResult]:
-    """Every run stored under ``out/runs`` (sorted by key), whatever made it: for analysis of
-    a finished sweep; :func:`run_all` is what checks that stored runs match their specs."""
-    return [
-        RunResult(**json.loads(path.read_text())["result"])
-        for path in sorted((out / "runs").glob("*.json"))
-    ]
+    """Every run stored under ``out/runs`` (sorted by key), whatever made it, files from before
+    runs carried their provenance included: for analysis of a finished sweep; :func:`run_all`
+    is what checks that stored runs match their specs."""
+    records = [json.loads(path.read_text()) for path in sorted((out / "runs").glob("*.json"))]
+    return [RunResult(**record.get("result", record)) for record in records]
 
 
 def run_all(

@@ -70,8 +70,10 @@ def test_runs_stored_without_provenance_are_rerun(tmp_path: Path, episodes: list
     (result,) = run_all([_spec(2)], tmp_path, progress=False)
     path = tmp_path / "runs" / "rr__LadderScan-v0__seed0.json"
     path.write_text(json.dumps(json.loads(path.read_text())["result"]))  # the old format
+    assert harness.load_runs(tmp_path) == [result]  # the old format still reads
     (rerun,) = run_all([_spec(2)], tmp_path, progress=False)
     assert len(episodes) == 2 and rerun.map_entropy == result.map_entropy
+    assert [r.map_entropy for r in harness.load_runs(tmp_path)] == [result.map_entropy]
 
 
 def test_different_runs_sharing_a_key_are_refused(tmp_path: Path) -> None:
