@@ -134,13 +134,14 @@ def run_episode(spec: RunSpec, agent_factory: Callable[[], Scheduler] | None = N
     )
 
 
-def _stored(path: Path, spec: RunSpec) -> RunResult | None:
-    """The run stored at ``path`` if it was made by ``spec`` with this code, else None."""
+def _stored(path: Path, provenance: dict[str, Any]) -> RunResult | None:
+    """The run stored at ``path`` if it has this ``provenance`` (:meth:`RunSpec.provenance`),
+    else None."""
     try:
         stored = json.loads(path.read_text())
     except (OSError, ValueError):
         return None
-    if not isinstance(stored, dict) or stored.get("provenance") != spec.provenance():
+    if not isinstance(stored, dict) or stored.get("provenance") != provenance:
         return None
     return RunResult(**stored["result"])
 
@@ -164,21 +165,23 @@ def run_all(
     if backend not in BACKENDS:
         raise ValueError(f"backend must be one of {BACKENDS}, got {backend!r}")
     specs = list(specs)
-    by_key: dict[str, dict[str, Any]] = {}
+    provenance: dict[str, dict[str, Any]] = {}  # by key
     for spec in specs:
-        if by_key.setdefault(spec.key, spec.provenance()) != spec.provenance():
+        record = spec.provenance()
+        if provenance.setdefault(spec.key, record) != record:
             raise ValueError(f"two different runs share the key {spec.key!r}: relabel an agent")
     runs_dir = out / "runs"
     runs_dir.mkdir(parents=True, exist_ok=True)
     paths = [runs_dir / f"{s.key}.json" for s in specs]
-    found = [_stored(path, spec) for path, spec in zip(paths, specs, strict=True)]
-    todo = list({s.key: s for s, r in zip(specs, found, strict=True) if r is None}.values())
-    outdated = sum((runs_dir / f"{s.key}.json").exists() for s in todo)
+    found = [_stored(path, provenance[s.key]) for path, s in zip(paths, specs, strict=True)]
+    missing = [(s, path) for s, path, r in zip(specs, paths, found, strict=True) if r is None]
+    todo = list({s.key: s for s, _ in missing}.values())
+    outdated = sum(path.exists() for path in {path for _, path in missing})
     if outdated:
         print(f"{outdated} stored runs in {runs_dir} came from other settings or code: rerunning")
 
     def store(spec: RunSpec, result: RunResult) -> None:
-        record = {"provenance": spec.provenance(), "result": asdict(result)}
+        record = {"provenance": provenance[spec.key], "result": asdict(result)}
         write_text(runs_dir / f"{spec.key}.json", json.dumps(record))
 
     bar = tqdm(total=len(todo), desc="episodes", disable=not progress or not todo)
@@ -192,12 +195,15 @@ def run_all(
             store(spec, run_episode(spec))
             bar.update()
     bar.close()
-    # Read back, so fresh and reused runs come out alike (JSON types).
-    stored = [_stored(path, spec) for path, spec in zip(paths, specs, strict=True)]
-    missing = [s.key for s, r in zip(specs, stored, strict=True) if r is None]
-    if missing:
-        raise RuntimeError(f"runs {missing} were not stored under {runs_dir}")
-    return stored  # type: ignore[return-value]
+    # The new runs are read back, so fresh and reused runs come out alike (JSON types).
+    results = [
+        r if r is not None else _stored(path, provenance[s.key])
+        for s, path, r in zip(specs, paths, found, strict=True)
+    ]
+    lost = [s.key for s, r in zip(specs, results, strict=True) if r is None]
+    if lost:
+        raise RuntimeError(f"runs {lost} were not stored under {runs_dir}")
+    return results  # type: ignore[return-value]
 
 
 def _run_on_ray(specs: list[RunSpec]) -> Iterable[tuple[RunSpec, RunResult]]:
