@@ -29,9 +29,8 @@ import envs  # noqa: F401  (registers the environments)
 from agents import make_scheduler
 from agents.base import Scheduler
 from experiments.provenance import code_version
+from experiments.ray_backend import BACKENDS, ray_map
 from experiments.results import write_text
-
-BACKENDS = ("local", "ray")
 
 
 @dataclass(frozen=True)
@@ -186,7 +185,7 @@ def run_all(
 
     bar = tqdm(total=len(todo), desc="episodes", disable=not progress or not todo)
     if backend == "ray":
-        for spec, result in _run_on_ray(todo):
+        for spec, result in ray_map(run_episode, todo):
             store(spec, result)
             bar.update()
     else:
@@ -204,23 +203,6 @@ def run_all(
     if lost:
         raise RuntimeError(f"runs {lost} were not stored under {runs_dir}")
     return results  # type: ignore[return-value]
-
-
-def _run_on_ray(specs: list[RunSpec]) -> Iterable[tuple[RunSpec, RunResult]]:
-    try:
-        import ray
-    except ImportError as exc:
-        raise RuntimeError(
-            "backend='ray' needs Ray: pip install -e '.[ray]' (or pip install ray)"
-        ) from exc
-    if not ray.is_initialized():
-        ray.init()  # joins the cluster named by RAY_ADDRESS, else starts a local one
-    remote = ray.remote(run_episode)
-    pending = {remote.remote(spec): spec for spec in specs}
-    while pending:
-        done, _ = ray.wait(list(pending), num_returns=1)
-        spec = pending.pop(done[0])
-        yield spec, ray.get(done[0])
 
 
 def summarise(results: Iterable[RunResult]) -> list[dict[str, Any]]:

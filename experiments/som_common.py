@@ -17,7 +17,7 @@ import hashlib
 import json
 import os
 import tempfile
-from collections.abc import Callable, Iterable
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -36,6 +36,7 @@ from agents.som.plan import Plan  # noqa: E402
 from agents.som.planner import SOMConfig  # noqa: E402
 from agents.som.problem import Problem  # noqa: E402
 from experiments.provenance import ROOT, code_version  # noqa: E402
+from experiments.ray_backend import BACKENDS, ray_map  # noqa: E402
 
 Row = dict[str, Any]
 Task = dict[str, Any]
@@ -69,7 +70,7 @@ class RunOptions:
     def parse(cls, name: str, description: str, argv: list[str] | None = None) -> RunOptions:
         ap = argparse.ArgumentParser(prog=f"python -m experiments.{name}", description=description)
         ap.add_argument("--quick", action="store_true", help="small settings for a smoke run")
-        ap.add_argument("--backend", choices=("local", "ray"), default="local")
+        ap.add_argument("--backend", choices=BACKENDS, default="local")
         ap.add_argument("--out", type=Path, default=None, help=f"default results/{name}")
         ap.add_argument("--n-envs", type=int, default=None, help="number of random environments")
         ap.add_argument("--sigma0", type=float, default=1.0, help="SOM sigma0 ([S] §5.2: 1)")
@@ -119,22 +120,6 @@ def write_rows(path: Path, rows: list[Row]) -> None:
         raise
 
 
-def _ray_map(fn: Callable[[Task], list[Row]], tasks: list[Task]) -> Iterable[list[Row]]:
-    try:
-        import ray
-    except ImportError as exc:
-        raise SystemExit(
-            "--backend ray needs the optional dependency ray (pip install 'many-sensor[ray]'); "
-            "use --backend local (the default) otherwise"
-        ) from exc
-    ray.init(ignore_reinit_error=True)
-    remote = ray.remote(fn)
-    pending = [remote.remote(t) for t in tasks]
-    while pending:
-        done, pending = ray.wait(pending, num_returns=1)
-        yield ray.get(done[0])
-
-
 def task_digest(task: Task, code: str) -> str:
     """Short digest of a task's parameters (JSON) and the code version that runs it."""
     text = json.dumps(task, sort_keys=True, default=str) + code
@@ -160,7 +145,9 @@ def run_tasks(
         print(f"{len(stored) - len(rows)} rows in {csv_path} came from other settings or code")
     done = {r["key"] for r in rows}
     todo = [t for t in tasks if t["key"] not in done]
-    results = map(fn, todo) if backend == "local" else _ray_map(fn, todo)
+    if backend not in BACKENDS:
+        raise ValueError(f"backend must be one of {BACKENDS}, got {backend!r}")
+    results = map(fn, todo) if backend == "local" else (rows for _, rows in ray_map(fn, todo))
     for new in tqdm(results, total=len(todo), desc=csv_path.parent.name, unit="task"):
         rows.extend({**r, "task_digest": digests[r["key"]]} for r in new)
         write_rows(csv_path, rows)

@@ -1,0 +1,43 @@
+"""Fan independent experiment tasks out over a Ray cluster (``--backend ray``).
+
+Ray is an optional dependency (``pip install -e '.[ray]'``). Without a running Ray instance,
+:func:`ray_map` joins the cluster named by ``RAY_ADDRESS`` or starts a local one on this
+machine. Each task's result must depend only on its arguments (every experiment seeds its own
+randomness), so the results equal the local backend's, in whatever order they finish.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterable, Iterator
+from typing import TypeVar
+
+__all__ = ["BACKENDS", "ray_map"]
+
+BACKENDS = ("local", "ray")
+
+T = TypeVar("T")
+R = TypeVar("R")
+
+
+def ray_map(fn: Callable[[T], R], items: Iterable[T]) -> Iterator[tuple[T, R]]:
+    """``(item, fn(item))`` for every item, each ``fn`` call a Ray task, as the tasks finish.
+
+    Raises:
+        SystemExit: Ray is not installed (the message says how to install it or to use the
+            local backend).
+    """
+    try:
+        import ray
+    except ImportError as exc:
+        raise SystemExit(
+            "--backend ray needs the optional dependency ray (pip install -e '.[ray]'); "
+            "use --backend local (the default) otherwise"
+        ) from exc
+    if not ray.is_initialized():
+        ray.init()
+    remote = ray.remote(fn)
+    pending = {remote.remote(item): item for item in items}
+    while pending:
+        done, _ = ray.wait(list(pending), num_returns=1)
+        item = pending.pop(done[0])
+        yield item, ray.get(done[0])
