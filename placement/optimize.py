@@ -9,12 +9,15 @@ comes from the pickled generator.
 
 from __future__ import annotations
 
+import json
 import os
 import pickle
 import tempfile
 import time
+from collections.abc import Mapping
 from dataclasses import asdict, dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -51,13 +54,16 @@ class RunResult:
     seconds: float
 
 
-def _fingerprint(problem: Problem, settings: RunSettings) -> dict:
-    return {
+def _fingerprint(problem: Problem, settings: RunSettings, inputs: Mapping[str, Any]) -> dict:
+    fingerprint = {
         "n_var": problem.n_var,
         "xl": np.asarray(problem.xl).tolist(),
         "xu": np.asarray(problem.xu).tolist(),
         **asdict(settings),
+        "inputs": dict(inputs),
     }
+    # Through JSON and back, so tuples and numbers compare as a pickled checkpoint keeps them.
+    return json.loads(json.dumps(fingerprint, sort_keys=True, default=str))
 
 
 def _save(path: Path, state: dict) -> None:
@@ -74,6 +80,7 @@ def run_nsga2(
     checkpoint: str | os.PathLike[str] | None = None,
     resume: bool = False,
     progress: bool = True,
+    inputs: Mapping[str, Any] | None = None,
 ) -> RunResult:
     """Run NSGA-II (pymoo defaults: random initial population, SBX, PM, crowding survival).
 
@@ -81,18 +88,28 @@ def run_nsga2(
         problem: the problem to minimise.
         settings: population, generations, seed, checkpoint period.
         checkpoint: pickle file for periodic checkpoints (None: no checkpoints).
-        resume: continue from ``checkpoint``; it must come from the same problem and settings.
+        resume: continue from ``checkpoint``; it must come from the same problem, settings and
+            ``inputs``.
         progress: show a progress bar over generations.
+        inputs: what the problem was built from (JSON values: config, tasks, code version);
+            a checkpoint made from other inputs is not resumed.
+
+    Raises:
+        ValueError: ``resume`` without a checkpoint file, or with one of another problem, other
+            settings or other inputs.
     """
     path = Path(checkpoint) if checkpoint is not None else None
-    fingerprint = _fingerprint(problem, settings)
+    fingerprint = _fingerprint(problem, settings, inputs or {})
     if resume:
         if path is None or not path.is_file():
             raise ValueError(f"resume needs an existing checkpoint file, got {checkpoint!r}")
         with path.open("rb") as handle:
             state = pickle.load(handle)
         if state["fingerprint"] != fingerprint:
-            raise ValueError(f"{path}: checkpoint is of another problem or other settings")
+            raise ValueError(
+                f"{path}: checkpoint is of another problem, other settings or other code; "
+                "run without resume to start afresh"
+            )
         algorithm = state["algorithm"]
         algorithm.problem = problem
     else:

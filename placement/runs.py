@@ -36,6 +36,16 @@ class RunSpec:
     def pipeline(self) -> Pipeline:
         return build(load_config(self.config_path), self.tasks, self.symmetric)
 
+    def inputs(self) -> dict[str, Any]:
+        """What the run's problem is built from, for its checkpoint: the config's content (not
+        only its path), tasks, symmetry and the code version of :data:`PLACEMENT_CODE`."""
+        return {
+            "config": asdict(load_config(self.config_path)),
+            "tasks": list(self.tasks) if self.tasks else None,
+            "symmetric": self.symmetric,
+            "code_version": code_version(PLACEMENT_CODE),
+        }
+
 
 def execute(
     spec: RunSpec, folder: str | os.PathLike[str], resume: bool, progress: bool = True
@@ -51,6 +61,7 @@ def execute(
             out / "checkpoint.pkl",
             resume=resume,
             progress=progress,
+            inputs=spec.inputs(),
         )
         store(out, spec, pipeline, result, load_before)
     finally:

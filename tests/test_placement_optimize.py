@@ -64,7 +64,39 @@ def test_same_seed_same_result_other_seed_other_result(problem) -> None:
 def test_resume_refuses_other_settings_or_missing_checkpoint(problem, tmp_path) -> None:
     checkpoint = tmp_path / "run.pkl"
     run_nsga2(problem, replace(SETTINGS, generations=3), checkpoint, progress=False)
-    with pytest.raises(ValueError, match="another problem or other settings"):
+    with pytest.raises(ValueError, match="another problem, other settings or other code"):
         run_nsga2(problem, SETTINGS, checkpoint, resume=True, progress=False)
     with pytest.raises(ValueError, match="existing checkpoint"):
         run_nsga2(problem, SETTINGS, tmp_path / "none.pkl", resume=True, progress=False)
+
+
+def test_resume_refuses_a_checkpoint_built_from_other_inputs(problem, tmp_path) -> None:
+    checkpoint = tmp_path / "run.pkl"
+    short = replace(SETTINGS, generations=3)
+    inputs = {"config": {"alpha": 1.0e4}, "code_version": "tree A"}
+    run_nsga2(problem, short, checkpoint, progress=False, inputs=inputs)
+    resumed = run_nsga2(problem, short, checkpoint, resume=True, progress=False, inputs=inputs)
+    assert resumed.generations == 3  # same inputs (compared after a JSON round trip): resumed
+    for other in ({**inputs, "code_version": "tree B"}, {**inputs, "config": {"alpha": 1.0}}):
+        with pytest.raises(ValueError, match="other code; run without resume"):
+            run_nsga2(problem, short, checkpoint, resume=True, progress=False, inputs=other)
+
+
+def test_a_run_checkpoints_its_config_tasks_and_code(tmp_path, monkeypatch) -> None:
+    import placement.runs as runs
+
+    spec = runs.RunSpec(RunSettings(pop_size=8, generations=2, seed=0, checkpoint_every=1))
+    inputs = spec.inputs()
+    assert inputs["code_version"] == runs.code_version(runs.PLACEMENT_CODE)
+    assert inputs["config"]["alpha"] == load_config().alpha and inputs["symmetric"] is True
+    assert replace(spec, symmetric=False).inputs() != inputs
+    seen = []
+
+    def optimiser(*args, **kwargs):
+        seen.append(kwargs["inputs"])
+        raise Killed
+
+    monkeypatch.setattr(runs, "run_nsga2", optimiser)
+    with pytest.raises(Killed):
+        runs.execute(spec, tmp_path, resume=True, progress=False)
+    assert seen == [inputs]  # what the checkpoint is stamped with and checked against
