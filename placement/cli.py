@@ -2,7 +2,8 @@
 
 - ``candidates``: print the candidate and parent counts, save a picture of them on the robot and
   of each optimisation task's configurations ([P] Figs. 2-3).
-- ``optimize``: NSGA-II on objective (2), checkpointed; ``--resume`` continues a killed run.
+- ``optimize``: NSGA-II on objective (2), checkpointed; ``--resume`` continues a killed run (a
+  checkpoint made from another config, other tasks or other code is refused).
 - ``select``: pick the design with ``--sensors`` (default 20) from a run's front, write it.
 """
 
@@ -110,7 +111,9 @@ def parser() -> argparse.ArgumentParser:
     optimize.add_argument("--checkpoint-every", type=int, default=50)
     optimize.add_argument("--tasks", nargs="+", help="task names (default: optimisation tasks)")
     optimize.add_argument("--no-symmetry", action="store_true")
-    optimize.add_argument("--resume", action="store_true", help="continue from the checkpoint")
+    optimize.add_argument(
+        "--resume", action="store_true", help="continue from the checkpoint (same inputs and code)"
+    )
     optimize.add_argument("--out", type=Path, default=Path("results/placement_run"))
     optimize.set_defaults(handler=_optimize)
     select = sub.add_parser("select", help="write the design with a given sensor count")
