@@ -17,7 +17,8 @@ from pathlib import Path
 from typing import Any
 
 import envs
-from experiments.harness import BACKENDS, AgentSpec
+from experiments.backends import BACKENDS
+from experiments.harness import AgentSpec
 from experiments.results import markdown_table, results_dir, write_text
 from experiments.scheduling_common import Condition, run_conditions
 

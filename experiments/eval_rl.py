@@ -24,8 +24,9 @@ from typing import Any
 
 from agents.rl.common.plots import plot_training
 from agents.rl.common.policy import read_run_config, resolve_model_folder
+from experiments.backends import BACKENDS
 from experiments.compare_schedulers import QUICK, run
-from experiments.harness import BACKENDS, AgentSpec
+from experiments.harness import AgentSpec
 from experiments.results import results_dir, write_text
 
 DEFAULT_AGENTS = ("ours", "round_robin", "random")

@@ -28,8 +28,8 @@ from tqdm import tqdm
 import envs  # noqa: F401  (registers the environments)
 from agents import make_scheduler
 from agents.base import Scheduler
-from experiments.provenance import code_version
-from experiments.ray_backend import BACKENDS, ray_map
+from experiments.backends import map_tasks
+from experiments.provenance import code_version, json_values
 from experiments.results import write_text
 
 
@@ -70,8 +70,7 @@ class RunSpec:
             "env_kwargs": dict(self.env_kwargs),
             "code": code_version(),
         }
-        # Through JSON and back, so tuples, paths and numbers compare as they are stored.
-        return json.loads(json.dumps(spec, sort_keys=True, default=str))
+        return json_values(spec)
 
 
 @dataclass
@@ -161,8 +160,6 @@ def run_all(
     A stored run made by another specification or another code version under the same key is
     recomputed and overwritten (the count is printed).
     """
-    if backend not in BACKENDS:
-        raise ValueError(f"backend must be one of {BACKENDS}, got {backend!r}")
     specs = list(specs)
     provenance: dict[str, dict[str, Any]] = {}  # by key
     for spec in specs:
@@ -170,11 +167,12 @@ def run_all(
         if provenance.setdefault(spec.key, record) != record:
             raise ValueError(f"two different runs share the key {spec.key!r}: relabel an agent")
     runs_dir = out / "runs"
-    runs_dir.mkdir(parents=True, exist_ok=True)
     paths = [runs_dir / f"{s.key}.json" for s in specs]
     found = [_stored(path, provenance[s.key]) for path, s in zip(paths, specs, strict=True)]
     missing = [(s, path) for s, path, r in zip(specs, paths, found, strict=True) if r is None]
     todo = list({s.key: s for s, _ in missing}.values())
+    finished = map_tasks(run_episode, todo, backend)  # checks the backend before any run
+    runs_dir.mkdir(parents=True, exist_ok=True)
     outdated = sum(path.exists() for path in {path for _, path in missing})
     if outdated:
         print(f"{outdated} stored runs in {runs_dir} came from other settings or code: rerunning")
@@ -184,15 +182,10 @@ def run_all(
         write_text(runs_dir / f"{spec.key}.json", json.dumps(record))
 
     bar = tqdm(total=len(todo), desc="episodes", disable=not progress or not todo)
-    if backend == "ray":
-        for spec, result in ray_map(run_episode, todo):
-            store(spec, result)
-            bar.update()
-    else:
-        for spec in todo:
-            bar.set_postfix_str(spec.key)
-            store(spec, run_episode(spec))
-            bar.update()
+    for spec, result in finished:
+        store(spec, result)
+        bar.set_postfix_str(spec.key)
+        bar.update()
     bar.close()
     # The new runs are read back, so fresh and reused runs come out alike (JSON types).
     results = [

@@ -10,8 +10,10 @@ results, which are then recomputed.
 
 from __future__ import annotations
 
+import json
 from functools import cache
 from pathlib import Path
+from typing import Any
 
 from envs.kernel_cache import files_digest
 
@@ -47,3 +49,9 @@ def code_files(paths: tuple[str, ...], root: Path = ROOT) -> list[Path]:
 def code_version(paths: tuple[str, ...] = SCHEDULING_CODE, root: Path = ROOT) -> str:
     """SHA-256 of :func:`code_files` of ``paths`` (computed once per process)."""
     return files_digest(root, code_files(paths, root))
+
+
+def json_values(record: Any) -> Any:
+    """``record`` through JSON and back (unknown types as strings), so tuples, paths and numbers
+    compare as a stored copy of it keeps them."""
+    return json.loads(json.dumps(record, sort_keys=True, default=str))

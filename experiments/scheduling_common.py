@@ -15,7 +15,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from experiments.harness import BACKENDS, AgentSpec, RunResult, RunSpec, run_all, summarise
+from experiments.backends import BACKENDS
+from experiments.harness import AgentSpec, RunResult, RunSpec, run_all, summarise
 from experiments.results import markdown_table, results_dir, write_csv, write_text
 from experiments.scheduling_plots import curve_rows, plot_curves
 

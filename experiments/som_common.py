@@ -35,8 +35,8 @@ from agents.som.generator import EnvConfig, random_environment  # noqa: E402
 from agents.som.plan import Plan  # noqa: E402
 from agents.som.planner import SOMConfig  # noqa: E402
 from agents.som.problem import Problem  # noqa: E402
+from experiments.backends import BACKENDS, map_tasks  # noqa: E402
 from experiments.provenance import ROOT, code_version  # noqa: E402
-from experiments.ray_backend import BACKENDS, ray_map  # noqa: E402
 
 Row = dict[str, Any]
 Task = dict[str, Any]
@@ -145,10 +145,8 @@ def run_tasks(
         print(f"{len(stored) - len(rows)} rows in {csv_path} came from other settings or code")
     done = {r["key"] for r in rows}
     todo = [t for t in tasks if t["key"] not in done]
-    if backend not in BACKENDS:
-        raise ValueError(f"backend must be one of {BACKENDS}, got {backend!r}")
-    results = map(fn, todo) if backend == "local" else (rows for _, rows in ray_map(fn, todo))
-    for new in tqdm(results, total=len(todo), desc=csv_path.parent.name, unit="task"):
+    results = map_tasks(fn, todo, backend)
+    for _, new in tqdm(results, total=len(todo), desc=csv_path.parent.name, unit="task"):
         rows.extend({**r, "task_digest": digests[r["key"]]} for r in new)
         write_rows(csv_path, rows)
     keys = {t["key"] for t in tasks}

@@ -9,7 +9,6 @@ comes from the pickled generator.
 
 from __future__ import annotations
 
-import json
 import os
 import pickle
 import tempfile
@@ -25,6 +24,8 @@ from pymoo.algorithms.moo.nsga2 import NSGA2
 from pymoo.core.problem import Problem
 from pymoo.termination import get_termination
 from tqdm import tqdm
+
+from experiments.provenance import json_values
 
 
 @dataclass(frozen=True)
@@ -55,15 +56,15 @@ class RunResult:
 
 
 def _fingerprint(problem: Problem, settings: RunSettings, inputs: Mapping[str, Any]) -> dict:
-    fingerprint = {
-        "n_var": problem.n_var,
-        "xl": np.asarray(problem.xl).tolist(),
-        "xu": np.asarray(problem.xu).tolist(),
-        **asdict(settings),
-        "inputs": dict(inputs),
-    }
-    # Through JSON and back, so tuples and numbers compare as a pickled checkpoint keeps them.
-    return json.loads(json.dumps(fingerprint, sort_keys=True, default=str))
+    return json_values(
+        {
+            "n_var": problem.n_var,
+            "xl": np.asarray(problem.xl).tolist(),
+            "xu": np.asarray(problem.xu).tolist(),
+            **asdict(settings),
+            "inputs": dict(inputs),
+        }
+    )
 
 
 def _save(path: Path, state: dict) -> None:

@@ -16,7 +16,7 @@ import numpy as np
 
 from experiments.provenance import PLACEMENT_CODE, code_version
 from experiments.results import write_csv, write_text
-from placement.config import load_config
+from placement.config import PlacementConfig, load_config
 from placement.optimize import RunResult, RunSettings, run_nsga2
 from placement.pipeline import Pipeline, build
 from placement.select import pareto_indices
@@ -36,11 +36,12 @@ class RunSpec:
     def pipeline(self) -> Pipeline:
         return build(load_config(self.config_path), self.tasks, self.symmetric)
 
-    def inputs(self) -> dict[str, Any]:
-        """What the run's problem is built from, for its checkpoint: the config's content (not
-        only its path), tasks, symmetry and the code version of :data:`PLACEMENT_CODE`."""
+    def inputs(self, config: PlacementConfig) -> dict[str, Any]:
+        """What the run's problem is built from, for its checkpoint: ``config``, the content
+        of :attr:`config_path` as the pipeline loaded it (not only its path), the tasks,
+        symmetry and the code version of :data:`PLACEMENT_CODE`."""
         return {
-            "config": asdict(load_config(self.config_path)),
+            "config": asdict(config),
             "tasks": list(self.tasks) if self.tasks else None,
             "symmetric": self.symmetric,
             "code_version": code_version(PLACEMENT_CODE),
@@ -61,7 +62,7 @@ def execute(
             out / "checkpoint.pkl",
             resume=resume,
             progress=progress,
-            inputs=spec.inputs(),
+            inputs=spec.inputs(pipeline.config),
         )
         store(out, spec, pipeline, result, load_before)
     finally:

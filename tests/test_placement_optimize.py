@@ -86,10 +86,10 @@ def test_a_run_checkpoints_its_config_tasks_and_code(tmp_path, monkeypatch) -> N
     import placement.runs as runs
 
     spec = runs.RunSpec(RunSettings(pop_size=8, generations=2, seed=0, checkpoint_every=1))
-    inputs = spec.inputs()
+    inputs = spec.inputs(load_config())
     assert inputs["code_version"] == runs.code_version(runs.PLACEMENT_CODE)
     assert inputs["config"]["alpha"] == load_config().alpha and inputs["symmetric"] is True
-    assert replace(spec, symmetric=False).inputs() != inputs
+    assert replace(spec, symmetric=False).inputs(load_config()) != inputs
     seen = []
 
     def optimiser(*args, **kwargs):

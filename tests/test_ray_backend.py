@@ -8,8 +8,8 @@ from pathlib import Path
 import pytest
 
 from experiments import som_convergence
+from experiments.backends import ray_map
 from experiments.harness import AgentSpec, RunSpec, run_all
-from experiments.ray_backend import ray_map
 from experiments.som_common import read_rows, run_tasks
 
 ray = pytest.importorskip("ray")

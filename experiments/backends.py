@@ -1,9 +1,10 @@
-"""Fan independent experiment tasks out over a Ray cluster (``--backend ray``).
+"""Where experiment tasks run: in this process (``local``) or fanned out over a Ray cluster
+(``ray``, the ``--backend`` option of the sweeps).
 
 Ray is an optional dependency (``pip install -e '.[ray]'``). Without a running Ray instance,
 :func:`ray_map` joins the cluster named by ``RAY_ADDRESS`` or starts a local one on this
 machine. Each task's result must depend only on its arguments (every experiment seeds its own
-randomness), so the results equal the local backend's, in whatever order they finish.
+randomness), so both backends give the same results, Ray's in whatever order they finish.
 """
 
 from __future__ import annotations
@@ -11,12 +12,26 @@ from __future__ import annotations
 from collections.abc import Callable, Iterable, Iterator
 from typing import TypeVar
 
-__all__ = ["BACKENDS", "ray_map"]
+__all__ = ["BACKENDS", "map_tasks", "ray_map"]
 
 BACKENDS = ("local", "ray")
 
 T = TypeVar("T")
 R = TypeVar("R")
+
+
+def map_tasks(fn: Callable[[T], R], items: Iterable[T], backend: str) -> Iterator[tuple[T, R]]:
+    """``(item, fn(item))`` for every item on ``backend`` (one of :data:`BACKENDS`): in order
+    locally, as the tasks finish on Ray.
+
+    Raises:
+        ValueError: an unknown backend (at the call, before any task runs).
+    """
+    if backend not in BACKENDS:
+        raise ValueError(f"backend must be one of {BACKENDS}, got {backend!r}")
+    if backend == "ray":
+        return ray_map(fn, items)
+    return ((item, fn(item)) for item in items)
 
 
 def ray_map(fn: Callable[[T], R], items: Iterable[T]) -> Iterator[tuple[T, R]]:
