@@ -81,7 +81,7 @@ def main(argv: list[str] | None = None) -> None:
             ["n_sensors", "sphere_%"],
         ),
         "\nBaselines (all tasks' expectation) against our front at the same or fewer sensors:\n",
-        markdown_table(rows, list(rows[0])),
+        markdown_table(rows),
     ]
     write_text(out / "summary.md", "\n".join(text))
     print("\n".join(text))

@@ -9,7 +9,8 @@ from __future__ import annotations
 import csv
 import os
 import tempfile
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Iterable, Iterator, Mapping, Sequence
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
@@ -25,47 +26,57 @@ def results_dir(name: str, root: str | os.PathLike[str] = RESULTS_ROOT) -> Path:
     return folder
 
 
-def _atomic_path(target: Path) -> tuple[int, str]:
+@contextmanager
+def _atomic(path: str | os.PathLike[str]) -> Iterator[tuple[int, str]]:
+    """(descriptor, name) of a temporary file beside ``path``, renamed onto it on success and
+    removed on failure."""
+    target = Path(path)
     target.parent.mkdir(parents=True, exist_ok=True)
-    return tempfile.mkstemp(prefix=f".{target.name}.", dir=target.parent)
+    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
+    try:
+        yield fd, tmp
+        os.replace(tmp, target)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
 
 
 def write_text(path: str | os.PathLike[str], text: str) -> Path:
     """Write ``text`` to ``path`` atomically."""
-    target = Path(path)
-    fd, tmp = _atomic_path(target)
-    with os.fdopen(fd, "w") as handle:
+    with _atomic(path) as (fd, _), os.fdopen(fd, "w") as handle:
         handle.write(text)
-    os.replace(tmp, target)
-    return target
+    return Path(path)
 
 
 def write_csv(
     path: str | os.PathLike[str], rows: Iterable[Mapping[str, Any]], columns: Sequence[str]
 ) -> Path:
     """Write ``rows`` (dicts keyed by ``columns``) as CSV atomically."""
-    target = Path(path)
-    fd, tmp = _atomic_path(target)
-    with os.fdopen(fd, "w", newline="") as handle:
+    with _atomic(path) as (fd, _), os.fdopen(fd, "w", newline="") as handle:
         writer = csv.DictWriter(handle, fieldnames=list(columns))
         writer.writeheader()
         writer.writerows(rows)
-    os.replace(tmp, target)
-    return target
+    return Path(path)
 
 
 def save_figure(figure: Figure, path: str | os.PathLike[str], dpi: int = 120) -> Path:
     """Save a matplotlib figure atomically (format from the suffix)."""
     target = Path(path)
-    fd, tmp = _atomic_path(target)
-    os.close(fd)
-    figure.savefig(tmp, dpi=dpi, format=target.suffix.lstrip(".") or "png", bbox_inches="tight")
-    os.replace(tmp, target)
+    with _atomic(target) as (fd, tmp):
+        os.close(fd)
+        figure.savefig(tmp, dpi=dpi, format=target.suffix.lstrip(".") or "png", bbox_inches="tight")
     return target
 
 
-def markdown_table(rows: Sequence[Mapping[str, Any]], columns: Sequence[str]) -> str:
-    """GitHub-flavoured Markdown table of ``rows``; floats with 4 significant digits."""
+def markdown_table(rows: Sequence[Mapping[str, Any]], columns: Sequence[str] | None = None) -> str:
+    """GitHub-flavoured Markdown table of ``rows``; floats with 4 significant digits.
+
+    ``columns`` defaults to the keys of the first row.
+    """
+    if not rows:
+        return "(no rows)\n"
+    columns = list(rows[0]) if columns is None else columns
 
     def cell(value: Any) -> str:
         return f"{value:.4g}" if isinstance(value, float) else str(value)

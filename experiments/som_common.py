@@ -15,8 +15,6 @@ import csv
 import functools
 import hashlib
 import json
-import os
-import tempfile
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -37,6 +35,7 @@ from agents.som.planner import SOMConfig  # noqa: E402
 from agents.som.problem import Problem  # noqa: E402
 from experiments.backends import BACKENDS, map_tasks  # noqa: E402
 from experiments.provenance import ROOT, code_version  # noqa: E402
+from experiments.results import markdown_table, save_figure, write_csv, write_text  # noqa: E402
 
 Row = dict[str, Any]
 Task = dict[str, Any]
@@ -84,18 +83,6 @@ class RunOptions:
         return cls(a.quick, a.backend, out, a.n_envs, a.sigma0, a.delta)
 
 
-def write_text_atomic(path: Path, text: str) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w") as f:
-            f.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        os.unlink(tmp)
-        raise
-
-
 def read_rows(path: Path) -> list[Row]:
     if not path.exists():
         return []
@@ -104,20 +91,11 @@ def read_rows(path: Path) -> list[Row]:
 
 
 def write_rows(path: Path, rows: list[Row]) -> None:
+    """Write ``rows`` as CSV atomically, with the union of their keys as columns."""
     fields: list[str] = []
     for r in rows:
         fields += [k for k in r if k not in fields]
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w", newline="") as f:
-            w = csv.DictWriter(f, fieldnames=fields)
-            w.writeheader()
-            w.writerows(rows)
-        os.replace(tmp, path)
-    except BaseException:
-        os.unlink(tmp)
-        raise
+    write_csv(path, rows, fields)
 
 
 def task_digest(task: Task, code: str) -> str:
@@ -219,24 +197,8 @@ def boxplot(
     ax.set_ylabel(ylabel)
     ax.legend()
     fig.tight_layout()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=120)
+    save_figure(fig, path)
     plt.close(fig)
-
-
-def markdown_table(rows: list[Row]) -> str:
-    if not rows:
-        return "(no rows)\n"
-    cols = list(rows[0])
-
-    def fmt(v: Any) -> str:
-        if isinstance(v, float):
-            return f"{v:.3g}" if abs(v) < 1e-3 and v != 0 else f"{v:.4f}".rstrip("0").rstrip(".")
-        return str(v)
-
-    lines = ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
-    lines += ["| " + " | ".join(fmt(r[c]) for c in cols) + " |" for r in rows]
-    return "\n".join(lines) + "\n"
 
 
 # -- paired two-method comparisons over random environments ([S] Fig. 6) ----------------------
@@ -320,5 +282,5 @@ def run_comparison(
         )
         summaries[sweep.group] = summary
         print(f"{sweep.label}\n{markdown_table(summary)}")
-    write_text_atomic(opt.out / "summary.md", "".join(text))
+    write_text(opt.out / "summary.md", "".join(text))
     return summaries

@@ -18,13 +18,12 @@ import numpy as np  # noqa: E402
 
 from agents.som.generator import random_environment  # noqa: E402
 from agents.som.planner import SOMConfig, SOMPlanner  # noqa: E402
+from experiments.results import markdown_table, save_figure, write_text  # noqa: E402
 from experiments.som_common import (  # noqa: E402
     Row,
     RunOptions,
     Task,
-    markdown_table,
     run_tasks,
-    write_text_atomic,
 )
 
 NAME = "som_convergence"
@@ -113,8 +112,7 @@ def main(argv: list[str] | None = None) -> None:
         ax.grid(alpha=0.3)
     fig.suptitle(f"Best solution over {n_trials} trials, one environment ({opt.settings})")
     fig.tight_layout()
-    opt.out.mkdir(parents=True, exist_ok=True)
-    fig.savefig(opt.out / "convergence.png", dpi=120)
+    save_figure(fig, opt.out / "convergence.png")
     plt.close(fig)
     settled = [s["best_settled_epoch"] for s in summary]
     text = (
@@ -126,7 +124,7 @@ def main(argv: list[str] | None = None) -> None:
         "convergence test first held.\n\n![convergence](convergence.png)\n\n"
         + markdown_table(summary)
     )
-    write_text_atomic(opt.out / "summary.md", text)
+    write_text(opt.out / "summary.md", text)
     print(text)
 
 

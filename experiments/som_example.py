@@ -23,6 +23,7 @@ from agents.som.io import save_plan, save_problem  # noqa: E402
 from agents.som.plan import Plan  # noqa: E402
 from agents.som.planner import SOMConfig, SOMPlanner  # noqa: E402
 from agents.som.plotting import draw_plan, save_plan_figure  # noqa: E402
+from experiments.results import save_figure  # noqa: E402
 
 
 def plan_and_draw(seed: int = 0, out: str | Path = "results/som_example") -> Plan:
@@ -59,7 +60,7 @@ def compare_methods(seed: int = 0, out: str | Path = "results/som_example") -> d
     for ax, (name, plan) in zip(axes, plans.items(), strict=True):
         draw_plan(problem, plan, ax, f"{name}: {plan.reward:g} / {problem.total_reward:g}")
     fig.tight_layout()
-    fig.savefig(out / "methods.png", dpi=90)
+    save_figure(fig, out / "methods.png", dpi=90)
     plt.close(fig)
     return {name: plan.reward for name, plan in plans.items()}
 

@@ -17,15 +17,14 @@ from agents.som.generator import random_environment
 from agents.som.planner import SOMConfig, SOMPlanner
 from agents.som.prm import build_roadmap
 from agents.som.problem import PathMode, Problem, Robot
+from experiments.results import markdown_table, write_text
 from experiments.som_common import (
     Row,
     RunOptions,
     Task,
     boxplot,
-    markdown_table,
     paired_test,
     run_tasks,
-    write_text_atomic,
 )
 
 NAME = "som_vs_decmcts"
@@ -134,7 +133,7 @@ def main(argv: list[str] | None = None) -> list[Row]:
         f"Dec-MCTS {mcts}. p = one-sided paired t-test for SOM > Dec-MCTS (paired by trial)."
         f"\n\n![som vs decmcts](som_vs_decmcts.png)\n\n" + markdown_table(summary)
     )
-    write_text_atomic(opt.out / "summary.md", text)
+    write_text(opt.out / "summary.md", text)
     print(text)
     return summary
 

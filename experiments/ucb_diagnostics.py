@@ -130,7 +130,7 @@ def main(argv: Sequence[str] | None = None) -> None:
         for row in episode(f"ManySensor/{scene}-v0", seed, env_kwargs)
     ]
     write_csv(out / "steps.csv", rows, list(rows[0]))
-    table = markdown_table(summary(rows), list(summary(rows)[0]))
+    table = markdown_table(summary(rows))
     write_text(
         out / "summary.md",
         "# UCB term vs information term (ours)\n\n"
