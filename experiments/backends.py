@@ -4,7 +4,9 @@
 Ray is an optional dependency (``pip install -e '.[ray]'``). Without a running Ray instance,
 :func:`ray_map` joins the cluster named by ``RAY_ADDRESS`` or starts a local one on this
 machine. Each task's result must depend only on its arguments (every experiment seeds its own
-randomness), so both backends give the same results, Ray's in whatever order they finish.
+randomness), so both backends give the same results, Ray's in whatever order they finish. A Ray
+task runs its compiled kernels on as many threads as it holds CPUs (one by default), so a node
+running one task per core does not run one thread pool per core in each of them.
 """
 
 from __future__ import annotations
@@ -50,9 +52,23 @@ def ray_map(fn: Callable[[T], R], items: Iterable[T]) -> Iterator[tuple[T, R]]:
         ) from exc
     if not ray.is_initialized():
         ray.init()
-    remote = ray.remote(fn)
+    remote = ray.remote(_on_task_threads(fn))
     pending = {remote.remote(item): item for item in items}
     while pending:
         done, _ = ray.wait(list(pending), num_returns=1)
         item = pending.pop(done[0])
         yield item, ray.get(done[0])
+
+
+def _on_task_threads(fn: Callable[[T], R]) -> Callable[[T], R]:
+    """``fn`` with numba's threads limited to the CPUs that Ray assigned to the task."""
+
+    def run(item: T) -> R:
+        import numba
+        import ray
+
+        cpus = ray.get_runtime_context().get_assigned_resources().get("CPU", 1.0)
+        numba.set_num_threads(max(1, min(int(cpus), numba.config.NUMBA_NUM_THREADS)))
+        return fn(item)
+
+    return run

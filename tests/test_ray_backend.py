@@ -35,6 +35,14 @@ def test_ray_map_returns_every_item_with_its_result(local_ray: None) -> None:
     assert sorted(pairs) == [(-3, 9), (-2, 4), (1, 1)]
 
 
+def test_a_ray_task_runs_numba_on_the_cpus_it_holds(local_ray: None) -> None:
+    import numba
+
+    if numba.config.NUMBA_NUM_THREADS < 2:
+        pytest.skip("one core: numba's default is already one thread")
+    assert list(ray_map(lambda _: numba.get_num_threads(), [0])) == [(0, 1)]
+
+
 def test_scheduling_sweep_on_ray_equals_the_local_one(tmp_path: Path, local_ray: None) -> None:
     specs = [
         RunSpec(AgentSpec(name, name), "ManySensor/LadderScan-v0", seed, FAST)
