@@ -23,7 +23,10 @@ The paper's objective ([P] eq. 14) is a discounted sum of per-step rewards over 
    steps (the ladder scene's cyclic leg) and take a view now that will soon be gone;
 5. it acquires the first step of the best plan.
 
-With H = 1 the plan is the paper's greedy top-``k_max`` choice on the same samples.
+With H = 1, ``k_max`` = 1 and no UCB term the plan is the paper's greedy choice on the same
+samples. With the UCB term, unused cameras still come first, but among them it takes the most
+informative (the paper's planner takes the lowest index); with ``k_max`` > 1 it completes the set
+greedily by marginal reward, so a voxel that two chosen cameras see counts once.
 """
 
 from __future__ import annotations
@@ -120,11 +123,14 @@ class LookaheadScheduler(InformationGainScheduler):
 
     def step_duration(self, model: SchedulingModel) -> float:
         """Predicted Δt (s) of each planned step: the env's fixed step, or, in compute-aware
-        time, this planner's last planning time plus ``k_max`` acquisitions."""
+        time, the configured planning time (this planner's last one where it is
+        ``"measured"``) plus ``k_max`` acquisitions."""
         config = model.config
         if config["time_mode"] == "fixed":
             return float(config["step_time"])
-        return self._last_planning + self.k_max * float(config["acquisition_time"])
+        planning = config["planning_time"]
+        t_plan = self._last_planning if planning == "measured" else float(planning)
+        return t_plan + self.k_max * float(config["acquisition_time"])
 
     def act(self, observation: dict[str, Any], model: SchedulingModel) -> NDArray[np.int8]:
         started = wallclock.perf_counter()

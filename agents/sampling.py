@@ -2,8 +2,8 @@
 
 - :func:`a_expj_sample`: Efraimidis & Spirakis (2006) weighted random sampling without
   replacement by reservoir with exponential jumps (A-ExpJ): each item i gets the key
-  ``u_i^(1 / w_i)`` and the M largest keys win, which draws items one after another with
-  probability proportional to weight among those not yet drawn.
+  ``u_i^(1 / w_i)`` (compared as ``ln(u_i) / w_i``) and the M largest keys win, which draws
+  items one after another with probability proportional to weight among those not yet drawn.
 - :class:`OrientationPrior`: a Gaussian mixture over viewing directions in the base frame
   ([P] eqs. 15–17). N_d unit directions are drawn from it; camera i's weight is
   ``Σ_k max(0, d_k · c_i)`` (its optical axis c_i in the base frame) plus a small floor.
@@ -34,20 +34,26 @@ def a_expj_sample(weights: ArrayLike, m: int, rng: np.random.Generator) -> NDArr
         raise ValueError("weights must be a 1-D array of positive finite numbers")
     if not 0 < m <= len(w):
         raise ValueError(f"m must be in [1, {len(w)}], got {m}")
-    # (key, index) min-heap of the current reservoir; keys live in (0, 1).
-    reservoir = [(rng.random() ** (1.0 / w[i]), i) for i in range(m)]
+    # (log key, index) min-heap of the current reservoir. Keys are compared as logarithms,
+    # log(u) / w: u^(1/w) itself underflows to 0 or rounds to 1 for weights far from 1.
+    w = w.tolist()  # Python floats: an overflowing product is -inf without a warning
+    reservoir = [(_log(rng.random()) / w[i], i) for i in range(m)]
     heapq.heapify(reservoir)
     threshold = reservoir[0][0]
-    jump = math.log(rng.random()) / math.log(threshold)
+    jump = _log(rng.random()) / threshold
     for i in range(m, len(w)):
         jump -= w[i]
         if jump <= 0:
-            low = threshold ** w[i]
-            key = rng.uniform(low, 1.0) ** (1.0 / w[i])
-            heapq.heapreplace(reservoir, (key, i))
+            low = math.exp(threshold * w[i])
+            heapq.heapreplace(reservoir, (_log(rng.uniform(low, 1.0)) / w[i], i))
             threshold = reservoir[0][0]
-            jump = math.log(rng.random()) / math.log(threshold)
+            jump = _log(rng.random()) / threshold
     return np.array([i for _, i in sorted(reservoir, reverse=True)], dtype=np.int64)
+
+
+def _log(u: float) -> float:
+    """ln u for a uniform draw u in [0, 1); -inf for the (2^-53 likely) draw u = 0."""
+    return math.log(u) if u > 0.0 else -math.inf
 
 
 @dataclass(frozen=True)

@@ -58,16 +58,22 @@ class InformationGainSettings:
     def __post_init__(self) -> None:
         if self.metric not in METRICS:
             raise ValueError(f"metric must be one of {METRICS}, got {self.metric!r}")
-        if self.n_sampled_cameras < 1:
-            raise ValueError(f"n_sampled_cameras must be >= 1, got {self.n_sampled_cameras}")
-        if not 0 < self.pixel_fraction <= 1:
+        m = self.n_sampled_cameras
+        if not (isinstance(m, int) and not isinstance(m, bool) and m >= 1):
+            raise ValueError(f"n_sampled_cameras must be an integer >= 1, got {m!r}")
+        if isinstance(self.pixel_fraction, bool) or not 0 < self.pixel_fraction <= 1:
             raise ValueError(f"pixel_fraction must be in (0, 1], got {self.pixel_fraction}")
         if self.prior is not None and self.prior not in PRIOR_NAMES:
             raise ValueError(f"prior must be None or one of {PRIOR_NAMES}, got {self.prior!r}")
 
 
 class InformationGainScheduler(Scheduler):
-    """Sampling-based information-gain scheduler (see module docstring)."""
+    """Sampling-based information-gain scheduler (see module docstring).
+
+    After each ``act``: ``last_scores`` (K,) holds each sampled camera's score and
+    ``last_bonus`` (K,) its UCB1 term (inf while unused); both NaN for cameras not sampled,
+    ``last_bonus`` NaN throughout without the UCB term.
+    """
 
     name = "information_gain"
 
@@ -76,6 +82,7 @@ class InformationGainScheduler(Scheduler):
         base = settings if settings is not None else self.default_settings()
         self.settings = InformationGainSettings(**{**base.__dict__, **overrides})
         self.last_scores: NDArray[np.float64] = np.zeros(0)
+        self.last_bonus: NDArray[np.float64] = np.zeros(0)
 
     @classmethod
     def default_settings(cls) -> InformationGainSettings:
@@ -129,10 +136,12 @@ class InformationGainScheduler(Scheduler):
         cameras = a_expj_sample(self.sampling_weights(model), m, self.rng)
         predicted = self.information(model, cameras)
         score = predicted * self._ratio[cameras] if s.realised_gain_correction else predicted
+        self.last_bonus = np.full(self.n_cameras, np.nan)
         if s.ucb:
             uses = self._uses[cameras]
             bonus = np.sqrt(2.0 * np.log(self._step) / np.maximum(uses, 1))
-            score = np.where(uses == 0, np.inf, score + bonus)
+            self.last_bonus[cameras] = np.where(uses == 0, np.inf, bonus)
+            score = score + self.last_bonus[cameras]
         self.last_scores = np.full(self.n_cameras, np.nan)
         self.last_scores[cameras] = score
         order = np.lexsort((cameras, -score))  # best first; ties to the lower camera index

@@ -117,8 +117,12 @@ def known_voxel_loss(log_odds: float, hit_log_odds: float, tables: LossTables) -
     else:
         p = 1.0 / (1.0 + math.exp(-log_odds))
         before = log_odds_entropy_bits(log_odds)
-    after = min(max(log_odds + p * hit_log_odds + (1.0 - p) * tables.free_log_odds, low), high)
-    return before - tabulated_entropy(after, tables)
+    expected = log_odds + p * hit_log_odds + (1.0 - p) * tables.free_log_odds
+    # Clamped as the map clamps: a belief already beyond a threshold is not pulled back.
+    after = min(max(expected, min(low, log_odds)), max(high, log_odds))
+    if low <= after <= high:
+        return before - tabulated_entropy(after, tables)
+    return before - log_odds_entropy_bits(after)
 
 
 @njit(cache=True, inline="always")

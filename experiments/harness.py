@@ -92,7 +92,8 @@ class RunResult:
 
 
 def run_episode(spec: RunSpec, agent_factory: Callable[[], Scheduler] | None = None) -> RunResult:
-    """Run one episode; the agent's planning time is measured and declared to the env."""
+    """Run one episode. The agent's planning time is measured; the env is told the agent's
+    declared time, else the measured one where its config asks for ``"measured"``."""
     env = gym.make(spec.env_id, **dict(spec.env_kwargs))
     try:
         agent = agent_factory() if agent_factory is not None else spec.agent.build()
@@ -100,6 +101,8 @@ def run_episode(spec: RunSpec, agent_factory: Callable[[], Scheduler] | None = N
         model = env.unwrapped.model
         agent.reset(model, seed=spec.seed)
         initial_entropy = info["map_entropy"]
+        # A configured t_plan (seconds) stands unless the agent declares its own.
+        measured_planning = model.config["planning_time"] == "measured"
         planning, sim_time, cameras = [], [], []
         terminated = truncated = False
         while not (terminated or truncated):
@@ -108,7 +111,10 @@ def run_episode(spec: RunSpec, agent_factory: Callable[[], Scheduler] | None = N
             measured = time.perf_counter() - start
             declared = agent.declared_planning_time()
             planning.append(measured)
-            model.declare_planning_time(measured if declared is None else declared)
+            if declared is None and measured_planning:
+                declared = measured  # the act alone, without the harness's own overhead
+            if declared is not None:
+                model.declare_planning_time(declared)
             observation, _, terminated, truncated, info = env.step(action)
             sim_time.append(info["sim_time"])
             cameras.append(list(info["cameras"]))

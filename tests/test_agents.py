@@ -14,7 +14,7 @@ import envs  # noqa: F401
 from agents import KriegelScheduler, RoundRobin, UCBEntropyScheduler, make_scheduler
 from agents.info_gain import camera_scores, rays_information
 from agents.sampling import OrientationPrior, a_expj_sample, sample_pixel_sets
-from agents.voxel_loss import expected_entropy_loss
+from agents.voxel_loss import expected_entropy_loss, known_voxel_loss, loss_tables
 from envs.occupancy import OccupancyMap
 from envs.sensor_model import SensorModel
 from experiments.harness import AgentSpec, RunSpec, run_episode
@@ -43,6 +43,17 @@ def test_a_expj_matches_weighted_sampling_without_replacement() -> None:
     observed = np.array([counts.get(p, 0) for p in expected])
     _, p_value = stats.chisquare(observed, np.array(list(expected.values())) * draws)
     assert p_value > 1e-3
+
+
+@pytest.mark.parametrize("scale", [1e-6, 1e-3, 1e12, 1e17])
+def test_a_expj_draws_do_not_depend_on_the_weights_scale(scale: float) -> None:
+    # Proportional sampling is scale-free, and so are A-ExpJ's key order and jumps: the same
+    # seed must give the same draws (with u^(1/w) itself the keys under- or overflow).
+    weights = np.array([5.0, 1.0, 2.0, 0.5, 3.0, 1.5, 1e-3])
+    base, scaled = np.random.default_rng(1), np.random.default_rng(1)
+    for _ in range(200):
+        expected = a_expj_sample(weights, 3, base)
+        np.testing.assert_array_equal(a_expj_sample(weights * scale, 3, scaled), expected)
 
 
 def test_pixel_sets_are_uniform_subsets_without_replacement() -> None:
@@ -106,6 +117,18 @@ def test_expected_entropy_loss_vanishes_when_certain_and_peaks_near_half() -> No
     for p in (0.13, 0.2, 0.95):
         assert _eel(0.0, distance=1.0) > abs(_eel(math.log(p / (1 - p)), distance=1.0))
     assert _eel(0.0, distance=0.5) > _eel(0.0, distance=3.5) > 0  # weaker far away
+
+
+def test_tabulated_loss_matches_the_direct_formula_inside_and_beyond_the_clamps() -> None:
+    model = SensorModel()
+    tables = loss_tables(model)
+    for distance in (0.7, 2.5, 4.2):
+        row = int(distance / tables.table_step)
+        d_row = (row + 0.5) * tables.table_step  # the range that the table row stands for
+        for log_odds in (-60.0, -3.0, model.clamp_min_log_odds, -0.4, 0.0, 0.9, 3.0, 5.0, 60.0):
+            assert known_voxel_loss(log_odds, tables.hit_log_odds[row], tables) == pytest.approx(
+                _eel(log_odds, d_row), abs=1e-7
+            ), (distance, log_odds)
 
 
 def test_self_occluded_voxels_contribute_nothing() -> None:
@@ -173,6 +196,36 @@ def test_camera_with_nothing_to_learn_gets_zero_information_but_rising_ucb() -> 
         env.close()
 
 
+def test_camera_facing_empty_space_earns_nothing_while_its_ucb_term_rises() -> None:
+    env = gym.make("ManySensor/LadderScan-v0", episode_length=40, **FAST)
+    try:
+        obs, _ = env.reset(seed=0)
+        model = env.unwrapped.model
+        target = 2  # looks up into LadderScan's open sky: no return all episode
+        assert len(model.acquire(target, np.random.default_rng(0)).points_world) == 0
+        agent = UCBEntropyScheduler()
+        agent.reset(model, seed=0)
+        gaps: list[list[float]] = [[]]
+        for _ in range(40):
+            action = agent.act(obs, model)
+            bonus = agent.last_bonus[target]
+            entropy = model.grid.entropy
+            obs, reward, *_ = env.step(action)
+            if action[target]:
+                # Acquiring it changes nothing: zero reward, the map's entropy unchanged.
+                assert reward == 0.0 and model.grid.entropy == entropy
+                gaps.append([])
+            elif np.isfinite(bonus):
+                gaps[-1].append(bonus)
+        assert len(gaps) >= 3  # chosen at least twice
+        # Between its uses (its first use ends the infinite, unused phase) its UCB1 term
+        # sqrt(2 ln t / n) grows with t until it is chosen again.
+        for gap in gaps[1:-1]:
+            assert len(gap) >= 1 and np.all(np.diff(gap) > 0)
+    finally:
+        env.close()
+
+
 def test_round_robin_visits_every_camera_once_per_cycle() -> None:
     env = gym.make("ManySensor/LadderScan-v0", k_max=3, **FAST)
     try:
@@ -215,6 +268,9 @@ def test_kriegel_defaults_are_the_papers() -> None:
         make_scheduler("oracle")
     with pytest.raises(ValueError, match="metric"):
         make_scheduler("ours", metric="magic")
+    for m in (True, 2.5, 0):
+        with pytest.raises(ValueError, match="n_sampled_cameras must be an integer"):
+            make_scheduler("ours", n_sampled_cameras=m)
 
 
 def test_harness_tables_are_identical_for_the_same_seeds(tmp_path) -> None:
@@ -240,3 +296,14 @@ def test_harness_tables_are_identical_for_the_same_seeds(tmp_path) -> None:
     assert [r.map_entropy for r in again] == [
         r.map_entropy for r in run_all(specs, tmp_path / "b", progress=False)
     ]
+
+
+@pytest.mark.parametrize("name", ["round_robin", "ours"])
+def test_harness_keeps_a_configured_planning_time(name: str) -> None:
+    # Compute-aware time with t_plan fixed at 0.2 s: every step lasts 0.2 + 1 · 0.45 s, whatever
+    # the agent's wall time, so two runs give the same clock.
+    kwargs = {"episode_length": 3, "time_mode": "compute", "planning_time": 0.2, **FAST}
+    spec = RunSpec(AgentSpec(name, name), "ManySensor/LadderScan-v0", 0, kwargs)
+    first, second = run_episode(spec), run_episode(spec)
+    np.testing.assert_allclose(first.sim_time, [0.65, 1.3, 1.95])
+    assert second.sim_time == first.sim_time

@@ -237,3 +237,15 @@ def test_unused_cameras_come_first_with_ucb():
     agent.k_max = 1
     plan = agent._beam_search(views, np.zeros(2), np.array([False, True]))
     assert plan[0] == (1,)
+
+
+def test_compute_aware_step_length_uses_the_configured_planning_time():
+    env = _env(time_mode="compute", planning_time=0.2, acquisition_time=0.45)
+    try:
+        env.reset(seed=0)
+        model = env.unwrapped.model
+        look = make_scheduler("lookahead", horizon=2)
+        look.reset(model, seed=0)
+        assert look.step_duration(model) == pytest.approx(0.2 + 0.45)
+    finally:
+        env.close()

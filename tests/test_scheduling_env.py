@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import gymnasium as gym
 import numpy as np
 import pytest
@@ -138,6 +140,25 @@ def test_bad_config_names_the_key() -> None:
         SensorSchedulingEnv(scene="ladder_scan", time_mode="realtime")
     with pytest.raises(ValueError, match="unknown config key 'kmax'"):
         SensorSchedulingEnv(scene="ladder_scan", kmax=1)
+
+
+@pytest.mark.parametrize(
+    ("key", "value"),
+    [
+        ("step_time", math.inf),
+        ("resolution", math.nan),
+        ("planning_time", math.inf),
+        ("k_max", True),
+        ("episode_length", True),
+        ("summary_rays", 4),
+        ("summary_rays", (4, True)),
+        ("entropy_grid_cells", "884"),
+        ("entropy_grid_extent", 2.0),
+    ],
+)
+def test_bad_config_values_are_refused_before_anything_runs(key: str, value: object) -> None:
+    with pytest.raises(ValueError, match=f"config '{key}' must be"):
+        SensorSchedulingEnv(scene="ladder_scan", **{key: value})
 
 
 def test_compute_time_mode_uses_declared_planning_time() -> None:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from typing import Any
 
@@ -38,7 +39,18 @@ def _require(condition: bool, key: str, allowed: str, value: Any) -> None:
 
 
 def _is_number(value: Any) -> bool:
-    return isinstance(value, int | float) and not isinstance(value, bool)
+    """A finite int or float (bools are not numbers here)."""
+    return isinstance(value, int | float) and not isinstance(value, bool) and math.isfinite(value)
+
+
+def _is_count(value: Any) -> bool:
+    """An int >= 1 (not a bool)."""
+    return isinstance(value, int) and not isinstance(value, bool) and value >= 1
+
+
+def _as_tuple(value: Any) -> tuple | None:
+    """``value`` as a tuple if it is a list or tuple, else None."""
+    return tuple(value) if isinstance(value, list | tuple) else None
 
 
 def resolve_config(overrides: Mapping[str, Any] | None = None) -> dict[str, Any]:
@@ -49,24 +61,17 @@ def resolve_config(overrides: Mapping[str, Any] | None = None) -> dict[str, Any]
             raise ValueError(f"unknown config key {key!r}; valid keys: {sorted(config)}")
         config[key] = value
     c = config
-    _require(
-        isinstance(c["k_max"], int) and c["k_max"] >= 1, "k_max", "an integer >= 1", c["k_max"]
-    )
+    for key in ("k_max", "episode_length"):
+        _require(_is_count(c[key]), key, "an integer >= 1", c[key])
     for key in ("resolution", "map_size", "step_time", "acquisition_time"):
-        _require(_is_number(c[key]) and c[key] > 0, key, "a positive number", c[key])
-    _require(
-        isinstance(c["episode_length"], int) and c["episode_length"] >= 1,
-        "episode_length",
-        "an integer >= 1",
-        c["episode_length"],
-    )
+        _require(_is_number(c[key]) and c[key] > 0, key, "a positive finite number", c[key])
     _require(isinstance(c["noise"], bool), "noise", "true or false", c["noise"])
     _require(c["time_mode"] in TIME_MODES, "time_mode", f"one of {TIME_MODES}", c["time_mode"])
     planning = c["planning_time"]
     _require(
         planning == "measured" or (_is_number(planning) and planning >= 0),
         "planning_time",
-        "'measured' or a number of seconds >= 0",
+        "'measured' or a finite number of seconds >= 0",
         planning,
     )
     _require(
@@ -76,17 +81,17 @@ def resolve_config(overrides: Mapping[str, Any] | None = None) -> dict[str, Any]
         c["image_scale"],
     )
     for key, n in (("summary_rays", 2), ("entropy_grid_cells", 3)):
-        value = tuple(c[key])
+        value = _as_tuple(c[key])
         _require(
-            len(value) == n and all(isinstance(v, int) and v >= 1 for v in value),
+            value is not None and len(value) == n and all(_is_count(v) for v in value),
             key,
             f"{n} positive integers",
             c[key],
         )
         c[key] = value
-    extent = tuple(c["entropy_grid_extent"])
+    extent = _as_tuple(c["entropy_grid_extent"])
     _require(
-        len(extent) == 3 and all(_is_number(v) and v > 0 for v in extent),
+        extent is not None and len(extent) == 3 and all(_is_number(v) and v > 0 for v in extent),
         "entropy_grid_extent",
         "3 positive numbers (m)",
         c["entropy_grid_extent"],
