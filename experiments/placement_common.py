@@ -47,15 +47,16 @@ def settings(args: argparse.Namespace) -> RunSettings:
 def ensure_run(folder: Path, spec: RunSpec) -> tuple[dict, dict[str, np.ndarray]]:
     """``run.json`` content and populations of ``spec``, run, resumed or reused in ``folder``.
 
-    A finished run is reused only if the same spec and code (:data:`PLACEMENT_CODE`) made it,
-    else it is recomputed from scratch; an interrupted run resumes from its checkpoint.
+    A finished run is reused only if the same spec and code (:data:`PLACEMENT_CODE`) made it.
+    Otherwise a checkpoint is resumed whenever there is one, even beside a stale ``run.json``: it
+    may be an interrupted re-run under the current code. The checkpoint's fingerprint (problem,
+    settings, inputs, code version) refuses any other run's, which then starts afresh.
     """
     resume = (folder / "checkpoint.pkl").is_file()
     if (folder / "run.json").is_file():
         stored, info, populations = load_run(folder)
         if stored == spec and info.get("code_version") == code_version(PLACEMENT_CODE):
             return info, populations
-        resume = False  # the checkpoint is that finished run's
     try:
         execute(spec, folder, resume=resume)
     except ValueError as exc:

@@ -114,10 +114,13 @@ def generate_candidates(
 ) -> list[Candidate]:
     """All candidate mounts on ``robot`` (order: link order, face order, grid order, manual).
 
-    The robot is left at the reference posture. Unknown links in manual candidates raise
-    ``ValueError`` listing the valid links.
+    The robot is left at the reference posture. Raises ``ValueError`` (listing the links) for an
+    exclusion pattern that matches no link (a typo would silently keep sensors where the
+    designer excluded them), a manual candidate on an unknown link, or one whose projection ray
+    misses its own link (it would silently vanish).
     """
     spacing = config.spacing or sensor_spacing(intrinsics or DepthCameraIntrinsics())
+    _check_patterns(robot, config)
     apply_reference(robot, reference_posture)
     scene = RayScene(None, robot)
     meshes = robot.link_meshes()
@@ -136,13 +139,33 @@ def generate_candidates(
             normal = np.zeros(3)
             normal[axis] = sign
             requests.append((link, face, points, normal))
-    for manual in config.manual:
-        robot.link_index(manual.link)  # clear error for unknown links
-        requests.append(_manual_request(manual))
     candidates = []
     for link, face, points, normal in requests:
         candidates += _project(robot, scene, link, face, points, normal, config.clearance)
+    for i, manual in enumerate(config.manual):
+        robot.link_index(manual.link)  # clear error for unknown links
+        projected = _project(robot, scene, *_manual_request(manual), config.clearance)
+        if not projected:
+            raise ValueError(
+                f"candidates.manual[{i}] on link {manual.link!r} at {list(manual.position)}: its "
+                f"projection ray against normal {list(manual.normal)} misses the link (it starts "
+                f"{PROJECTION_MARGIN} m outside the point); move the point onto the link's "
+                f"surface or fix the normal. Links: {list(robot.link_names)}"
+            )
+        candidates += projected
     return candidates
+
+
+def _check_patterns(robot: Robot, config: CandidateConfig) -> None:
+    """Raise ``ValueError`` for an exclusion pattern that matches none of ``robot``'s links."""
+    patterns = [("excluded_links", p) for p in config.excluded_links]
+    patterns += [("excluded_faces", p) for p, _ in config.excluded_faces]
+    for field, pattern in patterns:
+        if not fnmatch.filter(robot.link_names, pattern):
+            raise ValueError(
+                f"candidates.{field} pattern {pattern!r} matches no link; "
+                f"links: {list(robot.link_names)}"
+            )
 
 
 def _manual_request(manual: ManualCandidate) -> tuple[str, str, NDArray, NDArray]:

@@ -14,11 +14,13 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from envs.assets.warec_like import POSTURES
 from envs.json_files import read_validated
 
 FACES = ("+x", "-x", "+y", "-y", "+z", "-z")
 PLANES = ("x", "y", "z")
 DEFAULT_CONFIG_PATH = Path(__file__).with_name("default_config.json")
+CANDIDATE_FIELDS = ("excluded_links", "excluded_faces", "manual", "spacing", "clearance")
 
 
 @dataclass(frozen=True)
@@ -126,10 +128,18 @@ def _strings(value: Any, where: str) -> tuple[str, ...]:
     return tuple(value)
 
 
+def _is_number(value: Any) -> bool:
+    """A finite JSON number; ``true``/``false`` are not numbers (bool subclasses int)."""
+    return isinstance(value, int | float) and not isinstance(value, bool) and math.isfinite(value)
+
+
 def _candidates(data: Any) -> CandidateConfig:
     where = "candidates"
     if not isinstance(data, Mapping):
         raise ValueError(f"{where} must be an object")
+    unknown = sorted(set(data) - set(CANDIDATE_FIELDS))
+    if unknown:
+        raise ValueError(f"unknown {where} fields {unknown}; allowed: {sorted(CANDIDATE_FIELDS)}")
     faces = []
     for i, entry in enumerate(data.get("excluded_faces", [])):
         at = f"{where}.excluded_faces[{i}]"
@@ -151,10 +161,10 @@ def _candidates(data: Any) -> CandidateConfig:
         position = _vector(entry.get("position"), 3, f"{at}.position")
         manual.append(ManualCandidate(_require(entry, "link", str, at), position, normal))
     spacing = data.get("spacing")
-    if spacing is not None and not (isinstance(spacing, int | float) and spacing > 0):
+    if spacing is not None and not (_is_number(spacing) and spacing > 0):
         raise ValueError(f"{where}.spacing must be a positive number (m) or null, got {spacing!r}")
     clearance = data.get("clearance", 0.005)
-    if not (isinstance(clearance, int | float) and 0 <= clearance < 0.1):
+    if not (_is_number(clearance) and 0 <= clearance < 0.1):
         raise ValueError(f"{where}.clearance must be a number in [0, 0.1) m, got {clearance!r}")
     return CandidateConfig(
         excluded_links=_strings(data.get("excluded_links", []), f"{where}.excluded_links"),
@@ -169,8 +179,15 @@ def config_from_dict(data: Any) -> PlacementConfig:
     """Validated :class:`PlacementConfig` from parsed JSON; errors name the bad field."""
     if not isinstance(data, Mapping):
         raise ValueError("a placement config must be a JSON object")
-    known = set(PlacementConfig.__dataclass_fields__) | {"angle_bounds_deg"}
-    unknown = sorted(set(data) - known - {"angle_bounds"})
+    # The file gives bounds in degrees as angle_bounds_deg; the radian field is not a file field
+    # (accepting it would drop it silently, or take degrees for radians).
+    known = (set(PlacementConfig.__dataclass_fields__) - {"angle_bounds"}) | {"angle_bounds_deg"}
+    if "angle_bounds" in data:
+        raise ValueError(
+            "angle_bounds is not a config field: give angle_bounds_deg "
+            '{"roll": [low, high], "pitch": [low, high], "yaw": [low, high]} in degrees'
+        )
+    unknown = sorted(set(data) - known)
     if unknown:
         raise ValueError(f"unknown config fields {unknown}; allowed: {sorted(known)}")
     bounds_deg = data.get(
@@ -188,14 +205,25 @@ def config_from_dict(data: Any) -> PlacementConfig:
     for plane in planes:
         if plane not in PLANES:
             raise ValueError(f"symmetry_planes entries must be one of {PLANES}, got {plane!r}")
+    posture = data.get("reference_posture", "zero")
+    if not isinstance(posture, str) or posture not in POSTURES:
+        raise ValueError(f"reference_posture must be one of {sorted(POSTURES)}, got {posture!r}")
     effectors = []
-    for i, entry in enumerate(data.get("end_effectors", [])):
+    entries = data.get("end_effectors", [])
+    if not isinstance(entries, list):
+        raise ValueError(f"end_effectors must be a list of objects, got {entries!r}")
+    for i, entry in enumerate(entries):
         at = f"end_effectors[{i}]"
         if not isinstance(entry, Mapping):
             raise ValueError(f"{at} must be an object with 'name', 'link', 'point'")
+        name = _require(entry, "name", str, at)
+        if name in (e.name for e in effectors):
+            raise ValueError(
+                f"{at}.name {name!r} repeats an earlier end-effector; names must be unique"
+            )
         effectors.append(
             EndEffector(
-                _require(entry, "name", str, at),
+                name,
                 _require(entry, "link", str, at),
                 _vector(entry.get("point"), 3, f"{at}.point"),
             )
@@ -218,7 +246,7 @@ def config_from_dict(data: Any) -> PlacementConfig:
         candidates=_candidates(data.get("candidates", {})),
         angle_bounds=tuple(bounds),
         symmetry_planes=planes,
-        reference_posture=data.get("reference_posture", "zero"),
+        reference_posture=posture,
         end_effectors=tuple(effectors),
         optimisation_tasks=_strings(
             data.get("optimisation_tasks", list(PlacementConfig.optimisation_tasks)),

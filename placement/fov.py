@@ -5,7 +5,10 @@ Points are stored per (configuration c, mount k) as vectors in the mount's base 
 the vector can take once the allowed yaw is undone. The sensor rotation is
 R = R_y(yaw) R_x(pitch) R_z(roll) (see :func:`placement.symmetry.sensor_rotation`); pitch shifts
 psi exactly, so for a given pitch only a window of the sorted list can fall inside the vertical
-FOV, and the kernel binary-searches that window before testing each point exactly.
+FOV, and the kernel binary-searches that window before testing each point exactly. Angles
+live on a circle: the window is also searched shifted by 2 pi where it crosses +-pi (pitch
+beyond 180 degrees minus half the vertical FOV). A roll other than zero turns the FOV rectangle
+about the view axis, so it disables the windows (``low = -inf``): every point is tested.
 """
 
 from __future__ import annotations
@@ -23,14 +26,24 @@ def angular_extent(vectors: NDArray[np.float64], bounds: Bounds) -> tuple[NDArra
 
     Undoing yaw a gives z(a) = v_z cos a + v_x sin a (y unchanged); psi = atan2(y, z) is
     monotonic in z for fixed y, so its extremes come from the extremes of z(a) over the interval.
+    z(a) = A cos(a - phase) peaks (+A) at a = phase and bottoms out (-A) at a = phase + pi (both
+    modulo 2 pi); either is an extreme only where the yaw interval contains it, else the
+    extremes are at the interval's ends. Since y does not change with yaw, psi never crosses
+    +-pi, so [low, high] is an ordinary interval in [-pi, pi].
     """
     _, _, (yaw_low, yaw_high) = bounds
     amplitude = np.hypot(vectors[:, 0], vectors[:, 2])
     phase = np.arctan2(vectors[:, 0], vectors[:, 2])
     ends = np.stack([amplitude * np.cos(a - phase) for a in (yaw_low, yaw_high)])
-    z_high = np.where((phase >= yaw_low) & (phase <= yaw_high), amplitude, ends.max(axis=0))
-    angles = np.stack([np.arctan2(vectors[:, 1], z) for z in (ends.min(axis=0), z_high)])
+    z_high = np.where(_in_yaw(phase, yaw_low, yaw_high), amplitude, ends.max(axis=0))
+    z_low = np.where(_in_yaw(phase + np.pi, yaw_low, yaw_high), -amplitude, ends.min(axis=0))
+    angles = np.stack([np.arctan2(vectors[:, 1], z) for z in (z_low, z_high)])
     return angles.min(axis=0), angles.max(axis=0)
+
+
+def _in_yaw(angle: NDArray[np.float64], low: float, high: float) -> NDArray[np.bool_]:
+    """Whether ``angle`` (rad) plus some multiple of 2 pi lies in [low, high] (rad)."""
+    return np.mod(angle - low, 2 * np.pi) <= high - low
 
 
 def reachable(
@@ -39,8 +52,8 @@ def reachable(
     """(M,) False only where no rotation within ``bounds`` can bring a vector into the FOV.
 
     Two necessary conditions: yaw moves a direction at most |yaw| off the image's y-z plane, and
-    the in-plane angle psi (after undoing yaw) plus pitch must reach [-half_v, half_v]. With a
-    free roll nothing is ruled out.
+    the in-plane angle psi (after undoing yaw) plus pitch must reach [-half_v, half_v] modulo
+    2 pi. With a roll other than zero nothing is ruled out.
     """
     (roll_low, roll_high), (pitch_low, pitch_high), (yaw_low, yaw_high) = bounds
     if roll_low != 0.0 or roll_high != 0.0:
@@ -50,7 +63,13 @@ def reachable(
     off_plane = np.arcsin(np.clip(np.abs(vectors[:, 0]) / norm, 0.0, 1.0))
     lateral = off_plane <= half_h + max(abs(yaw_low), abs(yaw_high)) + _EPS
     low, high = angular_extent(vectors, bounds)
-    vertical = (high >= -pitch_high - half_v - _EPS) & (low <= -pitch_low + half_v + _EPS)
+    # psi + pitch sweeps [low + pitch_low, high + pitch_high]; it must meet [-half_v, half_v]
+    # or one of its copies 2 pi away (|psi| <= pi, |pitch| <= pi: no further copy is in reach).
+    vertical = np.zeros(len(vectors), dtype=bool)
+    for shift in (-2 * np.pi, 0.0, 2 * np.pi):
+        vertical |= (high + pitch_high >= shift - half_v - _EPS) & (
+            low + pitch_low <= shift + half_v + _EPS
+        )
     return lateral & vertical
 
 
@@ -81,7 +100,8 @@ def fov_kernel(
         vectors: (M, 3) unoccluded points in the mount's base optical frame, sorted by ``low``
             within each row.
         point: (M,) index of each point.
-        low: (M,) lowest psi of each point (see :func:`angular_extent`); -inf disables windows.
+        low: (M,) lowest psi of each point (see :func:`angular_extent`); a row of -inf has no
+            window: all its points are tested.
         width: (C, K) largest (high - low) in each row.
         depth_low, depth_high: exclusive lower and inclusive upper optical-axis limits.
     """
@@ -95,29 +115,63 @@ def fov_kernel(
                 if not active[i, k]:
                     continue
                 first, last = start[c, k], start[c, k + 1]
-                # psi after undoing yaw must reach [-pitch - half_v, -pitch + half_v].
+                if first == last:
+                    continue
+                r = rotation[i, k]
+                if low[first] == -np.inf:  # no windows (roll not zero): test every point
+                    _test_range(
+                        row, r, vectors, point, first, last, tan_h, tan_v, depth_low, depth_high
+                    )
+                    continue
+                # psi after undoing yaw must reach [-pitch - half_v, -pitch + half_v] modulo
+                # 2 pi, so its lowest value must lie in [bottom, top] or a copy 2 pi away.
                 top = -pitch[i, k] + half_v + 1e-9
                 bottom = top - 2 * half_v - width[c, k] - 2e-9
                 window = low[first:last]
                 lo = first + np.searchsorted(window, bottom)
                 hi = first + np.searchsorted(window, top, side="right")
-                r = rotation[i, k]
-                r00, r10, r20 = r[0, 0], r[1, 0], r[2, 0]
-                r01, r11, r21 = r[0, 1], r[1, 1], r[2, 1]
-                r02, r12, r22 = r[0, 2], r[1, 2], r[2, 2]
-                for m in range(lo, hi):
-                    vx, vy, vz = vectors[m, 0], vectors[m, 1], vectors[m, 2]
-                    z = r02 * vx + r12 * vy + r22 * vz
-                    x = r00 * vx + r10 * vy + r20 * vz
-                    y = r01 * vx + r11 * vy + r21 * vz
-                    if (
-                        (z > depth_low)
-                        & (z <= depth_high)
-                        & (abs(x) <= tan_h * z)
-                        & (abs(y) <= tan_v * z)
-                    ):
-                        row[point[m]] = True
+                _test_range(row, r, vectors, point, lo, hi, tan_h, tan_v, depth_low, depth_high)
+                # low lies in [-pi, pi]: a copy is in reach only where [bottom, top] crosses +-pi;
+                # clip it against the main window so no point is tested twice.
+                if top > np.pi:
+                    hi2 = min(first + np.searchsorted(window, top - 2 * np.pi, side="right"), lo)
+                    lo2 = first + np.searchsorted(window, bottom - 2 * np.pi)
+                    _test_range(
+                        row, r, vectors, point, lo2, hi2, tan_h, tan_v, depth_low, depth_high
+                    )
+                if bottom < -np.pi:
+                    lo2 = max(first + np.searchsorted(window, bottom + 2 * np.pi), hi)
+                    hi2 = first + np.searchsorted(window, top + 2 * np.pi, side="right")
+                    _test_range(
+                        row, r, vectors, point, lo2, hi2, tan_h, tan_v, depth_low, depth_high
+                    )
     return seen
+
+
+@njit(cache=True, inline="always")
+def _test_range(
+    row: NDArray[np.bool_],
+    r: NDArray[np.float64],
+    vectors: NDArray[np.float64],
+    point: NDArray[np.int32],
+    lo: int,
+    hi: int,
+    tan_h: float,
+    tan_v: float,
+    depth_low: float,
+    depth_high: float,
+) -> None:
+    """Mark in ``row`` the points of ``vectors[lo:hi]`` inside the FOV of rotation ``r``."""
+    r00, r10, r20 = r[0, 0], r[1, 0], r[2, 0]
+    r01, r11, r21 = r[0, 1], r[1, 1], r[2, 1]
+    r02, r12, r22 = r[0, 2], r[1, 2], r[2, 2]
+    for m in range(lo, hi):
+        vx, vy, vz = vectors[m, 0], vectors[m, 1], vectors[m, 2]
+        z = r02 * vx + r12 * vy + r22 * vz
+        x = r00 * vx + r10 * vy + r20 * vz
+        y = r01 * vx + r11 * vy + r21 * vz
+        if (z > depth_low) & (z <= depth_high) & (abs(x) <= tan_h * z) & (abs(y) <= tan_v * z):
+            row[point[m]] = True
 
 
 def pack_rows(

@@ -2,7 +2,8 @@
 
 This is the straightforward reading of [P] Algorithm 1 (no precomputed occlusion, no angular
 windows). It exists to cross-check :class:`placement.coverage.CoverageModel` and as the baseline of
-``experiments.bench.bench_coverage``; use the model for real work.
+``experiments.bench.bench_coverage``; use the model for real work. :func:`naive_task_coverage`
+does the same for task points, one ray per design, configuration, sensor and point.
 """
 
 from __future__ import annotations
@@ -19,7 +20,7 @@ from envs.robot import Robot
 from placement.config import PlacementConfig
 from placement.coverage import Mount, sphere_directions
 from placement.symmetry import sensor_rotation
-from placement.tasks import Task
+from placement.tasks import Task, effector_points, moving_effectors
 
 
 def naive_sphere_coverage(
@@ -61,3 +62,59 @@ def naive_sphere_coverage(
                 seen |= in_fov & ~blocked
             out[i, c] = seen.mean()
     return out
+
+
+def naive_task_coverage(
+    robot: Robot,
+    mounts: Sequence[Mount],
+    tasks: Sequence[Task],
+    config: PlacementConfig,
+    active: NDArray[np.bool_],
+    theta: NDArray[np.float64],
+    intrinsics: DepthCameraIntrinsics | None = None,
+) -> NDArray[np.bool_]:
+    """(N, n_task_points) whether each task point is seen, in the model's point order.
+
+    A task point is an end-effector's contact point at a configuration where that end-effector
+    is about to move (task order, then configuration, then end-effector). It is seen if some
+    active sensor has it inside its FOV pyramid at axial depth in (min_range, max_range] (m) and
+    the first robot hit on the ray towards it is either farther than the point or on the
+    end-effector's own link within ``config.self_hit_tolerance`` (m) of it.
+    """
+    k = intrinsics or DepthCameraIntrinsics()
+    tan_h, tan_v = math.tan(k.fov_horizontal / 2), math.tan(k.fov_vertical / 2)
+    scene = RayScene(None, robot)
+    columns: list[NDArray[np.bool_]] = []
+    for task in tasks:
+        origins, points = effector_points(task, robot, config.end_effectors)
+        moving = moving_effectors(task, origins, config.move_tolerance)
+        for t, configuration in enumerate(task.configurations):
+            configuration.apply(robot)
+            scene.update_robot()
+            for e in np.flatnonzero(moving[t]):
+                own = robot.link_index(config.end_effectors[e].link)
+                seen = np.zeros(len(active), dtype=bool)
+                for i in range(len(active)):
+                    rotations = sensor_rotation(theta[i])
+                    for m in np.flatnonzero(active[i]):
+                        origin, link_rotation = robot.link_pose(mounts[m].link)
+                        position = origin + link_rotation @ mounts[m].position
+                        camera = link_rotation @ mounts[m].base_rotation @ rotations[m]
+                        x, y, z = (points[t, e] - position) @ camera
+                        if not (
+                            k.min_range < z <= k.max_range
+                            and abs(x) <= tan_h * z
+                            and abs(y) <= tan_v * z
+                        ):
+                            continue
+                        delta = points[t, e] - position
+                        length = float(np.linalg.norm(delta))
+                        hit = scene.first_hit(position[None], delta[None], length)
+                        near_own = hit.link_index[0] == own and (
+                            length - hit.distance[0] <= config.self_hit_tolerance
+                        )
+                        if not hit.hit_robot[0] or near_own:
+                            seen[i] = True
+                            break
+                columns.append(seen)
+    return np.stack(columns, axis=1) if columns else np.zeros((len(active), 0), dtype=bool)

@@ -12,8 +12,9 @@ from envs.camera import DepthCameraIntrinsics
 from envs.robot import Robot
 from placement.config import EndEffector, PlacementConfig, load_config
 from placement.coverage import CoverageModel, Mount, sphere_directions
+from placement.fov import angular_extent
 from placement.pipeline import build, candidate_mounts
-from placement.reference import naive_sphere_coverage
+from placement.reference import naive_sphere_coverage, naive_task_coverage
 from placement.tasks import Configuration, Task
 
 LOOK_X = np.array([[0.0, 0.0, 1.0], [-1.0, 0.0, 0.0], [0.0, -1.0, 0.0]])  # optical z -> world +x
@@ -107,20 +108,60 @@ def test_optimisation_tasks_have_nine_task_points(shipped) -> None:
     assert result.task[0] == pytest.approx(result.task_seen[0].mean())
 
 
-def test_vectorised_model_equals_naive_ray_casting(shipped) -> None:
+# Degrees (roll, pitch, yaw): the shipped bounds; a fixed and a free roll (no angular windows);
+# pitch past 90 degrees minus half the vertical FOV (points behind the sensor come into reach);
+# and full turns, where the windows wrap around +-180 degrees.
+BOUNDS_DEG = [
+    ((0, 0), (-65, 65), (-10, 10)),
+    ((10, 10), (-65, 65), (-10, 10)),
+    ((-180, 180), (-90, 90), (-30, 30)),
+    ((0, 0), (-120, 120), (-30, 30)),
+    ((0, 0), (-180, 180), (-180, 180)),
+    ((0, 0), (150, 180), (-180, -120)),
+    ((-5, 20), (-180, -150), (120, 180)),
+]
+
+
+@pytest.mark.parametrize("bounds_deg", BOUNDS_DEG)
+def test_vectorised_model_equals_naive_ray_casting(shipped, bounds_deg) -> None:
+    bounds = tuple((math.radians(low), math.radians(high)) for low, high in bounds_deg)
+    config = replace(shipped.config, angle_bounds=bounds)
+    mounts = candidate_mounts(shipped.candidates)
+    model = CoverageModel(shipped.robot, mounts, shipped.tasks, config)
+    rng = np.random.default_rng(4)
+    n = 4
+    active = rng.random((n, len(mounts))) < 0.5
+    theta = np.stack([rng.uniform(low, high, (n, len(mounts))) for low, high in bounds], axis=-1)
+    result = model.evaluate(active, theta)
+    naive = naive_sphere_coverage(shipped.robot, mounts, shipped.tasks, config, active, theta)
+    np.testing.assert_allclose(result.sphere_per_config, naive, atol=1e-12)
+    naive_task = naive_task_coverage(shipped.robot, mounts, shipped.tasks, config, active, theta)
+    np.testing.assert_array_equal(result.task_seen, naive_task)
+
+
+def test_decoded_designs_equal_naive_ray_casting(shipped) -> None:
     rng = np.random.default_rng(4)
     x = rng.uniform(shipped.problem.xl, shipped.problem.xu, (3, shipped.problem.n_var))
     active, theta = shipped.problem.decode(x)
     result = shipped.model.evaluate(active, theta)
-    naive = naive_sphere_coverage(
-        shipped.robot,
-        candidate_mounts(shipped.candidates),
-        shipped.tasks,
-        shipped.config,
-        active,
-        theta,
-    )
-    np.testing.assert_allclose(result.sphere_per_config, naive, atol=1e-12)
+    mounts = candidate_mounts(shipped.candidates)
+    args = (shipped.robot, mounts, shipped.tasks, shipped.config, active, theta)
+    np.testing.assert_allclose(result.sphere_per_config, naive_sphere_coverage(*args), atol=1e-12)
+    np.testing.assert_array_equal(result.task_seen, naive_task_coverage(*args))
+
+
+@pytest.mark.parametrize("bounds_deg", BOUNDS_DEG)
+def test_angular_extent_matches_a_dense_yaw_sweep(bounds_deg) -> None:
+    # psi = atan2(y, z) after undoing yaw a: brute force over a fine grid of a in the bounds.
+    bounds = tuple((math.radians(low), math.radians(high)) for low, high in bounds_deg)
+    vectors = np.random.default_rng(2).normal(size=(500, 3))
+    low, high = angular_extent(vectors, bounds)
+    yaw = np.linspace(*bounds[2], 20_001)
+    z = vectors[:, 2, None] * np.cos(yaw) + vectors[:, 0, None] * np.sin(yaw)
+    psi = np.arctan2(vectors[:, 1, None], z)
+    assert np.all(low <= psi.min(axis=1) + 1e-12) and np.all(high >= psi.max(axis=1) - 1e-12)
+    np.testing.assert_allclose(low, psi.min(axis=1), atol=1e-6)
+    np.testing.assert_allclose(high, psi.max(axis=1), atol=1e-6)
 
 
 @pytest.mark.parametrize(

@@ -44,6 +44,16 @@ TASK_SIZES = {
         (lambda d: d["candidates"].update(spacing=-1), "candidates.spacing"),
         (lambda d: d["end_effectors"][2].pop("point"), r"end_effectors\[2\].point"),
         (lambda d: d.update(colour="red"), "unknown config fields"),
+        (lambda d: d.update(angle_bounds=[[0, 0], [-1, 1], [0, 0]]),
+         "angle_bounds is not a config field.*angle_bounds_deg"),
+        (lambda d: d["candidates"].update(exclude_links=["trunk"]),
+         r"unknown candidates fields \['exclude_links'\]; allowed: .*'excluded_links'"),
+        (lambda d: d["candidates"].update(spacing=True), "candidates.spacing must be a positive"),
+        (lambda d: d["candidates"].update(clearance=False), "candidates.clearance must be"),
+        (lambda d: d.update(reference_posture=5), r"reference_posture must be one of \['crawl'"),
+        (lambda d: d.update(reference_posture="sit"), "reference_posture must be one of"),
+        (lambda d: d["end_effectors"][1].update(name="FL"),
+         r"end_effectors\[1\].name 'FL' repeats"),
     ],
 )  # fmt: skip
 def test_malformed_config_names_the_field(tmp_path, mutate, message: str) -> None:
@@ -74,6 +84,34 @@ def test_malformed_task_names_the_field(tmp_path, mutate, message: str) -> None:
         load_task(path)
     with pytest.raises(ValueError, match="unknown task 'stroll'.*ladder"):
         load_task("stroll")
+
+
+def test_documented_angle_bounds_deg_load_as_radians(tmp_path) -> None:
+    data = json.loads(DEFAULT_CONFIG_PATH.read_text())
+    data["angle_bounds_deg"] = {"roll": [5, 5], "pitch": [-100, 120], "yaw": [-180, 180]}
+    data["reference_posture"] = "stand"
+    path = tmp_path / "config.json"
+    path.write_text(json.dumps(data))
+    config = load_config(path)
+    expected = np.radians([[5, 5], [-100, 120], [-180, 180]])
+    np.testing.assert_allclose(config.angle_bounds, expected, atol=1e-15)
+    assert config.reference_posture == "stand"
+
+
+@pytest.mark.parametrize(
+    ("candidates", "message"),
+    [
+        (CandidateConfig(manual=(ManualCandidate("trunk", (0.0, 5.0, 0.0), (1, 0, 0)),)),
+         r"manual\[0\] on link 'trunk'.*misses the link.*Links: \['trunk'"),
+        (CandidateConfig(excluded_links=("*_hip_rol_link",)),
+         r"excluded_links pattern '\*_hip_rol_link' matches no link; links: \['trunk'"),
+        (CandidateConfig(excluded_faces=(("trunc", "-z"),)),
+         r"excluded_faces pattern 'trunc' matches no link; links: \['trunk'"),
+    ],
+)  # fmt: skip
+def test_candidates_that_would_vanish_are_clear_errors(candidates, message: str) -> None:
+    with Robot() as robot, pytest.raises(ValueError, match=message):
+        generate_candidates(robot, candidates)
 
 
 def test_unknown_links_are_clear_errors() -> None:

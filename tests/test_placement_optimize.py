@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import replace
+from dataclasses import asdict, replace
 
 import numpy as np
 import pytest
@@ -100,3 +100,49 @@ def test_a_run_checkpoints_its_config_tasks_and_code(tmp_path, monkeypatch) -> N
     with pytest.raises(Killed):
         runs.execute(spec, tmp_path, resume=True, progress=False)
     assert seen == [inputs]  # what the checkpoint is stamped with and checked against
+
+
+def _stale_run(folder, spec) -> None:
+    """A finished run of ``spec`` by older code, plus a checkpoint (its own or a newer one)."""
+    import json
+
+    folder.mkdir(parents=True, exist_ok=True)
+    info = {
+        "settings": asdict(spec.settings),
+        "config_path": None,
+        "tasks": None,
+        "symmetric": True,
+        "code_version": "older tree",
+    }
+    (folder / "run.json").write_text(json.dumps(info))
+    np.savez(folder / "population.npz", x=np.zeros((1, 2)), f=np.zeros((1, 2)))
+    (folder / "checkpoint.pkl").write_bytes(b"checkpoint")
+
+
+def test_ensure_run_resumes_a_checkpoint_beside_a_stale_run(tmp_path, monkeypatch) -> None:
+    # An interrupted re-run under the current code leaves the older code's run.json in place;
+    # its checkpoint must be resumed (the fingerprint guards against another run's).
+    import experiments.placement_common as common
+    from placement.runs import RunSpec
+
+    spec = RunSpec(RunSettings(pop_size=8, generations=2, seed=1, checkpoint_every=50))
+    calls = []
+
+    def execute(spec_, folder, resume):
+        calls.append(resume)
+
+    monkeypatch.setattr(common, "execute", execute)
+    _stale_run(tmp_path / "a", spec)
+    common.ensure_run(tmp_path / "a", spec)
+    assert calls == [True]
+
+    def refuses(spec_, folder, resume):
+        calls.append(resume)
+        if resume:
+            raise ValueError(f"{folder}: checkpoint is of another problem, other settings ...")
+
+    calls.clear()
+    monkeypatch.setattr(common, "execute", refuses)
+    _stale_run(tmp_path / "b", spec)
+    common.ensure_run(tmp_path / "b", spec)
+    assert calls == [True, False]  # the finished older run's checkpoint: start afresh

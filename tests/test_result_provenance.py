@@ -108,5 +108,7 @@ def test_placement_runs_are_reused_only_from_the_same_code(
     (tmp_path / "run.json").write_text("{}")
     common.ensure_run(tmp_path, spec)  # finished by this code: reused
     stored_code["code_version"] = "an older tree"
-    common.ensure_run(tmp_path, spec)  # finished by other code: rerun from scratch
-    assert calls == [True, False]
+    # Finished by other code: not reused. Its checkpoint is offered for resuming, and the
+    # checkpoint's own fingerprint (code version included) decides; see test_placement_optimize.
+    common.ensure_run(tmp_path, spec)
+    assert calls == [True, True]
