@@ -34,7 +34,7 @@ def plan_and_draw(seed: int = 0, out: str | Path = "results/som_example") -> Pla
     result = SOMPlanner(SOMConfig(seed=seed)).plan(problem)
     save_problem(problem, out / "problem.json")
     save_plan(result.plan, out / "plan.json")
-    save_plan_figure(problem, result.plan, str(out / "plan.png"))
+    save_plan_figure(problem, result.plan, out / "plan.png")
     print(
         f"reward {result.plan.reward:g} of {problem.total_reward:g}, costs "
         + ", ".join(f"{c:.0f}" for c in result.plan.costs)

@@ -21,7 +21,7 @@ import numpy as np
 
 from agents.som.plan import Plan
 from agents.som.prm import Roadmap
-from agents.som.problem import Problem
+from agents.som.problem import PathMode, Problem
 
 
 @dataclass(frozen=True)
@@ -169,11 +169,22 @@ class _Robot:
 
 
 class DecMCTS:
-    """Dec-MCTS for a problem whose robots all have fixed starts (roadmap vertices 0..R-1)."""
+    """Dec-MCTS for a problem whose robots all have mode ``fixed_start`` (roadmap vertices
+    0..R-1 are their starts). Other modes are rejected: the tree search has no fixed end or
+    return leg, so it would silently ignore them."""
 
     def __init__(self, problem: Problem, roadmap: Roadmap, config: DecMCTSConfig | None = None):
+        for i, r in enumerate(problem.robots):
+            if r.mode is not PathMode.FIXED_START:
+                raise ValueError(
+                    f"DecMCTS supports only robot mode 'fixed_start'; problem.robots[{i}] has "
+                    f"mode {r.mode.value!r}"
+                )
         if roadmap.n_starts != problem.n_robots:
             raise ValueError("roadmap must have one start vertex per robot")
+        starts = np.array([r.start for r in problem.robots], dtype=float)
+        if not np.array_equal(roadmap.points[: problem.n_robots], starts):
+            raise ValueError("roadmap start vertices are not the robots' fixed starts")
         self.problem = problem
         self.roadmap = roadmap
         self.cfg = config or DecMCTSConfig()

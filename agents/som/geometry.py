@@ -49,6 +49,12 @@ class Regions:
         for k, a in enumerate(arrays):
             if a.shape[0] == 2:
                 raise ValueError(f"region {k} has 2 vertices; use 1 (point) or >= 3 (polygon)")
+            # The kernels divide by edge lengths; Node drops repeats, raw arrays must not have any.
+            if a.shape[0] >= 3 and np.any(np.all(a == np.roll(a, -1, axis=0), axis=1)):
+                raise ValueError(
+                    f"region {k} repeats a vertex consecutively (a zero-length edge); "
+                    "build it through Node, which drops repeated vertices"
+                )
         offsets = np.zeros(len(arrays) + 1, dtype=np.int64)
         offsets[1:] = np.cumsum([a.shape[0] for a in arrays])
         verts = np.ascontiguousarray(np.concatenate(arrays))

@@ -11,7 +11,7 @@ from typing import Any
 import numpy as np
 
 from agents.som.plan import Plan
-from agents.som.problem import Node, Problem, Robot
+from agents.som.problem import Node, PathMode, Problem, Robot
 
 FORMAT_VERSION = 1
 
@@ -35,7 +35,11 @@ def problem_to_dict(problem: Problem) -> dict[str, Any]:
     }
 
 
-def _expect(data: dict[str, Any], kind: str) -> None:
+def _expect(data: Any, kind: str) -> None:
+    if not isinstance(data, dict):
+        raise ValueError(
+            f"expected a JSON object with format {kind!r}, got a JSON {_json_type(data)}"
+        )
     if data.get("format") != kind:
         raise ValueError(f"expected a JSON object with format {kind!r}, got {data.get('format')!r}")
     if data.get("version") != FORMAT_VERSION:
@@ -45,42 +49,112 @@ def _expect(data: dict[str, Any], kind: str) -> None:
         )
 
 
-def _field(obj: dict[str, Any], key: str, where: str) -> Any:
+def _json_type(value: Any) -> str:
+    """JSON name of a decoded value's type, for error messages."""
+    if value is None:
+        return "null"
+    if isinstance(value, bool):
+        return "boolean"
+    if isinstance(value, int | float):
+        return "number"
+    return {str: "string", list: "array", dict: "object"}.get(type(value), type(value).__name__)
+
+
+def _is_number(value: Any) -> bool:
+    # bool is an int subclass, but a JSON true/false is not a number.
+    return isinstance(value, int | float) and not isinstance(value, bool)
+
+
+def _field(obj: dict[str, Any], key: str, where: str, kind: str = "problem") -> Any:
     try:
         return obj[key]
-    except (KeyError, TypeError):
-        raise ValueError(f"problem JSON: {where} is missing the field {key!r}") from None
+    except KeyError:
+        raise ValueError(f"{kind} JSON: {where} is missing the field {key!r}") from None
+
+
+def _object(value: Any, where: str, kind: str = "problem") -> dict[str, Any]:
+    if not isinstance(value, dict):
+        raise ValueError(f"{kind} JSON: {where} must be an object, got {value!r}")
+    return value
+
+
+def _array(value: Any, where: str, what: str, kind: str = "problem") -> list[Any]:
+    if not isinstance(value, list):
+        raise ValueError(f"{kind} JSON: {where} must be an array of {what}, got {value!r}")
+    return value
+
+
+def _number(value: Any, where: str, kind: str = "problem") -> float:
+    if not _is_number(value):
+        raise ValueError(f"{kind} JSON: {where} must be a number, got {value!r}")
+    return float(value)
+
+
+def _is_pair(value: Any) -> bool:
+    return isinstance(value, list) and len(value) == 2 and all(map(_is_number, value))
+
+
+def _point(value: Any, where: str) -> tuple[float, float] | None:
+    """An optional fixed waypoint: null or an [x, y] pair (world units)."""
+    if value is None:
+        return None
+    if not _is_pair(value):
+        raise ValueError(
+            f"problem JSON: {where} must be null or an [x, y] pair of numbers, got {value!r}"
+        )
+    return (float(value[0]), float(value[1]))
+
+
+def _points(value: Any, where: str, kind: str) -> np.ndarray:
+    """A vertex or waypoint list: an array of [x, y] pairs, returned as (M, 2) floats."""
+    items = _array(value, where, "[x, y] pairs of numbers", kind)
+    for j, item in enumerate(items):
+        if not _is_pair(item):
+            raise ValueError(
+                f"{kind} JSON: {where}[{j}] must be an [x, y] pair of numbers, got {item!r}"
+            )
+    return np.asarray(items, dtype=float).reshape(-1, 2)
 
 
 def problem_from_dict(data: dict[str, Any]) -> Problem:
-    """Inverse of ``problem_to_dict``; missing fields and invalid values raise ValueError naming
-    the offending entry."""
+    """Inverse of ``problem_to_dict``. Missing fields, values of the wrong JSON type and invalid
+    values raise ValueError naming the offending entry (e.g. ``robots[1].start``)."""
     _expect(data, "som-problem")
     robots = []
-    for i, r in enumerate(_field(data, "robots", "the file")):
+    for i, r in enumerate(_array(_field(data, "robots", "the file"), "robots", "robot objects")):
         where = f"robots[{i}]"
-        start, end = r.get("start"), r.get("end")
+        r = _object(r, where)
+        mode = _field(r, "mode", where)
+        if not isinstance(mode, str):
+            allowed = ", ".join(m.value for m in PathMode)
+            raise ValueError(f"problem JSON: {where}.mode must be one of {allowed}; got {mode!r}")
+        speed = _number(_field(r, "speed", where), f"{where}.speed")
+        budget = _number(_field(r, "budget", where), f"{where}.budget")
+        start = _point(r.get("start"), f"{where}.start")
+        end = _point(r.get("end"), f"{where}.end")
         try:
-            robots.append(
-                Robot(
-                    speed=float(_field(r, "speed", where)),
-                    budget=float(_field(r, "budget", where)),
-                    mode=_field(r, "mode", where),
-                    start=None if start is None else tuple(start),
-                    end=None if end is None else tuple(end),
-                )
-            )
+            robots.append(Robot(speed=speed, budget=budget, mode=mode, start=start, end=end))
         except ValueError as exc:
             raise ValueError(f"problem JSON {where}: {exc}") from None
     nodes = []
-    for k, n in enumerate(_field(data, "nodes", "the file")):
+    for k, n in enumerate(_array(_field(data, "nodes", "the file"), "nodes", "node objects")):
         where = f"nodes[{k}]"
+        n = _object(n, where)
+        poly = _points(_field(n, "polygon", where), f"{where}.polygon", "problem")
+        reward = _number(_field(n, "reward", where), f"{where}.reward")
         try:
-            poly = np.asarray(_field(n, "polygon", where), dtype=float)
-            nodes.append(Node(poly, float(_field(n, "reward", where))))
+            nodes.append(Node(poly, reward))
         except ValueError as exc:
             raise ValueError(f"problem JSON {where}: {exc}") from None
-    return Problem(tuple(robots), tuple(nodes), tuple(_field(data, "bounds", "the file")))
+    bounds = _field(data, "bounds", "the file")
+    if not (isinstance(bounds, list) and len(bounds) == 4 and all(map(_is_number, bounds))):
+        raise ValueError(
+            f"problem JSON: bounds must be [xmin, ymin, xmax, ymax] (4 numbers), got {bounds!r}"
+        )
+    try:
+        return Problem(tuple(robots), tuple(nodes), tuple(float(v) for v in bounds))
+    except ValueError as exc:
+        raise ValueError(f"problem JSON: {exc}") from None
 
 
 def plan_to_dict(plan: Plan) -> dict[str, Any]:
@@ -98,8 +172,16 @@ def plan_from_dict(data: dict[str, Any], problem: Problem) -> Plan:
     """Rebuild a plan for ``problem``; it is re-evaluated from its paths, and a stored reward that
     disagrees with the re-evaluation is an error (wrong problem or a corrupted file)."""
     _expect(data, "som-plan")
-    plan = Plan.evaluate(problem, [np.asarray(p, dtype=float) for p in data["paths"]])
-    if abs(plan.reward - float(data["reward"])) > 1e-9:
+    paths = _array(_field(data, "paths", "the file", "plan"), "paths", "waypoint arrays", "plan")
+    if len(paths) != problem.n_robots:
+        raise ValueError(
+            f"plan JSON: paths has {len(paths)} entries but the problem has {problem.n_robots} "
+            "robots (one waypoint array per robot)"
+        )
+    arrays = [_points(p, f"paths[{i}]", "plan") for i, p in enumerate(paths)]
+    stored = _number(_field(data, "reward", "the file", "plan"), "reward", "plan")
+    plan = Plan.evaluate(problem, arrays)
+    if abs(plan.reward - stored) > 1e-9:
         raise ValueError(
             f"stored plan reward {data['reward']} differs from its re-evaluation {plan.reward} "
             "on this problem"

@@ -66,8 +66,33 @@ class Plan:
         reward = float(np.sum(problem.rewards[seen]))
         return cls(tuple(clean), costs, tuple(observed), reward)
 
+    def violations(self, problem: Problem) -> list[str]:
+        """Why the plan is infeasible for ``problem`` (empty when feasible): a path over its
+        robot's budget (s), or a path that does not begin at the robot's fixed start or, for
+        ``fixed_start_end``, does not end at its fixed end (exact match: the planners copy the
+        fixed waypoints into the paths)."""
+        if len(self.paths) != problem.n_robots:
+            return [f"plan has {len(self.paths)} paths, the problem {problem.n_robots} robots"]
+        out = []
+        for i, (path, cost, robot) in enumerate(
+            zip(self.paths, self.costs, problem.robots, strict=True)
+        ):
+            if not cost <= robot.budget:
+                out.append(f"robot {i}: cost {cost} s exceeds its budget {robot.budget} s")
+            for name, at in (("start", 0), ("end", -1)):
+                fixed = getattr(robot, name)
+                if fixed is None:
+                    continue
+                if path.shape[0] == 0 or tuple(path[at]) != fixed:
+                    got = tuple(path[at]) if path.shape[0] else "an empty path"
+                    out.append(f"robot {i}: path {name} {got} is not its fixed {name} {fixed}")
+            if robot.mode.n_fixed == 2 and path.shape[0] < 2:
+                out.append(f"robot {i}: a fixed_start_end path needs >= 2 waypoints")
+        return out
+
     def is_feasible(self, problem: Problem) -> bool:
-        return all(c <= r.budget for c, r in zip(self.costs, problem.robots, strict=True))
+        """True when every path is within budget and honours its robot's fixed waypoints."""
+        return not self.violations(problem)
 
     @property
     def n_observed(self) -> int:

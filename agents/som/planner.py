@@ -388,7 +388,7 @@ class _Run:
         if not math.isclose(plan.reward, best_reward, rel_tol=0, abs_tol=1e-9):
             raise RuntimeError(f"tracked reward {best_reward} != recomputed {plan.reward}")
         if not plan.is_feasible(self.problem):
-            raise RuntimeError(f"best plan exceeds a budget: costs {plan.costs}")
+            raise RuntimeError(f"best plan is infeasible: {plan.violations(self.problem)}")
         return SOMResult(
             plan=plan,
             best_history=tuple(best_hist),

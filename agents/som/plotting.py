@@ -2,6 +2,10 @@
 
 from __future__ import annotations
 
+import os
+import tempfile
+from pathlib import Path
+
 import matplotlib
 
 matplotlib.use("Agg")
@@ -71,10 +75,30 @@ def draw_plan(
 
 
 def save_plan_figure(
-    problem: Problem, plan: Plan | None, path: str, title: str | None = None
+    problem: Problem, plan: Plan | None, path: str | os.PathLike, title: str | None = None
 ) -> None:
+    """Draw ``draw_plan`` into a 6 x 6 inch figure and write it to ``path`` at 120 dpi.
+
+    The image is written atomically: to a temporary file in the same folder, then os.replace'd
+    into place, so an interrupted run never leaves a truncated figure; the temporary file is
+    removed on failure. The format follows the suffix of ``path`` (e.g. ``.png``, ``.pdf``).
+    """
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
     fig, ax = plt.subplots(figsize=(6, 6))
-    draw_plan(problem, plan, ax, title)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    try:
+        draw_plan(problem, plan, ax, title)
+        fig.tight_layout()
+        # Same folder so os.replace stays a rename on one file system; the real suffix is kept
+        # at the end so matplotlib infers the format the caller asked for.
+        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=path.suffix)
+        try:
+            with os.fdopen(fd, "wb") as f:
+                fig.savefig(f, dpi=120, format=path.suffix.lstrip(".") or None)
+            os.replace(tmp, path)
+        except BaseException:
+            if os.path.exists(tmp):
+                os.unlink(tmp)
+            raise
+    finally:
+        plt.close(fig)

@@ -91,7 +91,12 @@ class Robot:
 
 @dataclass(frozen=True)
 class Node:
-    """A node to observe: a simple polygon viewpoint region (V, 2) and a positive reward."""
+    """A node to observe: a simple polygon viewpoint region (V, 2) and a positive reward.
+
+    Vertices are world coordinates. A vertex exactly equal to the one before it (cyclically, so
+    an explicitly closed ring's repeated first vertex too) is dropped, so the stored ring has no
+    zero-length edges; at least 3 distinct vertices must remain.
+    """
 
     polygon: np.ndarray
     reward: float = 1.0
@@ -102,10 +107,18 @@ class Node:
             raise ValueError(
                 f"Node.polygon must be a (V, 2) vertex array with V >= 3, got shape {verts.shape}"
             )
-        if np.allclose(verts[0], verts[-1]):
-            verts = verts[:-1]  # accept explicitly closed rings; store each vertex once
-        if verts.shape[0] < 3 or not np.all(np.isfinite(verts)):
-            raise ValueError("Node.polygon needs at least 3 distinct finite vertices")
+        if not np.all(np.isfinite(verts)):
+            raise ValueError("Node.polygon vertices must be finite")
+        # Zero-length edges have no normal, and the kernels divide by edge lengths (the inward
+        # nudge), so repeated vertices are removed here. Comparing each vertex with its successor
+        # keeps the first of a run, so a closed ring keeps its original first vertex.
+        distinct = np.any(verts != np.roll(verts, -1, axis=0), axis=1)
+        verts = np.ascontiguousarray(verts[distinct])
+        if verts.shape[0] < 3:
+            raise ValueError(
+                f"Node.polygon needs at least 3 distinct vertices, got {verts.shape[0]} after "
+                "dropping repeated consecutive ones"
+            )
         ring = shapely.LinearRing(verts)
         if not ring.is_simple:
             raise ValueError("Node.polygon must be a simple polygon (its edges self-intersect)")
@@ -152,7 +165,12 @@ class Problem:
         for k, n in enumerate(self.nodes):
             if not isinstance(n, Node):
                 raise TypeError(f"Problem.nodes[{k}] must be a Node, got {type(n).__name__}")
-        xmin, ymin, xmax, ymax = (float(v) for v in self.bounds)
+        try:
+            xmin, ymin, xmax, ymax = (float(v) for v in self.bounds)
+        except (TypeError, ValueError):
+            raise ValueError(
+                f"Problem.bounds must be 4 numbers (xmin, ymin, xmax, ymax), got {self.bounds!r}"
+            ) from None
         if not (xmax > xmin and ymax > ymin):
             raise ValueError(
                 f"Problem.bounds must be (xmin, ymin, xmax, ymax) with max > min, got "

@@ -72,3 +72,29 @@ def test_decmcts_config_validation():
         DecMCTSConfig(gamma=0.0)
     with pytest.raises(ValueError, match="rounds"):
         DecMCTSConfig(rounds=0)
+
+
+@pytest.mark.parametrize("mode", [PathMode.FIXED_START_END, PathMode.CLOSED, PathMode.OPEN])
+def test_decmcts_rejects_modes_it_cannot_honour(mode):
+    # The tree search has no return leg or fixed end: a fixed_start_end robot used to get a plan
+    # that stopped anywhere (and was reported feasible).
+    problem = fixed_start_problem()
+    rm = build_roadmap(problem, 30, seed=0)
+    start = problem.robots[1].start
+    kwargs = {
+        PathMode.FIXED_START_END: {"start": start, "end": (420.0, 500.0)},
+        PathMode.CLOSED: {},
+        PathMode.OPEN: {},
+    }[mode]
+    robots = (problem.robots[0], Robot(1.0, 400.0, mode, **kwargs))
+    match = rf"only robot mode 'fixed_start'; problem.robots\[1\] has mode '{mode.value}'"
+    with pytest.raises(ValueError, match=match):
+        DecMCTS(problem.with_robots(robots), rm, SMALL)
+
+
+def test_decmcts_rejects_a_roadmap_of_other_starts():
+    problem = fixed_start_problem()
+    rm = build_roadmap(problem, 30, seed=0)
+    moved = (problem.robots[0], Robot(1.0, 400.0, PathMode.FIXED_START, start=(10.0, 10.0)))
+    with pytest.raises(ValueError, match="start vertices"):
+        DecMCTS(problem.with_robots(moved), rm, SMALL)

@@ -76,17 +76,57 @@ def test_backends_agree_on_winner_and_coverage(polys, seed, m, closed):
     assert np.array_equal(fast.coverage(path), ref.coverage(path))
 
 
-@settings(max_examples=100, deadline=None)
+def _thick_at(poly: np.ndarray, q: tuple[float, float], eps: float) -> bool:
+    """Whether the region is at least eps thick at boundary point q, judged by shapely alone.
+
+    Thick means no vertex lies within 2 eps of a non-incident edge (shapely's minimum clearance,
+    which also bounds the edge lengths), and either q is a vertex (the bisector then stays inside
+    for eps) or some point at depth >= eps lies within 1.2 eps of q. On an edge the latter holds
+    at distance eps (along the inward normal); beside an acute corner, where that normal leaves
+    through the neighbouring edge within eps, the nearest such point is more than sqrt(2) eps
+    away, so those cases, in which the nudge may give up, count as thin.
+    """
+    sp = shapely.Polygon(poly)
+    if not sp.minimum_clearance > 2 * eps:
+        return False
+    if np.min(np.hypot(*(poly - np.asarray(q)).T)) <= 1e-12:
+        return True
+    return sp.buffer(-eps).distance(shapely.Point(q)) <= 1.2 * eps
+
+
+@settings(max_examples=150, deadline=None)
 @given(polygons(), coord, coord)
 def test_nudged_target_is_strictly_inside(poly, x, y):
+    eps = 1e-3
     n = poly.shape[0]
     orient = Regions.from_polygons([poly]).orient[0]
     qx, qy, d = kernels.region_nearest(x, y, poly, 0, n)
-    zx, zy = kernels.nudge_inside(qx, qy, poly, 0, n, orient, 1e-3)
+    zx, zy = kernels.nudge_inside(qx, qy, poly, 0, n, orient, eps)
     sp = shapely.Polygon(poly)
-    if d > 0:
-        moved = np.hypot(zx - qx, zy - qy)
-        assert moved == 0 or (np.isclose(moved, 1e-3) and sp.contains(shapely.Point(zx, zy)))
+    moved = np.hypot(zx - qx, zy - qy)
+    if d == 0:  # already inside: deeper than eps it stays put, and it never leaves the region
+        assert sp.distance(shapely.Point(zx, zy)) <= 1e-9
+        return
+    if _thick_at(poly, (qx, qy), eps):
+        assert np.isclose(moved, eps) and sp.contains(shapely.Point(zx, zy))
+    else:  # a region thinner than eps: the nudge may give up, but never moves outside
+        assert moved == 0 or (np.isclose(moved, eps) and sp.contains(shapely.Point(zx, zy)))
+
+
+def test_nudge_moves_points_projected_from_outside_strictly_inside():
+    square = np.array([[0, 0], [10, 0], [10, 10], [0, 10]], dtype=float)
+    sp = shapely.Polygon(square)
+    for x, y in ((5.0, -3.0), (13.0, 4.0), (-2.0, -2.0), (12.0, 15.0)):
+        qx, qy, d = kernels.region_nearest(x, y, square, 0, 4)
+        assert d > 0 and not sp.contains(shapely.Point(qx, qy))
+        zx, zy = kernels.nudge_inside(qx, qy, square, 0, 4, 1.0, 1e-3)
+        assert sp.contains(shapely.Point(zx, zy))
+        assert np.isclose(np.hypot(zx - qx, zy - qy), 1e-3)
+
+
+def test_regions_reject_zero_length_edges():
+    with pytest.raises(ValueError, match="region 1 repeats a vertex"):
+        Regions.from_polygons([np.eye(3, 2), np.array([[0, 0], [0, 0], [1, 0], [1, 1.0]])])
 
 
 def test_nudge_moves_boundary_points_inward():
