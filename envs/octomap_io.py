@@ -7,12 +7,12 @@ corner is snapped to a multiple of it), so each known voxel maps to exactly one 
 from __future__ import annotations
 
 import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
 import octomap
 
+from envs.atomic_files import atomic_path
 from envs.occupancy import OccupancyMap
 
 
@@ -44,17 +44,10 @@ def write_bt(grid: OccupancyMap, path: str | os.PathLike[str]) -> Path:
     target = Path(path)
     if target.suffix != ".bt":
         raise ValueError(f"path must end in '.bt', got {str(target)!r}")
-    target.parent.mkdir(parents=True, exist_ok=True)
     tree = to_octree(grid)
-    fd, tmp = tempfile.mkstemp(suffix=".bt", dir=target.parent)
-    os.close(fd)
-    try:
-        if not tree.writeBinary(tmp.encode()):
+    with atomic_path(target, suffix=".bt") as tmp:
+        if not tree.writeBinary(str(tmp).encode()):
             raise OSError(f"OctoMap could not write {tmp}")
-        os.replace(tmp, target)
-    finally:
-        if os.path.exists(tmp):
-            os.remove(tmp)
     return target
 
 

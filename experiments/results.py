@@ -8,13 +8,13 @@ from __future__ import annotations
 
 import csv
 import os
-import tempfile
-from collections.abc import Iterable, Iterator, Mapping, Sequence
-from contextlib import contextmanager
+from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
 from matplotlib.figure import Figure
+
+from envs.atomic_files import atomic_path, write_text_atomic
 
 RESULTS_ROOT = Path("results")
 
@@ -26,34 +26,16 @@ def results_dir(name: str, root: str | os.PathLike[str] = RESULTS_ROOT) -> Path:
     return folder
 
 
-@contextmanager
-def _atomic(path: str | os.PathLike[str]) -> Iterator[tuple[int, str]]:
-    """(descriptor, name) of a temporary file beside ``path``, renamed onto it on success and
-    removed on failure."""
-    target = Path(path)
-    target.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
-    try:
-        yield fd, tmp
-        os.replace(tmp, target)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-
-
 def write_text(path: str | os.PathLike[str], text: str) -> Path:
     """Write ``text`` to ``path`` atomically."""
-    with _atomic(path) as (fd, _), os.fdopen(fd, "w") as handle:
-        handle.write(text)
-    return Path(path)
+    return write_text_atomic(path, text)
 
 
 def write_csv(
     path: str | os.PathLike[str], rows: Iterable[Mapping[str, Any]], columns: Sequence[str]
 ) -> Path:
     """Write ``rows`` (dicts keyed by ``columns``) as CSV atomically."""
-    with _atomic(path) as (fd, _), os.fdopen(fd, "w", newline="") as handle:
+    with atomic_path(path) as tmp, tmp.open("w", newline="") as handle:
         writer = csv.DictWriter(handle, fieldnames=list(columns))
         writer.writeheader()
         writer.writerows(rows)
@@ -63,9 +45,8 @@ def write_csv(
 def save_figure(figure: Figure, path: str | os.PathLike[str], dpi: int = 120) -> Path:
     """Save a matplotlib figure atomically (format from the suffix)."""
     target = Path(path)
-    with _atomic(target) as (fd, tmp):
-        os.close(fd)
-        figure.savefig(tmp, dpi=dpi, format=target.suffix.lstrip(".") or "png", bbox_inches="tight")
+    with atomic_path(target, suffix=target.suffix) as tmp:
+        figure.savefig(tmp, dpi=dpi, bbox_inches="tight")
     return target
 
 

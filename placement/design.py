@@ -24,7 +24,6 @@ from __future__ import annotations
 
 import json
 import os
-import tempfile
 from collections.abc import Iterable, Mapping
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
@@ -33,6 +32,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from envs.atomic_files import write_text_atomic
 from envs.camera import DepthCameraIntrinsics
 from envs.geometry import quaternion_to_matrix
 from envs.json_files import read_validated
@@ -184,11 +184,4 @@ def load_design(path: str | os.PathLike[str]) -> Design:
 
 def save_design(design: Design, path: str | os.PathLike[str]) -> Path:
     """Write ``design`` as JSON atomically (temporary file, then rename)."""
-    target = Path(path)
-    target.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(suffix=".json", dir=target.parent)
-    with os.fdopen(fd, "w") as handle:
-        json.dump(design.to_dict(), handle, indent=2)
-        handle.write("\n")
-    os.replace(tmp, target)
-    return target
+    return write_text_atomic(path, json.dumps(design.to_dict(), indent=2) + "\n")

@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import os
 import pickle
-import tempfile
 import time
 from collections.abc import Mapping
 from dataclasses import asdict, dataclass
@@ -25,6 +24,7 @@ from pymoo.core.problem import Problem
 from pymoo.termination import get_termination
 from tqdm import tqdm
 
+from envs.atomic_files import write_bytes_atomic
 from experiments.provenance import json_values
 
 
@@ -68,11 +68,7 @@ def _fingerprint(problem: Problem, settings: RunSettings, inputs: Mapping[str, A
 
 
 def _save(path: Path, state: dict) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
-    with os.fdopen(fd, "wb") as handle:
-        pickle.dump(state, handle)
-    os.replace(tmp, path)
+    write_bytes_atomic(path, pickle.dumps(state))
 
 
 def run_nsga2(

@@ -14,6 +14,7 @@ from typing import Any
 
 import numpy as np
 
+from envs.atomic_files import write_bytes_atomic
 from experiments.provenance import PLACEMENT_CODE, code_version
 from experiments.results import write_csv, write_text
 from placement.config import PlacementConfig, load_config
@@ -75,10 +76,7 @@ def store(
 ) -> None:
     buffer = io.BytesIO()
     np.savez(buffer, x=result.x, f=result.f, initial_x=result.initial_x, initial_f=result.initial_f)
-    out.mkdir(parents=True, exist_ok=True)
-    tmp = out / ".population.npz.tmp"
-    tmp.write_bytes(buffer.getvalue())
-    os.replace(tmp, out / "population.npz")
+    write_bytes_atomic(out / "population.npz", buffer.getvalue())
     front = pareto_indices(result.f)
     counts, coverage = pipeline.problem.coverage(result.x[front])
     rows = [

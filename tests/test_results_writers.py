@@ -1,4 +1,5 @@
-"""The atomic writers of ``experiments.results``: complete files or the old ones, never halves."""
+"""The atomic writers (``envs.atomic_files``, ``experiments.results``): complete files or the old
+ones, never halves."""
 
 from __future__ import annotations
 
@@ -11,6 +12,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import pytest  # noqa: E402
 
+from envs.atomic_files import atomic_path, write_bytes_atomic, write_text_atomic  # noqa: E402
 from experiments.results import markdown_table, save_figure, write_csv, write_text  # noqa: E402
 
 
@@ -43,3 +45,20 @@ def test_markdown_table_columns_default_to_the_first_row():
     assert markdown_table(rows) == markdown_table(rows, ["a", "b"])
     assert markdown_table(rows) == "| a | b |\n|---|---|\n| 1 | 0.1235 |\n"
     assert markdown_table([]) == "(no rows)\n"
+
+
+def test_atomic_path_keeps_the_old_file_when_the_writer_fails(tmp_path):
+    target = tmp_path / "state.bin"
+    write_bytes_atomic(target, b"old")
+    with pytest.raises(RuntimeError), atomic_path(target) as tmp:
+        tmp.write_bytes(b"half")
+        raise RuntimeError("interrupted")
+    assert target.read_bytes() == b"old"
+    assert [p.name for p in tmp_path.iterdir()] == ["state.bin"]
+
+
+def test_atomic_files_get_the_permissions_of_a_plain_write(tmp_path):
+    (tmp_path / "plain.txt").write_text("x")
+    write_text_atomic(tmp_path / "atomic.txt", "x")
+    mode = (tmp_path / "plain.txt").stat().st_mode
+    assert (tmp_path / "atomic.txt").stat().st_mode == mode

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import json
 import os
-import tempfile
 from pathlib import Path
 from typing import Any
 
@@ -12,6 +11,7 @@ import numpy as np
 
 from agents.som.plan import Plan
 from agents.som.problem import Node, PathMode, Problem, Robot
+from envs.atomic_files import write_text_atomic
 
 FORMAT_VERSION = 1
 
@@ -190,17 +190,8 @@ def plan_from_dict(data: dict[str, Any], problem: Problem) -> Plan:
 
 
 def write_json_atomic(path: str | os.PathLike, data: dict[str, Any]) -> None:
-    """Write JSON via a temporary file in the same folder and os.replace it into place."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w") as f:
-            json.dump(data, f, indent=1)
-        os.replace(tmp, path)
-    except BaseException:
-        os.unlink(tmp)
-        raise
+    """Write ``data`` as JSON to ``path`` atomically (temporary file, then rename)."""
+    write_text_atomic(path, json.dumps(data, indent=1))
 
 
 def save_problem(problem: Problem, path: str | os.PathLike) -> None:

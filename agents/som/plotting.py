@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import os
-import tempfile
 from pathlib import Path
 
 import matplotlib
@@ -17,6 +16,7 @@ from matplotlib.patches import Polygon as PolygonPatch  # noqa: E402
 
 from agents.som.plan import Plan  # noqa: E402
 from agents.som.problem import Problem  # noqa: E402
+from envs.atomic_files import atomic_path  # noqa: E402
 
 
 def draw_plan(
@@ -79,26 +79,16 @@ def save_plan_figure(
 ) -> None:
     """Draw ``draw_plan`` into a 6 x 6 inch figure and write it to ``path`` at 120 dpi.
 
-    The image is written atomically: to a temporary file in the same folder, then os.replace'd
-    into place, so an interrupted run never leaves a truncated figure; the temporary file is
-    removed on failure. The format follows the suffix of ``path`` (e.g. ``.png``, ``.pdf``).
+    The image is written atomically (:func:`envs.atomic_files.atomic_path`), so an interrupted
+    run never leaves a truncated figure. The format follows the suffix of ``path`` (e.g.
+    ``.png``, ``.pdf``).
     """
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
     fig, ax = plt.subplots(figsize=(6, 6))
     try:
         draw_plan(problem, plan, ax, title)
         fig.tight_layout()
-        # Same folder so os.replace stays a rename on one file system; the real suffix is kept
-        # at the end so matplotlib infers the format the caller asked for.
-        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=path.suffix)
-        try:
-            with os.fdopen(fd, "wb") as f:
-                fig.savefig(f, dpi=120, format=path.suffix.lstrip(".") or None)
-            os.replace(tmp, path)
-        except BaseException:
-            if os.path.exists(tmp):
-                os.unlink(tmp)
-            raise
+        with atomic_path(path, suffix=path.suffix) as tmp:
+            fig.savefig(tmp, dpi=120)
     finally:
         plt.close(fig)

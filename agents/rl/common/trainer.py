@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import json
 import math
-import os
 import platform
 import shutil
 from pathlib import Path
@@ -33,6 +32,7 @@ from agents.rl.common.envs import make_vec_env, normalise
 from agents.rl.common.logs import make_logger, truncate_table
 from agents.rl.common.plots import plot_training
 from agents.rl.common.policy import CONFIG_FILE, MODEL_FILE, NORMALISER_FILE, ActingPolicy
+from envs.atomic_files import atomic_path
 from envs.scheduling.config import resolve_config
 from experiments.results import write_text
 
@@ -119,12 +119,11 @@ def _versions() -> dict[str, str]:
 
 
 def _atomic_model_save(model: BaseAlgorithm, venv: VecEnv, folder: Path) -> None:
-    tmp = folder / f".{MODEL_FILE}.tmp.zip"
-    model.save(tmp)
-    os.replace(tmp, folder / MODEL_FILE)
+    with atomic_path(folder / MODEL_FILE, suffix=".zip") as tmp:
+        model.save(tmp)
     if isinstance(venv, VecNormalize) and venv.norm_obs:
-        venv.save(folder / f".{NORMALISER_FILE}.tmp")
-        os.replace(folder / f".{NORMALISER_FILE}.tmp", folder / NORMALISER_FILE)
+        with atomic_path(folder / NORMALISER_FILE) as tmp:
+            venv.save(tmp)
 
 
 def _evaluator(config: TrainingConfig) -> Any:
