@@ -105,7 +105,7 @@ def _eel(log_odds: float, distance: float = 1.0) -> float:
     )
 
 
-def test_expected_entropy_loss_vanishes_when_certain_and_peaks_near_half() -> None:
+def test_expected_entropy_loss_vanishes_when_certain_and_peaks_above_half() -> None:
     model = SensorModel()
     assert _eel(math.inf) == 0.0 and _eel(-math.inf) == 0.0  # P = 1 and P = 0
     assert _eel(60.0) == pytest.approx(0.0, abs=1e-12)
@@ -116,6 +116,12 @@ def test_expected_entropy_loss_vanishes_when_certain_and_peaks_near_half() -> No
     # P = 0.5 here, where the Gaussian hit update outweighs the free update.)
     for p in (0.13, 0.2, 0.95):
         assert _eel(0.0, distance=1.0) > abs(_eel(math.log(p / (1 - p)), distance=1.0))
+    # The issue expects the largest loss near P = 0.5; eq. 13 puts it above (see
+    # agents/SCHEDULING_RESULTS.md): at 1 m near P = 0.72, with twice the loss at 0.5.
+    grid = np.linspace(0.02, 0.98, 97)
+    losses = [_eel(math.log(p / (1 - p)), distance=1.0) for p in grid]
+    assert 0.65 < grid[int(np.argmax(losses))] < 0.8
+    assert max(losses) > 1.9 * _eel(0.0, distance=1.0)
     assert _eel(0.0, distance=0.5) > _eel(0.0, distance=3.5) > 0  # weaker far away
 
 
