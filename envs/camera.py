@@ -57,7 +57,8 @@ class DepthCameraIntrinsics:
     def __post_init__(self) -> None:
         for name in ("width", "height"):
             value = getattr(self, name)
-            if not isinstance(value, int | np.integer) or value < 1:
+            # bool is an int subclass: a design file's ``true`` would give a 1-pixel image.
+            if isinstance(value, bool) or not isinstance(value, int | np.integer) or value < 1:
                 raise ValueError(f"{name} must be a positive integer, got {value!r}")
         for name in ("fov_horizontal", "fov_vertical"):
             value = getattr(self, name)

@@ -77,6 +77,15 @@ def _shape_mesh(
     raise ValueError(f"unsupported PyBullet collision geometry type {geometry_type}")
 
 
+def _joint_value(value: object, name: str) -> float:
+    """``value`` as one finite joint angle (rad, or m if prismatic); ``ValueError`` naming it."""
+    try:
+        array = np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise ValueError(f"joint_angles[{name!r}] must be a number, got {value!r}") from None
+    return float(as_finite_array(array, (), f"joint_angles[{name!r}]"))
+
+
 def _transform(position: ArrayLike, quaternion: ArrayLike) -> NDArray[np.float64]:
     matrix = np.eye(4)
     matrix[:3, :3] = quaternion_to_matrix(quaternion)
@@ -271,10 +280,8 @@ class Robot:
                 raise ValueError(
                     f"unknown joints {unknown}; valid joints: {list(self._joint_names)}"
                 )
-            values = np.array([np.asarray(v, dtype=np.float64) for v in joint_angles.values()])
-            if values.ndim != 1 or not np.all(np.isfinite(values)):
-                name = next(n for n, v in joint_angles.items() if np.ndim(v) or not np.isfinite(v))
-                as_finite_array(joint_angles[name], (), f"joint_angles[{name!r}]")  # raises
+            # Per joint, so None or a string raises a ValueError naming it, not a TypeError.
+            values = [_joint_value(v, name) for name, v in joint_angles.items()]
             angles[[self._joint_lookup[name] for name in joint_angles]] = values
         elif joint_angles is not None:
             angles = as_finite_array(joint_angles, (len(self._joint_names),), "joint_angles")

@@ -153,6 +153,7 @@ def test_bad_inputs_raise() -> None:
         {"max_range": math.inf},
         {"axial_noise": -0.1},
         {"body_size": (0.1, 0.0, 0.1)},
+        {"width": True},  # bool is an int subclass; used to give a 1-pixel-wide image
     ):
         with pytest.raises(ValueError):
             DepthCameraIntrinsics(**bad)

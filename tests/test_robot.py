@@ -183,6 +183,13 @@ def test_errors(robot: Robot) -> None:
         robot.set_configuration(joint_angles={robot.joint_names[0]: 0.1, joint: np.nan})
     with pytest.raises(ValueError, match=rf"joint_angles\['{joint}'\] must have shape"):
         robot.set_configuration(joint_angles={joint: [0.1, 0.2]})
+    # None and strings used to raise TypeError (or an unnamed ValueError) from numpy.
+    with pytest.raises(ValueError, match=rf"joint_angles\['{joint}'\]"):
+        robot.set_configuration(joint_angles={joint: None})
+    with pytest.raises(ValueError, match=rf"joint_angles\['{joint}'\] must be a number"):
+        robot.set_configuration(joint_angles={joint: "fast"})
+    with pytest.raises(ValueError, match=rf"joint_angles\['{joint}'\] must have shape"):
+        robot.set_configuration(joint_angles={joint: [0.1, 0.2], robot.joint_names[0]: 0.0})
     np.testing.assert_array_equal(robot.joint_angles, before)  # a rejected call changes nothing
     robot.set_configuration(joint_angles={joint: 0.25, robot.joint_names[0]: -0.5})
     assert robot.joint_angles[3] == 0.25 and robot.joint_angles[0] == -0.5

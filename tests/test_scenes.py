@@ -60,6 +60,11 @@ def test_scene_geometry_has_the_right_bounds(tmp_path) -> None:
         (("geometry", 1, "position"), [0, 0], r"geometry\[1\].position"),
         (("robot", "posture"), "moonwalk", r"robot.posture"),
         (("robot", "base_position"), [0, "x", 1], r"robot.base_position"),
+        # JSON's Infinity used to pass the "positive" check and break the mesh later.
+        (("geometry", 1, "radius"), float("inf"), r"geometry\[1\].radius"),
+        # A null angle raised TypeError, NaN was accepted until the robot was posed.
+        (("robot", "posture"), {"FL_hip_roll": None}, r"robot.posture\['FL_hip_roll'\]"),
+        (("robot", "posture"), {"FL_hip_roll": float("nan")}, r"robot.posture\['FL_hip_roll'\]"),
     ],
 )
 def test_bad_scene_files_name_the_field(tmp_path, path: tuple, value: object, message: str) -> None:

@@ -202,6 +202,35 @@ def test_wrappers_map_actions_and_masks() -> None:
     base.close()
 
 
+@pytest.mark.parametrize(
+    ("wrap", "k_max"),
+    [(DiscreteCamera, 1), (lambda e: DiscreteCamera(e, forbidden=[2]), 1), (TopKScores, 3)]
+    + [(CameraSlots, 3)],
+)
+def test_wrapped_envs_pass_the_env_checkers(wrap, k_max: int) -> None:
+    # gymnasium's checker recreates the env from env.spec, which needs the wrappers to record
+    # their constructor arguments; they used to fail it with "cannot be recreated".
+    env = wrap(gym.make("ManySensor/LadderScan-v0", k_max=k_max, episode_length=5, **FAST))
+    try:
+        gym_check_env(env, skip_render_check=True)
+        sb3_check_env(env, warn=True)
+        recreated = gym.make(env.spec)
+        assert type(recreated) is type(env)
+        recreated.close()
+    finally:
+        env.close()
+
+
+def test_model_k_max_is_the_enforced_limit() -> None:
+    # k_max above the camera count is clamped by the env; schedulers read model.k_max (e.g. to
+    # predict K_active * t_acq) and used to see the unclamped 25.
+    env = SensorSchedulingEnv(scene="ladder_scan", k_max=25, **FAST)
+    try:
+        assert env.k_max == env.model.k_max == env.n_cameras == 20
+    finally:
+        env.close()
+
+
 def test_render_returns_an_image() -> None:
     env = gym.make("ManySensor/LadderScan-v0", render_mode="rgb_array", **FAST)
     try:

@@ -50,6 +50,8 @@ def test_shipped_scene_files_match_the_generator() -> None:
         (lambda t: t["keyframes"][0].pop("base_yaw"), r"keyframes\[0\]: missing field 'base_yaw'"),
         (lambda t: t["keyframes"][2].update(joint_angles=[0.0]), "joint_angles"),
         (lambda t: t.update(cyclic="yes"), "cyclic"),
+        # A repeated joint name used to load and silently keep only its last column.
+        (lambda t: t["joint_names"].__setitem__(1, t["joint_names"][0]), "must be distinct"),
     ],
 )
 def test_bad_trajectory_fields_are_named(tmp_path, mutate, message: str) -> None:

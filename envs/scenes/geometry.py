@@ -44,8 +44,13 @@ def _positive(entry: Mapping[str, Any], key: str, where: str) -> float:
     if key not in entry:
         raise ValueError(f"{where}: missing field '{key}'")
     value = entry[key]
-    if isinstance(value, bool) or not isinstance(value, int | float) or not value > 0:
-        raise ValueError(f"{where}.{key} must be a positive number of metres, got {value!r}")
+    # ``not value > 0`` alone lets JSON's Infinity through, and an infinite cylinder has no mesh.
+    if (
+        isinstance(value, bool)
+        or not isinstance(value, int | float)
+        or not 0 < value < float("inf")
+    ):
+        raise ValueError(f"{where}.{key} must be a positive finite number of metres, got {value!r}")
     return float(value)
 
 

@@ -71,7 +71,19 @@ class RobotPlacement:
                 )
             angles = dict(POSTURES[posture].joint_angles)
         elif isinstance(posture, Mapping):
-            angles = {str(k): float(v) for k, v in posture.items()}
+            angles = {}
+            for joint, value in posture.items():
+                # float() would raise TypeError on null and accept NaN; name the field instead.
+                if (
+                    isinstance(value, bool)
+                    or not isinstance(value, int | float)
+                    or not np.isfinite(value)
+                ):
+                    raise ValueError(
+                        f"{where}.posture[{joint!r}] must be a finite number of radians, "
+                        f"got {value!r}"
+                    )
+                angles[str(joint)] = float(value)
         else:
             raise ValueError(f"{where}.posture must be a posture name or a joint-angle map")
         return cls(tuple(float(v) for v in position), float(yaw), angles)

@@ -64,6 +64,11 @@ class Trajectory:
         n = len(self.times)
         if n < 1 or self.times[0] != 0.0 or np.any(np.diff(self.times) <= 0):
             raise ValueError("trajectory.keyframes: times must start at 0 and strictly increase")
+        if len(set(self.joint_names)) != len(self.joint_names):
+            # Applying a keyframe maps names to angles, so a repeated name would silently keep
+            # only its last column.
+            repeated = sorted({j for j in self.joint_names if self.joint_names.count(j) > 1})
+            raise ValueError(f"trajectory.joint_names must be distinct, repeated: {repeated}")
         if self.cyclic and n < 2:
             raise ValueError("trajectory.cyclic needs at least two keyframes")
         shapes = {

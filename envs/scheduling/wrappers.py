@@ -36,11 +36,14 @@ def _forbidden_set(forbidden: Sequence[int], n_cameras: int) -> frozenset[int]:
     return frozenset(int(k) for k in forbidden)
 
 
-class DiscreteCamera(gym.ActionWrapper):
+class DiscreteCamera(gym.ActionWrapper, gym.utils.RecordConstructorArgs):
     """``Discrete(K)``: the action is the index of the one camera to acquire."""
 
     def __init__(self, env: gym.Env, forbidden: Sequence[int] = ()) -> None:
-        super().__init__(env)
+        # Recording the arguments puts this wrapper in ``env.spec``, which Gymnasium's checker
+        # and ``gym.make(env.spec)`` need to recreate the wrapped environment.
+        gym.utils.RecordConstructorArgs.__init__(self, forbidden=tuple(forbidden))
+        gym.ActionWrapper.__init__(self, env)
         inner = _scheduling_env(env)
         if inner.k_max != 1:
             raise ValueError(f"DiscreteCamera needs k_max = 1, the env has k_max = {inner.k_max}")
@@ -65,14 +68,15 @@ class DiscreteCamera(gym.ActionWrapper):
         return allowed
 
 
-class TopKScores(gym.ActionWrapper):
+class TopKScores(gym.ActionWrapper, gym.utils.RecordConstructorArgs):
     """``Box(-1, 1, (K,))`` scores; the ``k_max`` highest-scoring cameras are acquired.
 
     Ties go to the lower camera index, so the mapping is deterministic.
     """
 
     def __init__(self, env: gym.Env) -> None:
-        super().__init__(env)
+        gym.utils.RecordConstructorArgs.__init__(self)  # see DiscreteCamera
+        gym.ActionWrapper.__init__(self, env)
         inner = _scheduling_env(env)
         self.n_cameras: int = inner.n_cameras
         self.k_max: int = inner.k_max
@@ -90,11 +94,12 @@ class TopKScores(gym.ActionWrapper):
         return mask
 
 
-class CameraSlots(gym.ActionWrapper):
+class CameraSlots(gym.ActionWrapper, gym.utils.RecordConstructorArgs):
     """``MultiDiscrete([K + 1] * k_max)``: each slot picks a camera, or K for none."""
 
     def __init__(self, env: gym.Env, forbidden: Sequence[int] = ()) -> None:
-        super().__init__(env)
+        gym.utils.RecordConstructorArgs.__init__(self, forbidden=tuple(forbidden))  # see above
+        gym.ActionWrapper.__init__(self, env)
         inner = _scheduling_env(env)
         self.n_cameras: int = inner.n_cameras
         self.k_max: int = inner.k_max
