@@ -29,9 +29,10 @@ class RLPolicyScheduler(Scheduler):
     Args:
         model: a run or model folder, or the name of a model in ``agents/rl/models``.
         deterministic: use the policy's most probable action (True, SB3's usual evaluation) or
-            sample it; sampling draws from torch's generator, seeded from the episode seed at
-            :meth:`reset`, so it is reproducible too. The shipped LadderScan models do much
-            better sampled than with their mode (``agents/rl/RESULTS.md``).
+            sample it; sampling draws from torch's generator (DQN's ε-greedy from the policy's
+            own), seeded from the episode seed at :meth:`reset`, so it is reproducible too. The
+            shipped LadderScan models do much better sampled than with their mode
+            (``agents/rl/RESULTS.md``).
         policy: an already loaded :class:`~agents.rl.common.policy.ActingPolicy` (e.g. the
             model being trained); overrides ``model``.
     """
@@ -63,9 +64,7 @@ class RLPolicyScheduler(Scheduler):
                 stacklevel=2,
             )
         if not self.policy.deterministic:
-            import torch as th
-
-            th.manual_seed(0 if seed is None else seed)
+            self.policy.seed(seed)
 
     def act(self, observation: dict[str, Any], model: SchedulingModel) -> NDArray[np.int8]:
         return self.policy.act(observation, self.n_cameras, self.k_max)

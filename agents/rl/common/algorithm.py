@@ -25,6 +25,8 @@ class ActionInterface(ABC):
 
     #: Name stored in a run's config.
     name: str = "interface"
+    #: The only k_max the wrapper supports (None = any); checked when a config is validated.
+    required_k_max: int | None = None
 
     @abstractmethod
     def wrap(self, env: gym.Env) -> gym.Env:

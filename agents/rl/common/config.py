@@ -46,6 +46,11 @@ POLICY_KEYS = (
 )
 ACTIVATIONS = ("tanh", "relu", "elu", "leaky_relu")
 EXTRACTOR_KEYS = ("camera_dim", "global_dim", "grid_encoder", "grid_channels", "grid_dim")
+#: Algorithm arguments that must be integers >= 1 (0 or less divides by zero or loops forever
+#: in the rollout/period arithmetic, or fails deep inside Stable-Baselines3).
+POSITIVE_ALGO_ARGS = ("n_steps", "batch_size", "n_epochs", "buffer_size", "target_update_interval")
+#: TrainingConfig fields that must be mappings (YAML ``{...}``).
+MAPPING_FIELDS = ("env_kwargs", "normalize", "algo_kwargs", "policy_kwargs")
 
 
 @dataclass
@@ -105,6 +110,9 @@ class TrainingConfig:
         """Inverse of :meth:`to_dict`, validated."""
         names = {f.name for f in dataclasses.fields(cls)}
         _reject_unknown(data, names, source)
+        missing = [k for k in ("algo", "env_id") if k not in data]
+        if missing:
+            raise ValueError(f"{source}: missing required keys {missing}")
         config = cls(**dict(data))
         validate(config, source)
         return config
@@ -134,11 +142,84 @@ def _check_type(key: str, value: Any, default: Any, where: str) -> None:
     elif isinstance(default, int):
         ok = isinstance(value, int) or (key == "train_freq" and isinstance(value, list))
     elif isinstance(default, float):
-        ok = isinstance(value, int | float) or (isinstance(value, str) and value.startswith("lin_"))
+        ok = isinstance(value, int | float) or _is_linear_schedule(value)
     else:
         ok = True
     if not ok:
         raise ValueError(f"{where}: key {key!r} must be like {default!r}, got {value!r}")
+
+
+def _is_linear_schedule(value: Any) -> bool:
+    """True for ``"lin_<float>"`` (a linear schedule from <float> to 0), e.g. ``"lin_3e-4"``."""
+    if not isinstance(value, str) or not value.startswith("lin_"):
+        return False
+    try:
+        float(value[4:])
+    except ValueError:
+        return False
+    return True
+
+
+def _check_counts(config: TrainingConfig, where: str) -> None:
+    """Rollout sizes must be integers >= 1; ``train_freq`` an integer or ``[n, "step"]``."""
+    for key in POSITIVE_ALGO_ARGS:
+        if key in config.algo_kwargs:
+            value = config.algo_kwargs[key]
+            if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+                raise ValueError(
+                    f"{where}: {config.algo} key {key!r} must be an integer >= 1, got {value!r}"
+                )
+    if "train_freq" in config.algo_kwargs:
+        value = config.algo_kwargs["train_freq"]
+        # "episode" units would break the checkpoint alignment of trainer.periods().
+        count = value[0] if isinstance(value, list) and len(value) == 2 else value
+        unit = value[1] if isinstance(value, list) and len(value) == 2 else "step"
+        if isinstance(count, bool) or not isinstance(count, int) or count < 1 or unit != "step":
+            raise ValueError(
+                f"{where}: {config.algo} key 'train_freq' must be an integer >= 1 or "
+                f"[n, 'step'], got {value!r}"
+            )
+
+
+def _check_env(config: TrainingConfig, where: str) -> None:
+    """``env_id`` must be registered and ``env_kwargs`` legal for it and for the algorithm
+    (an invalid env otherwise fails inside a SubprocVecEnv worker as ConnectionResetError)."""
+    import gymnasium as gym
+
+    import envs  # noqa: F401  (registers the ManySensor environments)
+    from agents.rl.algorithms import ALGORITHMS
+
+    known = sorted(k for k in gym.registry if k.startswith("ManySensor/"))
+    if config.env_id not in known:
+        raise ValueError(f"{where}: key 'env_id' must be one of {known}, got {config.env_id!r}")
+    try:
+        resolved = resolve_config(config.env_kwargs)
+    except ValueError as exc:
+        raise ValueError(f"{where}: env_kwargs: {exc}") from exc
+    required = ALGORITHMS[config.algo].actions.required_k_max
+    if required is not None and resolved["k_max"] != required:
+        raise ValueError(
+            f"{where}: {config.algo} needs env_kwargs 'k_max' = {required}, "
+            f"got {resolved['k_max']!r}"
+        )
+
+
+def _check_extractor(extractor: Mapping[str, Any], where: str) -> None:
+    """Layer sizes integers >= 1 and a known grid encoder (else torch fails while building)."""
+    from agents.rl.common.features import GRID_ENCODERS
+
+    for key in ("camera_dim", "global_dim", "grid_channels", "grid_dim"):
+        value = extractor.get(key, 1)
+        if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+            raise ValueError(
+                f"{where}: features_extractor_kwargs {key!r} must be an integer >= 1, got {value!r}"
+            )
+    encoder = extractor.get("grid_encoder", GRID_ENCODERS[0])
+    if encoder not in GRID_ENCODERS:
+        raise ValueError(
+            f"{where}: features_extractor_kwargs 'grid_encoder' must be one of "
+            f"{GRID_ENCODERS}, got {encoder!r}"
+        )
 
 
 def validate(config: TrainingConfig, where: str) -> None:
@@ -147,6 +228,12 @@ def validate(config: TrainingConfig, where: str) -> None:
 
     if config.algo not in ALGORITHMS:
         raise ValueError(f"{where}: unknown algo {config.algo!r}; known: {sorted(ALGORITHMS)}")
+    for key in MAPPING_FIELDS:
+        if not isinstance(getattr(config, key), Mapping):
+            raise ValueError(
+                f"{where}: key {key!r} must be a mapping ({{key: value}}), "
+                f"got {getattr(config, key)!r}"
+            )
     for key in ("n_timesteps", "n_envs", "keep_checkpoints", "torch_threads", "n_eval_episodes"):
         if not isinstance(getattr(config, key), int) or getattr(config, key) < 1:
             raise ValueError(
@@ -161,21 +248,22 @@ def validate(config: TrainingConfig, where: str) -> None:
         raise ValueError(
             f"{where}: key 'vec_env' must be one of {VEC_ENVS}, got {config.vec_env!r}"
         )
-    try:
-        resolve_config(config.env_kwargs)
-    except ValueError as exc:
-        raise ValueError(f"{where}: env_kwargs: {exc}") from exc
+    _check_env(config, where)
     _reject_unknown(config.normalize, NORMALIZE_KEYS, f"{where}: normalize")
     arguments = algorithm_arguments(config.algo)
     _reject_unknown(config.algo_kwargs, set(arguments), f"{where}: {config.algo} hyperparameter")
     for key, value in config.algo_kwargs.items():
         _check_type(key, value, arguments[key].default, f"{where}: {config.algo}")
+    _check_counts(config, where)
     _reject_unknown(config.policy_kwargs, POLICY_KEYS, f"{where}: policy_kwargs")
     activation = config.policy_kwargs.get("activation_fn", "tanh")
     if activation not in ACTIVATIONS:
         raise ValueError(f"{where}: policy_kwargs 'activation_fn' must be one of {ACTIVATIONS}")
     extractor = config.policy_kwargs.get("features_extractor_kwargs", {})
+    if not isinstance(extractor, Mapping):
+        raise ValueError(f"{where}: policy_kwargs 'features_extractor_kwargs' must be a mapping")
     _reject_unknown(extractor, EXTRACTOR_KEYS, f"{where}: features_extractor_kwargs")
+    _check_extractor(extractor, where)
     from agents import SCHEDULERS
 
     unknown = [a for a in config.reference_agents if a not in SCHEDULERS]
@@ -194,6 +282,10 @@ def load_hyperparams(
     Training keys go to :class:`TrainingConfig`, ``policy_kwargs`` to the policy, every other
     key must be a constructor argument of the algorithm.
     """
+    from agents.rl.algorithms import ALGORITHMS
+
+    if algo not in ALGORITHMS:  # before reading hyperparams/<algo>.yaml, which would not exist
+        raise ValueError(f"unknown algo {algo!r}; known: {sorted(ALGORITHMS)}")
     path = Path(path) if path is not None else HYPERPARAMS_DIR / f"{algo}.yaml"
     document = yaml.safe_load(path.read_text()) or {}
     if env_id not in document:

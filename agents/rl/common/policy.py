@@ -29,10 +29,41 @@ NORMALISER_FILE = "vecnormalize.pkl"
 MODELS_DIR = Path(__file__).resolve().parent.parent / "models"
 
 
+class ModelFolderError(FileNotFoundError, ValueError):
+    """A run/model folder that does not exist or lacks a file (also a ``ValueError``, so bad
+    command-line input is reported like every other bad setting)."""
+
+
 def read_run_config(folder: Path) -> TrainingConfig:
     """The exact :class:`TrainingConfig` stored in a run (or model) folder."""
-    document = yaml.safe_load((folder / CONFIG_FILE).read_text())
-    return TrainingConfig.from_dict(document["config"], source=str(folder / CONFIG_FILE))
+    path = Path(folder) / CONFIG_FILE
+    if not path.is_file():
+        raise ModelFolderError(f"run/model folder {str(folder)!r} has no {CONFIG_FILE} ({path})")
+    document = yaml.safe_load(path.read_text())
+    if not isinstance(document, dict) or "config" not in document:
+        raise ValueError(f"{path}: missing the 'config' entry written by the trainer")
+    return TrainingConfig.from_dict(document["config"], source=str(path))
+
+
+def check_model_algorithm(path: Path, spec: AlgorithmSpec) -> None:
+    """``ValueError`` unless the SB3 zip ``path`` holds a policy of ``spec``'s algorithm.
+
+    Loading a zip with another algorithm's class fails deep inside SB3 (``TypeError`` about
+    ``use_sde``, or "Policy must subclass ...") or, worse, half-succeeds; the saved policy
+    class tells them apart before loading.
+    """
+    from stable_baselines3.common.save_util import load_from_zip_file
+
+    data, _, _ = load_from_zip_file(path, load_data=True, device="cpu")
+    saved = (data or {}).get("policy_class")
+    expected = spec.policy
+    if isinstance(expected, str):
+        expected = spec.algorithm.policy_aliases.get(expected, expected)
+    if isinstance(saved, type) and isinstance(expected, type) and not issubclass(saved, expected):
+        raise ValueError(
+            f"{path} holds a {saved.__name__} policy, not one of algo {spec.name!r} "
+            f"({expected.__name__}): the folder's {CONFIG_FILE} names the wrong 'algo'"
+        )
 
 
 def resolve_model_folder(model: str | Path) -> Path:
@@ -42,7 +73,7 @@ def resolve_model_folder(model: str | Path) -> Path:
         if (folder / MODEL_FILE).exists():
             return folder
     shipped = sorted(p.name for p in MODELS_DIR.iterdir() if (p / MODEL_FILE).exists())
-    raise FileNotFoundError(
+    raise ModelFolderError(
         f"no {MODEL_FILE} in {model!r} nor in {MODELS_DIR / str(model)}; shipped models: {shipped}"
     )
 
@@ -71,6 +102,17 @@ class ActingPolicy:
         self.normaliser = normaliser if normaliser is not None and normaliser.norm_obs else None
         self.deterministic = deterministic
         self.env_kwargs = env_kwargs
+        # Own generator for DQN's ε-greedy exploration: DQN.predict draws it from NumPy's
+        # global generator, which the episode seed does not control (see :meth:`seed`).
+        self._rng = np.random.default_rng(0)
+
+    def seed(self, seed: int | None) -> None:
+        """Seed sampled actions: torch's global generator (policy distributions) and the
+        ε-greedy generator of DQN, so a sampled episode depends on its seed only."""
+        import torch as th
+
+        th.manual_seed(0 if seed is None else seed)
+        self._rng = np.random.default_rng(0 if seed is None else seed)
 
     def mismatches(self, env_config: dict[str, Any]) -> dict[str, tuple[Any, Any]]:
         """Settings where ``env_config`` differs from training: key → (trained, given).
@@ -93,6 +135,7 @@ class ActingPolicy:
         folder = resolve_model_folder(model)
         config = read_run_config(folder)
         spec = ALGORITHMS[config.algo]
+        check_model_algorithm(folder / MODEL_FILE, spec)
         algorithm = spec.algorithm.load(folder / MODEL_FILE, device="cpu")
         normaliser = None
         if (folder / NORMALISER_FILE).exists():
@@ -108,5 +151,13 @@ class ActingPolicy:
         masks = self.spec.actions.action_masks(n_cameras, k_max)
         if masks is not None:
             kwargs["action_masks"] = masks
+        epsilon = getattr(self.model, "exploration_rate", None)
+        if not self.deterministic and epsilon is not None:
+            # DQN.predict's ε-greedy, with the seeded generator instead of np.random's.
+            if self._rng.random() < epsilon:
+                action = self._rng.integers(self.model.action_space.n)
+            else:
+                action, _ = self.model.predict(observation, deterministic=True)
+            return self.spec.actions.to_mask(action, n_cameras, k_max)
         action, _ = self.model.predict(observation, deterministic=self.deterministic, **kwargs)
         return self.spec.actions.to_mask(action, n_cameras, k_max)

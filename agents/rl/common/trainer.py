@@ -119,11 +119,17 @@ def _versions() -> dict[str, str]:
 
 
 def _atomic_model_save(model: BaseAlgorithm, venv: VecEnv, folder: Path) -> None:
-    with atomic_path(folder / MODEL_FILE, suffix=".zip") as tmp:
-        model.save(tmp)
+    """Write ``vecnormalize.pkl`` (if observations are normalised), then ``model.zip``.
+
+    ``model.zip`` marks a finished model folder (:func:`resolve_model_folder`), so it is
+    written last: a run killed in between has no model yet (``--resume`` writes both) rather
+    than a model that would act on unnormalised observations.
+    """
     if isinstance(venv, VecNormalize) and venv.norm_obs:
         with atomic_path(folder / NORMALISER_FILE) as tmp:
             venv.save(tmp)
+    with atomic_path(folder / MODEL_FILE, suffix=".zip") as tmp:
+        model.save(tmp)
 
 
 def _evaluator(config: TrainingConfig) -> Any:

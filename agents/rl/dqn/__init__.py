@@ -18,6 +18,7 @@ class DiscreteActions(ActionInterface):
     """``Discrete(K)`` camera index → one-hot mask, as :class:`DiscreteCamera` maps it."""
 
     name = "discrete"
+    required_k_max = 1
 
     def wrap(self, env: gym.Env) -> gym.Env:
         return DiscreteCamera(env)
