@@ -17,10 +17,14 @@ from pathlib import Path
 from typing import Any
 
 import envs
+from agents import SCHEDULERS
+from envs.rig import default_design_path
 from experiments.backends import BACKENDS
+from experiments.cli_types import positive_int
 from experiments.harness import AgentSpec
 from experiments.results import markdown_table, results_dir, write_text
-from experiments.scheduling_common import Condition, run_conditions
+from experiments.scheduling_common import SCENE_NAMES, Condition, run_conditions
+from placement.design import load_design
 
 DEFAULT_AGENTS = ("ours", "round_robin", "kriegel", "random")
 DISPLAY_COLUMNS = (
@@ -94,16 +98,25 @@ def run(
 
 def main(argv: Sequence[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--scenes", nargs="+", default=["LadderScan"], help="names or 'all'")
-    parser.add_argument("--agents", nargs="+", default=list(DEFAULT_AGENTS))
-    parser.add_argument("--seeds", type=int, default=3, help="number of seeds (0, 1, ...)")
-    parser.add_argument("--episode-length", type=int, default=100)
-    parser.add_argument("--k-max", type=int, default=1)
+    parser.add_argument(
+        "--scenes", nargs="+", default=["LadderScan"], choices=[*SCENE_NAMES, "all"]
+    )
+    parser.add_argument(
+        "--agents", nargs="+", default=list(DEFAULT_AGENTS), choices=sorted(SCHEDULERS)
+    )
+    parser.add_argument("--seeds", type=positive_int, default=3, help="number of seeds (0, 1, ...)")
+    parser.add_argument("--episode-length", type=positive_int, default=100)
+    parser.add_argument("--k-max", type=positive_int, default=1)
     parser.add_argument("--time-mode", choices=("fixed", "compute"), default="fixed")
     parser.add_argument("--quick", action="store_true", help="40 steps, 2 seeds, half pixels")
     parser.add_argument("--backend", choices=BACKENDS, default="local")
     parser.add_argument("--out", type=Path, default=None)
     args = parser.parse_args(argv)
+    # The env silently clamps K_max to its camera count, so a larger value would be stored (and
+    # tabulated) as a setting that never ran.
+    n_cameras = load_design(default_design_path()).n_sensors
+    if args.k_max > n_cameras:
+        parser.error(f"--k-max must be at most the design's {n_cameras} cameras, got {args.k_max}")
     env_kwargs: dict[str, Any] = {
         "episode_length": args.episode_length,
         "k_max": args.k_max,

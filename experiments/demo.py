@@ -29,6 +29,7 @@ from envs.raycast import RayScene
 from envs.rig import CameraRig
 from envs.scenes import load_scene
 from envs.sensor_model import SensorModel
+from experiments.cli_types import non_negative_int
 from experiments.results import markdown_table, results_dir, save_figure, write_csv, write_text
 
 COLUMNS = ("camera", "link", "valid_pixels", "free_updates", "hit_updates", "entropy_change_bits")
@@ -142,7 +143,7 @@ def main(argv: Sequence[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--scene", default="demo_stairs", help="shipped scene name or JSON path")
     parser.add_argument("--design", default=None, help="design file (default: shipped design)")
-    parser.add_argument("--seed", type=int, default=0, help="seed of the depth noise")
+    parser.add_argument("--seed", type=non_negative_int, default=0, help="seed of the depth noise")
     parser.add_argument("--out", type=Path, default=None, help="output folder")
     args = parser.parse_args(argv)
     run(args.scene, args.design, args.seed, args.out or results_dir("demo"))

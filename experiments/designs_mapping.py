@@ -14,12 +14,21 @@ design and scene), bars.png and the curves.
 
 from __future__ import annotations
 
+import hashlib
+import json
 from collections.abc import Sequence
 from pathlib import Path
 
 from envs.rig import default_design_path
 from experiments.harness import AgentSpec
-from experiments.scheduling_common import Condition, parser, resolve, run_conditions, write_report
+from experiments.scheduling_common import (
+    SCENE_NAMES,
+    Condition,
+    parser,
+    resolve,
+    run_conditions,
+    write_report,
+)
 from experiments.scheduling_plots import plot_bars
 from placement.baselines import BASELINES, baseline_design
 from placement.design import load_design, save_design
@@ -39,13 +48,26 @@ COLUMNS = (
 
 
 def design_files(folder: Path, baselines: Sequence[str], extra: Sequence[Path]) -> dict[str, Path]:
-    """Design name → file: the default design, the baselines (saved to ``folder``), ``extra``."""
+    """Design name → file: the default design, the baselines (saved to ``folder``), ``extra``.
+
+    A stored run records its design by path, so each extra design is copied to ``folder``
+    under a digest of its contents: an edited file gets a new path and its runs are redone
+    instead of reused. Names must be unique (a clash would silently drop a design).
+    """
     files = {"default": default_design_path()}
     folder.mkdir(parents=True, exist_ok=True)
     for name in baselines:
         files[name] = save_design(baseline_design(name), folder / f"{name}.json")
     for path in extra:
-        files[path.stem] = path
+        if path.stem in files:
+            raise ValueError(
+                f"--design-files: design name {path.stem!r} (from {path}) is already taken by "
+                f"{sorted(files)}; rename the file"
+            )
+        design = load_design(path)
+        text = json.dumps(design.to_dict(), sort_keys=True)
+        digest = hashlib.sha256(text.encode()).hexdigest()[:12]
+        files[path.stem] = save_design(design, folder / f"{path.stem}-{digest}.json")
     return files
 
 
@@ -62,7 +84,7 @@ def conditions(files: dict[str, Path]) -> list[Condition]:
 
 def main(argv: Sequence[str] | None = None) -> None:
     p = parser(__doc__.splitlines()[0], seeds=3, episode_length=100, quick_length=30)
-    p.add_argument("--scenes", nargs="+", default=list(SCENES))
+    p.add_argument("--scenes", nargs="+", default=list(SCENES), choices=SCENE_NAMES)
     p.add_argument("--baselines", nargs="*", default=list(BASELINES), choices=list(BASELINES))
     p.add_argument("--design-files", nargs="*", type=Path, default=[])
     args = p.parse_args(argv)

@@ -18,8 +18,10 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from experiments.cli_types import positive_float
 from experiments.harness import AgentSpec, RunResult
 from experiments.scheduling_common import (
+    SCENE_NAMES,
     Condition,
     parser,
     resolve,
@@ -60,8 +62,10 @@ def reduction_at(run: RunResult, time: float) -> float:
 
 def main(argv: Sequence[str] | None = None) -> None:
     p = parser(__doc__.splitlines()[0], seeds=3, episode_length=None, quick_length=None)
-    p.add_argument("--scenes", nargs="+", default=["LadderScan"])
-    p.add_argument("--duration", type=float, default=30.0, help="simulated seconds per episode")
+    p.add_argument("--scenes", nargs="+", default=["LadderScan"], choices=SCENE_NAMES)
+    p.add_argument(
+        "--duration", type=positive_float, default=30.0, help="simulated seconds per episode"
+    )
     args = p.parse_args(argv)
     env_kwargs, seeds, out = resolve(args, "kmax_sweep")
     duration = QUICK_DURATION if args.quick else args.duration

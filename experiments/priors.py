@@ -15,8 +15,16 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 from agents.sampling import PRIOR_NAMES
+from experiments.cli_types import positive_int
 from experiments.harness import AgentSpec
-from experiments.scheduling_common import Condition, parser, resolve, run_conditions, write_report
+from experiments.scheduling_common import (
+    SCENE_NAMES,
+    Condition,
+    parser,
+    resolve,
+    run_conditions,
+    write_report,
+)
 from experiments.scheduling_plots import plot_bars
 
 SCENES = ("LadderScan", "StairClimb")
@@ -48,8 +56,8 @@ def conditions(m: int) -> list[Condition]:
 
 def main(argv: Sequence[str] | None = None) -> None:
     p = parser(__doc__.splitlines()[0], seeds=5, episode_length=100, quick_length=30)
-    p.add_argument("--scenes", nargs="+", default=list(SCENES))
-    p.add_argument("--m", type=int, default=5, help="cameras sampled per step (M)")
+    p.add_argument("--scenes", nargs="+", default=list(SCENES), choices=SCENE_NAMES)
+    p.add_argument("--m", type=positive_int, default=5, help="cameras sampled per step (M)")
     p.add_argument("--time-mode", choices=("fixed", "compute"), default="fixed")
     args = p.parse_args(argv)
     env_kwargs, seeds, out = resolve(args, "priors")

@@ -16,7 +16,8 @@ import gymnasium as gym
 import numpy as np
 from PIL import Image
 
-import envs  # noqa: F401  (registers the environments)
+import envs  # registers the environments
+from experiments.cli_types import non_negative_int, positive_int
 from experiments.results import results_dir
 
 
@@ -42,10 +43,11 @@ def record(env_id: str, steps: int, k_max: int, seed: int, out: Path) -> Path:
 
 def main(argv: Sequence[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--env", default="ManySensor/LadderScan-v0")
-    parser.add_argument("--steps", type=int, default=30)
-    parser.add_argument("--k-max", type=int, default=1)
-    parser.add_argument("--seed", type=int, default=0)
+    env_ids = [f"ManySensor/{name}-v0" for name in envs.SCHEDULING_SCENES]
+    parser.add_argument("--env", default="ManySensor/LadderScan-v0", choices=env_ids)
+    parser.add_argument("--steps", type=positive_int, default=30)
+    parser.add_argument("--k-max", type=positive_int, default=1)
+    parser.add_argument("--seed", type=non_negative_int, default=0)
     parser.add_argument("--out", type=Path, default=None)
     args = parser.parse_args(argv)
     name = args.env.split("/")[-1].split("-")[0]

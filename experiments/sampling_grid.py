@@ -20,7 +20,14 @@ from typing import Any
 import numpy as np
 
 from experiments.harness import AgentSpec
-from experiments.scheduling_common import Condition, parser, resolve, run_conditions, write_report
+from experiments.scheduling_common import (
+    SCENE_NAMES,
+    Condition,
+    parser,
+    resolve,
+    run_conditions,
+    write_report,
+)
 from experiments.scheduling_plots import plot_grid
 
 CAMERAS = (1, 5, 10, 15, 20)  # M
@@ -86,7 +93,7 @@ def grid_plots(rows: Sequence[Mapping[str, Any]], out: Path) -> None:
 
 def main(argv: Sequence[str] | None = None) -> None:
     p = parser(__doc__.splitlines()[0], seeds=3, episode_length=100, quick_length=15)
-    p.add_argument("--scenes", nargs="+", default=["LadderScan"])
+    p.add_argument("--scenes", nargs="+", default=["LadderScan"], choices=SCENE_NAMES)
     p.add_argument("--time-modes", nargs="+", choices=TIME_MODES, default=list(TIME_MODES))
     args = p.parse_args(argv)
     env_kwargs, seeds, out = resolve(args, "sampling_grid")

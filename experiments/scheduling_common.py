@@ -15,13 +15,17 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+import envs
 from experiments.backends import BACKENDS
+from experiments.cli_types import positive_int, unit_fraction
 from experiments.harness import AgentSpec, RunResult, RunSpec, run_all, summarise
 from experiments.results import markdown_table, results_dir, write_csv, write_text
 from experiments.scheduling_plots import curve_rows, plot_curves
 
 QUICK_SEEDS = 2
 QUICK_IMAGE_SCALE = 0.5
+# Names the ``--scenes`` options accept (argparse rejects others, listing these).
+SCENE_NAMES = tuple(envs.SCHEDULING_SCENES)
 
 
 @dataclass(frozen=True)
@@ -43,10 +47,14 @@ def parser(
     ``quick_length`` None: ``--quick`` keeps the episode length.
     """
     p = argparse.ArgumentParser(description=description)
-    p.add_argument("--seeds", type=int, default=seeds, help="number of seeds (0, 1, ...)")
+    p.add_argument("--seeds", type=positive_int, default=seeds, help="number of seeds (0, 1, ...)")
     if episode_length is not None:
-        p.add_argument("--episode-length", type=int, default=episode_length, help="steps T")
-    p.add_argument("--image-scale", type=float, default=1.0, help="camera resolution factor")
+        p.add_argument(
+            "--episode-length", type=positive_int, default=episode_length, help="steps T"
+        )
+    p.add_argument(
+        "--image-scale", type=unit_fraction, default=1.0, help="camera resolution factor"
+    )
     steps = "" if quick_length is None else f"{quick_length} steps, "
     p.add_argument(
         "--quick",

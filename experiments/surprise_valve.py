@@ -18,6 +18,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from agents import SCHEDULERS
 from experiments.harness import AgentSpec, RunResult
 from experiments.scheduling_common import Condition, parser, resolve, run_conditions, write_report
 from experiments.scheduling_plots import plot_bars
@@ -62,7 +63,12 @@ def _per_seed(results: Sequence[RunResult], label: str) -> str:
 
 def main(argv: Sequence[str] | None = None) -> None:
     p = parser(__doc__.splitlines()[0], seeds=5, episode_length=None, quick_length=None)
-    p.add_argument("--agents", nargs="+", default=["ours", "round_robin", "lookahead"])
+    p.add_argument(
+        "--agents",
+        nargs="+",
+        default=["ours", "round_robin", "lookahead"],
+        choices=sorted(SCHEDULERS),
+    )
     args = p.parse_args(argv)
     env_kwargs, seeds, out = resolve(args, "surprise_valve")
     results, rows = run_conditions(

@@ -20,6 +20,7 @@ import numpy as np
 
 from experiments.harness import AgentSpec, RunResult
 from experiments.scheduling_common import (
+    SCENE_NAMES,
     Condition,
     parser,
     resolve,
@@ -72,7 +73,7 @@ def camera_usage(runs: Sequence[RunResult]) -> dict[str, float]:
 
 def main(argv: Sequence[str] | None = None) -> None:
     p = parser(__doc__.splitlines()[0], seeds=5, episode_length=100, quick_length=30)
-    p.add_argument("--scenes", nargs="+", default=list(SCENES))
+    p.add_argument("--scenes", nargs="+", default=list(SCENES), choices=SCENE_NAMES)
     p.add_argument("--agents", nargs="+", default=list(AGENTS), choices=list(AGENTS))
     p.add_argument("--time-mode", choices=("fixed", "compute"), default="fixed")
     args = p.parse_args(argv)

@@ -33,7 +33,7 @@ import numpy as np
 import envs  # noqa: F401  (registers the environments)
 from agents import make_scheduler
 from experiments.results import markdown_table, write_csv, write_text
-from experiments.scheduling_common import parser, resolve
+from experiments.scheduling_common import SCENE_NAMES, parser, resolve
 
 
 def episode(env_id: str, seed: int, env_kwargs: dict[str, Any]) -> list[dict[str, Any]]:
@@ -118,7 +118,7 @@ def summary(rows: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
 
 def main(argv: Sequence[str] | None = None) -> None:
     p = parser(__doc__.splitlines()[0], seeds=3, episode_length=100, quick_length=30)
-    p.add_argument("--scenes", nargs="+", default=["LadderScan"])
+    p.add_argument("--scenes", nargs="+", default=["LadderScan"], choices=SCENE_NAMES)
     args = p.parse_args(argv)
     if args.backend != "local":
         p.error("ucb_diagnostics logs planner internals step by step and runs locally only")
