@@ -110,19 +110,26 @@ def known_voxel_loss(log_odds: float, hit_log_odds: float, tables: LossTables) -
     computed exactly.
     """
     low, high = tables.clamp_min, tables.clamp_max
-    if low <= log_odds <= high:
-        inverse_step = (len(tables.entropy) - 1) / (high - low)
-        p = _interpolate(tables.probability, low, inverse_step, log_odds)
-        before = _interpolate(tables.entropy, low, inverse_step, log_odds)
-    else:
-        p = 1.0 / (1.0 + math.exp(-log_odds))
-        before = log_odds_entropy_bits(log_odds)
-    expected = log_odds + p * hit_log_odds + (1.0 - p) * tables.free_log_odds
-    # Clamped as the map clamps: a belief already beyond a threshold is not pulled back.
+    if not low <= log_odds <= high:
+        return _loss_beyond_clamps(log_odds, hit_log_odds, tables.free_log_odds, low, high)
+    inverse_step = (len(tables.entropy) - 1) / (high - low)
+    p = _interpolate(tables.probability, low, inverse_step, log_odds)
+    before = _interpolate(tables.entropy, low, inverse_step, log_odds)
+    after = min(max(log_odds + p * hit_log_odds + (1.0 - p) * tables.free_log_odds, low), high)
+    return before - tabulated_entropy(after, tables)
+
+
+@njit(cache=True)
+def _loss_beyond_clamps(
+    log_odds: float, hit_log_odds: float, free: float, low: float, high: float
+) -> float:
+    """:func:`known_voxel_loss` of a belief beyond the clamps (a clamping map never stores one),
+    exactly; clamped as the map clamps, so a belief already beyond a threshold is not pulled
+    back. Not inlined: it keeps the planners' loops as tight as without it."""
+    p = 1.0 / (1.0 + math.exp(-log_odds))
+    expected = log_odds + p * hit_log_odds + (1.0 - p) * free
     after = min(max(expected, min(low, log_odds)), max(high, log_odds))
-    if low <= after <= high:
-        return before - tabulated_entropy(after, tables)
-    return before - log_odds_entropy_bits(after)
+    return log_odds_entropy_bits(log_odds) - log_odds_entropy_bits(after)
 
 
 @njit(cache=True, inline="always")
