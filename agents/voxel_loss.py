@@ -23,6 +23,7 @@ __all__ = [
     "TABLE_RANGE",
     "TABLE_STEP",
     "entropy_tables",
+    "exact_known_loss",
     "expected_entropy_loss",
     "known_voxel_loss",
     "loss_tables",
@@ -52,12 +53,23 @@ def expected_entropy_loss(
     """
     if not math.isfinite(log_odds):
         return 0.0
-    p = 1.0 / (1.0 + math.exp(-log_odds))
     p_hit = endpoint_hit_probability(
         distance, resolution, axial_noise, gaussian, fixed_hit, clamp_max_probability
     )
-    delta = p * math.log(p_hit / (1.0 - p_hit)) + (1.0 - p) * free_log_odds
-    after = min(max(log_odds + delta, min(clamp_min, log_odds)), max(clamp_max, log_odds))
+    hit_log_odds = math.log(p_hit / (1.0 - p_hit))
+    return exact_known_loss(log_odds, hit_log_odds, free_log_odds, clamp_min, clamp_max)
+
+
+@njit(cache=True)
+def exact_known_loss(
+    log_odds: float, hit_log_odds: float, free_log_odds: float, clamp_min: float, clamp_max: float
+) -> float:
+    """Eq. 13 in bits, without tables, for a finite belief ``log_odds`` whose endpoint hit would
+    add ``hit_log_odds``. The expected posterior is clamped as the map clamps; a belief already
+    beyond a threshold is not pulled back."""
+    p = 1.0 / (1.0 + math.exp(-log_odds))
+    expected = log_odds + p * hit_log_odds + (1.0 - p) * free_log_odds
+    after = min(max(expected, min(clamp_min, log_odds)), max(clamp_max, log_odds))
     return log_odds_entropy_bits(log_odds) - log_odds_entropy_bits(after)
 
 
@@ -107,29 +119,17 @@ def known_voxel_loss(log_odds: float, hit_log_odds: float, tables: LossTables) -
 
     H and p = σ(L) come from :func:`entropy_tables` (interpolation error below 1e-8) for beliefs
     inside the clamping range, which is where a clamping map keeps every voxel; others are
-    computed exactly.
+    computed exactly (:func:`exact_known_loss`, not inlined, so the planners' loops compile as
+    tight as without that case).
     """
     low, high = tables.clamp_min, tables.clamp_max
     if not low <= log_odds <= high:
-        return _loss_beyond_clamps(log_odds, hit_log_odds, tables.free_log_odds, low, high)
+        return exact_known_loss(log_odds, hit_log_odds, tables.free_log_odds, low, high)
     inverse_step = (len(tables.entropy) - 1) / (high - low)
     p = _interpolate(tables.probability, low, inverse_step, log_odds)
     before = _interpolate(tables.entropy, low, inverse_step, log_odds)
     after = min(max(log_odds + p * hit_log_odds + (1.0 - p) * tables.free_log_odds, low), high)
     return before - tabulated_entropy(after, tables)
-
-
-@njit(cache=True)
-def _loss_beyond_clamps(
-    log_odds: float, hit_log_odds: float, free: float, low: float, high: float
-) -> float:
-    """:func:`known_voxel_loss` of a belief beyond the clamps (a clamping map never stores one),
-    exactly; clamped as the map clamps, so a belief already beyond a threshold is not pulled
-    back. Not inlined: it keeps the planners' loops as tight as without it."""
-    p = 1.0 / (1.0 + math.exp(-log_odds))
-    expected = log_odds + p * hit_log_odds + (1.0 - p) * free
-    after = min(max(expected, min(low, log_odds)), max(high, log_odds))
-    return log_odds_entropy_bits(log_odds) - log_odds_entropy_bits(after)
 
 
 @njit(cache=True, inline="always")

@@ -14,7 +14,17 @@ from typing import Any
 
 from matplotlib.figure import Figure
 
-from envs.atomic_files import atomic_path, write_text_atomic
+from envs.atomic_files import atomic_path
+from envs.atomic_files import write_text_atomic as write_text
+
+__all__ = [
+    "RESULTS_ROOT",
+    "markdown_table",
+    "results_dir",
+    "save_figure",
+    "write_csv",
+    "write_text",
+]
 
 RESULTS_ROOT = Path("results")
 
@@ -24,11 +34,6 @@ def results_dir(name: str, root: str | os.PathLike[str] = RESULTS_ROOT) -> Path:
     folder = Path(root) / name
     folder.mkdir(parents=True, exist_ok=True)
     return folder
-
-
-def write_text(path: str | os.PathLike[str], text: str) -> Path:
-    """Write ``text`` to ``path`` atomically."""
-    return write_text_atomic(path, text)
 
 
 def write_csv(

@@ -23,6 +23,15 @@ from placement.symmetry import sensor_rotation
 from placement.tasks import Task, effector_points, moving_effectors
 
 
+def _sensor_pose(
+    robot: Robot, mount: Mount, rotation: NDArray[np.float64]
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """World position (3,) in metres and camera → world rotation (3, 3) of a sensor on ``mount``
+    turned by ``rotation`` (its design angles), at the robot's current configuration."""
+    origin, link_rotation = robot.link_pose(mount.link)
+    return origin + link_rotation @ mount.position, link_rotation @ mount.base_rotation @ rotation
+
+
 def naive_sphere_coverage(
     robot: Robot,
     mounts: Sequence[Mount],
@@ -47,9 +56,7 @@ def naive_sphere_coverage(
             sphere = np.asarray(configuration.base_position) + config.sphere_radius * directions
             seen = np.zeros(len(sphere), dtype=bool)
             for m in np.flatnonzero(active[i]):
-                origin, link_rotation = robot.link_pose(mounts[m].link)
-                position = origin + link_rotation @ mounts[m].position
-                camera = link_rotation @ mounts[m].base_rotation @ rotations[m]
+                position, camera = _sensor_pose(robot, mounts[m], rotations[m])
                 local = (sphere - position) @ camera
                 in_fov = (
                     (local[:, 2] > 0)
@@ -97,9 +104,7 @@ def naive_task_coverage(
                 for i in range(len(active)):
                     rotations = sensor_rotation(theta[i])
                     for m in np.flatnonzero(active[i]):
-                        origin, link_rotation = robot.link_pose(mounts[m].link)
-                        position = origin + link_rotation @ mounts[m].position
-                        camera = link_rotation @ mounts[m].base_rotation @ rotations[m]
+                        position, camera = _sensor_pose(robot, mounts[m], rotations[m])
                         x, y, z = (points[t, e] - position) @ camera
                         if not (
                             k.min_range < z <= k.max_range

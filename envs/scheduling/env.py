@@ -58,10 +58,7 @@ class SensorSchedulingEnv(gym.Env):
         self.config = resolve_config({**(config or {}), **overrides})
         self.model = SchedulingModel(self.config)
         self.n_cameras = self.model.n_cameras
-        self.k_max = min(self.config["k_max"], self.n_cameras)
-        # Schedulers read k_max from the model (e.g. to predict K_active·t_acq); keep it the
-        # limit the environment enforces, not a configured value above the camera count.
-        self.model.k_max = self.k_max
+        self.k_max = self.model.k_max
         self.action_space = CameraSelection(self.n_cameras, self.k_max)
         self._observer = ObservationBuilder(self.model)
         self.observation_space = self._observer.space

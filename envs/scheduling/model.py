@@ -67,7 +67,8 @@ class SchedulingModel:
         self.start_base_position = self.robot.link_pose(self.robot.link_names[0])[0]
         self.grid = OccupancyMap(self.start_base_position, config["map_size"], self.sensor_model)
         self.object_voxels = self._object_voxels()
-        self.k_max: int = config["k_max"]
+        # The limit the environment enforces: at most every camera at once.
+        self.k_max: int = min(config["k_max"], self.n_cameras)
         self.time = 0.0
         self.step_index = 0
         self._declared_planning_time: float | None = None
