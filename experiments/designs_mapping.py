@@ -14,8 +14,6 @@ design and scene), bars.png and the curves.
 
 from __future__ import annotations
 
-import hashlib
-import json
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -50,9 +48,9 @@ COLUMNS = (
 def design_files(folder: Path, baselines: Sequence[str], extra: Sequence[Path]) -> dict[str, Path]:
     """Design name → file: the default design, the baselines (saved to ``folder``), ``extra``.
 
-    A stored run records its design by path, so each extra design is copied to ``folder``
-    under a digest of its contents: an edited file gets a new path and its runs are redone
-    instead of reused. Names must be unique (a clash would silently drop a design).
+    Stored runs record a design by its contents (:func:`experiments.harness.design_digest`),
+    so an edited file's runs are redone. Names must be unique (a clash would silently drop a
+    design).
     """
     files = {"default": default_design_path()}
     folder.mkdir(parents=True, exist_ok=True)
@@ -64,10 +62,8 @@ def design_files(folder: Path, baselines: Sequence[str], extra: Sequence[Path]) 
                 f"--design-files: design name {path.stem!r} (from {path}) is already taken by "
                 f"{sorted(files)}; rename the file"
             )
-        design = load_design(path)
-        text = json.dumps(design.to_dict(), sort_keys=True)
-        digest = hashlib.sha256(text.encode()).hexdigest()[:12]
-        files[path.stem] = save_design(design, folder / f"{path.stem}-{digest}.json")
+        load_design(path)  # a malformed file fails here, before any episode
+        files[path.stem] = path
     return files
 
 

@@ -14,6 +14,7 @@ the object of interest was first seen, and the mean planning time per step.
 
 from __future__ import annotations
 
+import hashlib
 import json
 import time
 from collections.abc import Callable, Iterable, Mapping
@@ -31,6 +32,7 @@ from agents.base import Scheduler
 from experiments.backends import map_tasks
 from experiments.provenance import code_version, json_values
 from experiments.results import write_text
+from placement.design import load_design
 
 
 @dataclass(frozen=True)
@@ -61,16 +63,27 @@ class RunSpec:
 
     def provenance(self) -> dict[str, Any]:
         """What a stored run must match to be reused: the full specification (JSON values)
-        and the code version."""
+        and the code version. A design file is recorded by its contents, not its path, so an
+        edited file is rerun and a moved checkout (or results folder) reuses its runs."""
+        env_kwargs = dict(self.env_kwargs)
+        if env_kwargs.get("design") is not None:
+            env_kwargs["design"] = design_digest(env_kwargs["design"])
         spec = {
             "scheduler": self.agent.scheduler,
             "settings": dict(self.agent.settings),
             "env_id": self.env_id,
             "seed": self.seed,
-            "env_kwargs": dict(self.env_kwargs),
+            "env_kwargs": env_kwargs,
             "code": code_version(),
         }
         return json_values(spec)
+
+
+def design_digest(path: str | Path) -> str:
+    """``sha256:<hex>`` of the design file's contents as loaded (key order and formatting do
+    not count); a malformed file raises :func:`placement.design.load_design`'s error."""
+    text = json.dumps(load_design(path).to_dict(), sort_keys=True)
+    return "sha256:" + hashlib.sha256(text.encode()).hexdigest()
 
 
 @dataclass

@@ -11,7 +11,7 @@ import pytest
 
 from envs.rig import default_design_path
 from experiments.designs_mapping import conditions, design_files
-from experiments.harness import RunSpec
+from experiments.harness import AgentSpec, RunSpec
 from placement.design import load_design, save_design
 
 BAD_ARGS = [
@@ -73,6 +73,22 @@ def test_an_edited_design_file_is_not_reused(tmp_path: Path) -> None:
     assert provenance() == before  # unchanged file: the stored run is reused
     _extra_design(extra, "second")
     assert provenance() != before  # edited file: its runs are redone
+
+
+def test_a_moved_design_file_is_reused(tmp_path: Path) -> None:
+    """Runs record a design by its contents: the same file elsewhere (a moved checkout or
+    results folder) matches, a different design does not."""
+    agent = AgentSpec("rr", "round_robin")
+
+    def provenance(path: Path) -> dict:
+        return RunSpec(agent, "ManySensor/LadderScan-v0", 0, {"design": str(path)}).provenance()
+
+    here = _extra_design(tmp_path / "here" / "d.json", "d")
+    moved = tmp_path / "there" / "d.json"
+    moved.parent.mkdir()
+    moved.write_text(here.read_text())
+    assert provenance(moved) == provenance(here)
+    assert provenance(default_design_path()) != provenance(here)
 
 
 def test_design_names_must_be_unique(tmp_path: Path) -> None:
