@@ -55,15 +55,22 @@ class LookaheadSettings(InformationGainSettings):
         beam_width: B, partial plans kept per step.
         future_self_occlusion: ray-cast the robot's body at each future pose (else future views
             are assumed unoccluded by the robot).
+        tie_break: ``information`` only: tied plans are ranked by their information.
     """
 
     horizon: int = 3
     discount: float = 0.9
     beam_width: int = 4
     future_self_occlusion: bool = True
+    tie_break: str = "information"
 
     def __post_init__(self) -> None:
         super().__post_init__()
+        if self.tie_break != "information":
+            raise ValueError(
+                "the lookahead planner ranks tied plans by information: tie_break must be "
+                f"'information', got {self.tie_break!r}"
+            )
         if self.metric != "expected_entropy_loss":
             raise ValueError(
                 f"the lookahead planner credits voxels once, which needs metric "
@@ -146,7 +153,7 @@ class LookaheadScheduler(InformationGainScheduler):
         times = model.time + self.step_duration(model) * np.arange(s.horizon)
         views = self._views(model, cameras, local, times)
         uses = self._uses[cameras]
-        bonus = np.sqrt(2.0 * np.log(self._step) / np.maximum(uses, 1)) if s.ucb else None
+        bonus = self.ucb_bonus(uses) if s.ucb else None
         nothing = np.zeros(views.n_voxels, bool)
         first = self._marginal(views, 0, nothing)
         plan = self._beam_search(views, bonus, uses == 0 if s.ucb else None)

@@ -17,6 +17,7 @@ occlusion, M = 20, F = 1 %).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Any
 
@@ -29,6 +30,7 @@ from agents.sampling import PRIOR_NAMES, OrientationPrior, a_expj_sample, sample
 from envs.scheduling.model import SchedulingModel
 
 REALISED_GAIN_MEMORY = 0.7  # weight of past steps in the running realised/predicted ratio
+TIE_BREAKS = ("index", "information")
 
 
 @dataclass(frozen=True)
@@ -42,6 +44,11 @@ class InformationGainSettings:
         prior: orientation prior name (``uniform``, ``ground``, ``bottom_front``) or None to
             sample cameras with equal weights.
         ucb: add the UCB1 exploration term.
+        ucb_scale: c > 0 in ``c·√(2 ln t / n_k)``; 1 is [P] eq. 14. The information score is
+            bounded by 1 bit per voxel, so c < 1 lets it outweigh the visit counts sooner.
+        tie_break: order among equal scores, which with UCB are all the unused cameras (an
+            infinite bonus): ``index`` (lowest camera first; [P] leaves it open) or
+            ``information`` (most predicted information first).
         self_occlusion: zero the information of voxels the robot hides.
         realised_gain_correction: scale each camera's prediction by the running ratio of its
             realised to predicted entropy loss (inhibits cameras that never deliver).
@@ -52,6 +59,8 @@ class InformationGainSettings:
     pixel_fraction: float = 0.01
     prior: str | None = "uniform"
     ucb: bool = True
+    ucb_scale: float = 1.0
+    tie_break: str = "index"
     self_occlusion: bool = True
     realised_gain_correction: bool = False
 
@@ -65,14 +74,20 @@ class InformationGainSettings:
             raise ValueError(f"pixel_fraction must be in (0, 1], got {self.pixel_fraction}")
         if self.prior is not None and self.prior not in PRIOR_NAMES:
             raise ValueError(f"prior must be None or one of {PRIOR_NAMES}, got {self.prior!r}")
+        c = self.ucb_scale
+        if isinstance(c, bool) or not (isinstance(c, int | float) and 0 < c < math.inf):
+            raise ValueError(f"ucb_scale must be a finite number > 0, got {c!r}")
+        if self.tie_break not in TIE_BREAKS:
+            raise ValueError(f"tie_break must be one of {TIE_BREAKS}, got {self.tie_break!r}")
 
 
 class InformationGainScheduler(Scheduler):
     """Sampling-based information-gain scheduler (see module docstring).
 
-    After each ``act``: ``last_scores`` (K,) holds each sampled camera's score and
-    ``last_bonus`` (K,) its UCB1 term (inf while unused); both NaN for cameras not sampled,
-    ``last_bonus`` NaN throughout without the UCB term.
+    After each ``act``: ``last_scores`` (K,) holds each sampled camera's score,
+    ``last_information`` (K,) the same without the UCB term, and ``last_bonus`` (K,) its UCB1
+    term (inf while unused); all NaN for cameras not sampled, ``last_bonus`` NaN throughout
+    without the UCB term.
     """
 
     name = "information_gain"
@@ -82,6 +97,7 @@ class InformationGainScheduler(Scheduler):
         base = settings if settings is not None else self.default_settings()
         self.settings = InformationGainSettings(**{**base.__dict__, **overrides})
         self.last_scores: NDArray[np.float64] = np.zeros(0)
+        self.last_information: NDArray[np.float64] = np.zeros(0)
         self.last_bonus: NDArray[np.float64] = np.zeros(0)
 
     @classmethod
@@ -128,6 +144,12 @@ class InformationGainScheduler(Scheduler):
         sums, counts = rays_information(model.grid, origins, ends, s.metric, occluded_from)
         return camera_scores(sums, counts, n_rays, s.metric)
 
+    def ucb_bonus(self, uses: NDArray[np.int64]) -> NDArray[np.float64]:
+        """UCB1 term ``c·√(2 ln t / n)`` at this step t for cameras used ``uses`` times (n = 0
+        is taken as 1; callers give unused cameras priority themselves)."""
+        scale = self.settings.ucb_scale
+        return scale * np.sqrt(2.0 * np.log(self._step) / np.maximum(uses, 1))
+
     def act(self, observation: dict[str, Any], model: SchedulingModel) -> NDArray[np.int8]:
         s = self.settings
         self._learn_from_last_step(model)
@@ -135,16 +157,20 @@ class InformationGainScheduler(Scheduler):
         m = min(s.n_sampled_cameras, self.n_cameras)
         cameras = a_expj_sample(self.sampling_weights(model), m, self.rng)
         predicted = self.information(model, cameras)
-        score = predicted * self._ratio[cameras] if s.realised_gain_correction else predicted
+        information = predicted * self._ratio[cameras] if s.realised_gain_correction else predicted
+        score = information
         self.last_bonus = np.full(self.n_cameras, np.nan)
         if s.ucb:
             uses = self._uses[cameras]
-            bonus = np.sqrt(2.0 * np.log(self._step) / np.maximum(uses, 1))
-            self.last_bonus[cameras] = np.where(uses == 0, np.inf, bonus)
+            self.last_bonus[cameras] = np.where(uses == 0, np.inf, self.ucb_bonus(uses))
             score = score + self.last_bonus[cameras]
         self.last_scores = np.full(self.n_cameras, np.nan)
         self.last_scores[cameras] = score
-        order = np.lexsort((cameras, -score))  # best first; ties to the lower camera index
+        self.last_information = np.full(self.n_cameras, np.nan)
+        self.last_information[cameras] = information
+        # Best first; ties to the lower camera index, or first to the more informative.
+        keys = (cameras, -score) if s.tie_break == "index" else (cameras, -information, -score)
+        order = np.lexsort(keys)
         chosen = cameras[order[: self.k_max]]
         self._uses[chosen] += 1
         self._pending = (chosen, float(predicted[order[: self.k_max]].sum()), model.grid.entropy)

@@ -3,10 +3,11 @@
     python -m experiments.ucb_ablation                 # LadderScan + StairClimb, 5 seeds, T = 100
     python -m experiments.ucb_ablation --quick         # 30 steps, 2 seeds, half resolution
 
-Agents: ours ([P] Alg. 2), ours without the UCB term, Kriegel et al. 2015, ours with the
-realised-gain correction (with and without UCB), the non-myopic lookahead planner (with UCB, and
-without UCB but with the realised-gain correction), and round-robin / random as
-information-agnostic references. Besides the usual IG/S and SC/S, the table reports how the
+Agents: ours ([P] Alg. 2), ours without the UCB term, ours taking unused cameras by predicted
+information instead of by index (``tie_break``), also with the UCB term scaled by c = 0.5 and
+0.25 (``ucb_scale``), Kriegel et al. 2015, ours with the realised-gain correction (with and
+without UCB), the non-myopic lookahead planner (with UCB, and without UCB but with the
+realised-gain correction), and round-robin / random as information-agnostic references. Besides the usual IG/S and SC/S, the table reports how the
 agents spread their acquisitions: ``distinct_cameras`` (cameras used at least once, mean over
 seeds) and ``top_camera_share`` (share of the steps spent on the most-used camera). Writes
 ``results/ucb_ablation/``.
@@ -34,6 +35,13 @@ SCENES = ("LadderScan", "StairClimb")
 AGENTS = {
     "ours": AgentSpec("ours", "ours"),
     "ours_no_ucb": AgentSpec("ours_no_ucb", "ours", {"ucb": False}),
+    "ours_info_ties": AgentSpec("ours_info_ties", "ours", {"tie_break": "information"}),
+    "ours_info_ties_c0.5": AgentSpec(
+        "ours_info_ties_c0.5", "ours", {"tie_break": "information", "ucb_scale": 0.5}
+    ),
+    "ours_info_ties_c0.25": AgentSpec(
+        "ours_info_ties_c0.25", "ours", {"tie_break": "information", "ucb_scale": 0.25}
+    ),
     "kriegel": AgentSpec("kriegel", "kriegel"),
     "ours_realised": AgentSpec("ours_realised", "ours", {"realised_gain_correction": True}),
     "ours_realised_no_ucb": AgentSpec(

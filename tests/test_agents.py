@@ -232,6 +232,64 @@ def test_camera_facing_empty_space_earns_nothing_while_its_ucb_term_rises() -> N
         env.close()
 
 
+@pytest.mark.parametrize("tie_break", ["index", "information"])
+def test_unused_cameras_are_taken_in_the_tie_break_order(tie_break: str) -> None:
+    """Eq. 14's infinite bonus ties every unused camera: ``index`` takes the lowest first,
+    ``information`` the most informative, and with UCB each is used once before any twice."""
+    env = gym.make("ManySensor/LadderScan-v0", **FAST)
+    try:
+        obs, _ = env.reset(seed=0)
+        model = env.unwrapped.model
+        agent = UCBEntropyScheduler(tie_break=tie_break)
+        agent.reset(model, seed=0)
+        chosen = []
+        for _ in range(20):
+            action = agent.act(obs, model)
+            camera = int(np.flatnonzero(action)[0])
+            candidates = np.flatnonzero(np.isinf(agent.last_bonus))
+            information = agent.last_information[candidates]
+            assert np.all(np.isfinite(information))
+            expected = (
+                candidates.min() if tie_break == "index" else candidates[information.argmax()]
+            )
+            assert camera == expected
+            chosen.append(camera)
+            obs, *_ = env.step(action)
+        assert sorted(chosen) == list(range(20))
+        if tie_break == "index":
+            assert chosen == list(range(20))
+        else:
+            assert chosen != list(range(20))
+    finally:
+        env.close()
+
+
+def test_ucb_scale_multiplies_the_ucb_term() -> None:
+    env = gym.make("ManySensor/LadderScan-v0", **FAST)
+    try:
+        obs, _ = env.reset(seed=0)
+        model = env.unwrapped.model
+        agents = [UCBEntropyScheduler(ucb_scale=c) for c in (1.0, 0.25)]
+        uses = [np.zeros(20, np.int64) for _ in agents]
+        for agent in agents:
+            agent.reset(model, seed=0)
+        for t in range(1, 31):
+            actions = []
+            for agent, n in zip(agents, uses, strict=True):
+                action = agent.act(obs, model)
+                used = n > 0
+                expected = np.sqrt(2 * np.log(t) / np.maximum(n, 1))
+                scale = agent.settings.ucb_scale
+                np.testing.assert_allclose(agent.last_bonus[used], scale * expected[used])
+                assert np.all(np.isinf(agent.last_bonus[~used]))
+                n += action.astype(np.int64)
+                actions.append(action)
+            obs, *_ = env.step(actions[0])
+        assert all(np.all(n > 0) for n in uses)
+    finally:
+        env.close()
+
+
 def test_round_robin_visits_every_camera_once_per_cycle() -> None:
     env = gym.make("ManySensor/LadderScan-v0", k_max=3, **FAST)
     try:
@@ -277,6 +335,17 @@ def test_kriegel_defaults_are_the_papers() -> None:
     for m in (True, 2.5, 0):
         with pytest.raises(ValueError, match="n_sampled_cameras must be an integer"):
             make_scheduler("ours", n_sampled_cameras=m)
+
+
+def test_ucb_settings_are_validated() -> None:
+    for c in (0, -1.0, math.inf, math.nan, True, "1"):
+        with pytest.raises(ValueError, match="ucb_scale must be a finite number > 0"):
+            make_scheduler("ours", ucb_scale=c)
+    with pytest.raises(ValueError, match=r"tie_break must be one of \('index', 'information'\)"):
+        make_scheduler("ours", tie_break="random")
+    with pytest.raises(ValueError, match="tie_break must be 'information'"):
+        make_scheduler("lookahead", tie_break="index")
+    assert make_scheduler("lookahead", ucb_scale=0.5).settings.ucb_scale == 0.5
 
 
 def test_harness_tables_are_identical_for_the_same_seeds(tmp_path) -> None:
