@@ -120,6 +120,8 @@ class LookaheadScheduler(InformationGainScheduler):
         base = settings if settings is not None else LookaheadSettings()
         self.settings: LookaheadSettings = LookaheadSettings(**{**base.__dict__, **overrides})
         self.last_scores: NDArray[np.float64] = np.zeros(0)
+        self.last_information: NDArray[np.float64] = np.zeros(0)
+        self.last_bonus: NDArray[np.float64] = np.zeros(0)
         #: Camera indices planned for each of the next H steps at the last call of :meth:`act`.
         self.last_plan: tuple[tuple[int, ...], ...] = ()
 
@@ -159,8 +161,13 @@ class LookaheadScheduler(InformationGainScheduler):
         plan = self._beam_search(views, bonus, uses == 0 if s.ucb else None)
         chosen = cameras[list(plan[0])]
         self.last_plan = tuple(tuple(int(c) for c in cameras[list(p)]) for p in plan)
-        self.last_scores = np.full(self.n_cameras, np.nan)
-        self.last_scores[cameras] = first if bonus is None else first + bonus
+        self.last_information = np.full(self.n_cameras, np.nan)
+        self.last_information[cameras] = first
+        self.last_bonus = np.full(self.n_cameras, np.nan)
+        if bonus is not None:
+            self.last_bonus[cameras] = np.where(uses == 0, np.inf, bonus)
+        bonus_or_zero = np.nan_to_num(self.last_bonus, nan=0.0, posinf=np.inf)
+        self.last_scores = self.last_information + bonus_or_zero
         self._uses[chosen] += 1
         raw = self._marginal(views, 0, nothing, scaled=False)
         self._pending = (chosen, float(raw[list(plan[0])].sum()), model.grid.entropy)

@@ -7,10 +7,10 @@ Agents: ours ([P] Alg. 2), ours without the UCB term, ours taking unused cameras
 information instead of by index (``tie_break``), also with the UCB term scaled by c = 0.5 and
 0.25 (``ucb_scale``), Kriegel et al. 2015, ours with the realised-gain correction (with and
 without UCB), the non-myopic lookahead planner (with UCB, and without UCB but with the
-realised-gain correction), and round-robin / random as information-agnostic references. Besides the usual IG/S and SC/S, the table reports how the
-agents spread their acquisitions: ``distinct_cameras`` (cameras used at least once, mean over
-seeds) and ``top_camera_share`` (share of the steps spent on the most-used camera). Writes
-``results/ucb_ablation/``.
+realised-gain correction), and round-robin / random as information-agnostic references.
+Besides the usual IG/S and SC/S, the table reports how the agents spread their acquisitions:
+``distinct_cameras`` (cameras used at least once, mean over seeds) and ``top_camera_share``
+(share of the steps spent on the most-used camera). Writes ``results/ucb_ablation/``.
 """
 
 from __future__ import annotations

@@ -166,6 +166,7 @@ def test_horizon_one_is_the_greedy_planner():
             np.testing.assert_array_equal(a, b)
             # Same samples, same tables, same eq. 9 score.
             np.testing.assert_allclose(look.last_scores, greedy.last_scores, rtol=1e-6)
+            np.testing.assert_allclose(look.last_information, greedy.last_information, rtol=1e-6)
             assert np.isfinite(greedy.last_scores).sum() == 20
             observation, *_ = env.step(b)
     finally:
@@ -185,6 +186,10 @@ def _episode_choices(seed, **settings):
             assert mask.sum() == 3  # k_max cameras every step, never more
             assert all(len(step) == 3 for step in agent.last_plan)
             assert len(agent.last_plan) == 3
+            # Scores = information + UCB term, the term infinite for the cameras still unused.
+            unused = np.isinf(agent.last_bonus)
+            assert np.all(np.isinf(agent.last_scores[unused]))
+            assert np.all(np.isfinite(agent.last_information))  # M = K: every camera sampled
             choices.append(tuple(np.flatnonzero(mask)))
             observation, _, terminated, _, _ = env.step(mask)
     finally:
