@@ -12,6 +12,7 @@ import numpy as np
 from numba import njit
 from numpy.typing import ArrayLike, NDArray
 
+from envs.geometry import as_finite_array
 from envs.occupancy import OccupancyMap
 from envs.sensor_model import log_odds_entropy_bits
 from envs.voxel_kernels import touched_value, walk_advance, walk_setup
@@ -101,8 +102,8 @@ def ray_entropy_summary(
         starts, ends: (R, 3) world segment end points, metres. Each ray stops at the first
             voxel with P ≥ P_occ (counted). Rays that miss the grid report zeros.
     """
-    s = np.ascontiguousarray(starts, dtype=np.float64).reshape(-1, 3)
-    e = np.ascontiguousarray(ends, dtype=np.float64).reshape(-1, 3)
+    s = np.ascontiguousarray(as_finite_array(starts, (None, 3), "starts"))
+    e = np.ascontiguousarray(as_finite_array(ends, (None, 3), "ends"))
     if s.shape != e.shape:
         raise ValueError(f"starts {s.shape} and ends {e.shape} must have the same shape")
     blocks = grid.touched_blocks
@@ -170,14 +171,18 @@ def block_mean_entropy(
     The box is centred on ``center`` (3,) and split into ``cells`` blocks of whole voxels; each
     block's mean is taken over every ``stride``-th voxel along each axis.
     """
-    if stride < 1:
-        raise ValueError(f"stride must be >= 1, got {stride}")
-    cells_arr = np.asarray(cells, dtype=np.int64)
-    extent_arr = np.asarray(extent, dtype=np.float64)
-    if cells_arr.shape != (3,) or np.any(cells_arr < 1):
-        raise ValueError(f"cells must be 3 positive integers, got {cells}")
+    if not _is_integer(stride) or stride < 1:
+        raise ValueError(f"stride must be an integer >= 1, got {stride!r}")
+    cells_in = np.asarray(cells)
+    if cells_in.shape != (3,) or not all(_is_integer(c) and c >= 1 for c in cells_in.tolist()):
+        raise ValueError(f"cells must be 3 positive integers, got {cells!r}")
+    cells_arr = cells_in.astype(np.int64)
+    extent_arr = as_finite_array(extent, (3,), "extent")
+    if np.any(extent_arr <= 0):
+        raise ValueError(f"extent must be 3 sizes > 0 (m), got {extent_arr.tolist()}")
+    center_arr = as_finite_array(center, (3,), "center")
     block = np.maximum(np.round(extent_arr / cells_arr / grid.resolution).astype(np.int64), 1)
-    low_corner = np.asarray(center, dtype=np.float64) - 0.5 * cells_arr * block * grid.resolution
+    low_corner = center_arr - 0.5 * cells_arr * block * grid.resolution
     first = np.floor((low_corner - grid.grid_origin) / grid.resolution).astype(np.int64)
     return _block_entropy(
         grid.log_odds.reshape(-1),
@@ -187,3 +192,8 @@ def block_mean_entropy(
         cells_arr,
         stride,
     )
+
+
+def _is_integer(value: object) -> bool:
+    """An integer (Python or NumPy), not a bool or a float with an integral value."""
+    return isinstance(value, int | np.integer) and not isinstance(value, bool | np.bool_)

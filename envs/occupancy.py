@@ -22,6 +22,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from envs import frame_insertion
+from envs.geometry import check_rotation
 from envs.sensor_model import SensorModel, log_odds_entropy_bits
 from envs.voxel_kernels import (
     BLOCK_SHIFT,
@@ -87,7 +88,10 @@ class OccupancyMap:
         self.sensor_model = sensor_model if sensor_model is not None else SensorModel()
         res = self.sensor_model.resolution
         center_arr = _as_point(center, "center")
-        size_arr = np.broadcast_to(np.asarray(size, dtype=np.float64), (3,)).copy()
+        size_in = np.asarray(size, dtype=np.float64)
+        if size_in.shape not in ((), (3,)):
+            raise ValueError(f"size must be a number or 3 numbers (m), got shape {size_in.shape}")
+        size_arr = np.broadcast_to(size_in, (3,)).copy()
         if not np.all(np.isfinite(size_arr) & (size_arr >= res)):
             raise ValueError(f"size must be >= resolution ({res} m) on every axis, got {size_arr}")
         shape = np.maximum(np.round(size_arr / res).astype(np.int64), 1)
@@ -335,9 +339,7 @@ class OccupancyMap:
                 f"depth pixel, got {points.shape}"
             )
         origin = _as_point(frame.origin, "frame.origin")
-        rotation = np.ascontiguousarray(frame.rotation, dtype=np.float64)
-        if rotation.shape != (3, 3):
-            raise ValueError(f"frame.rotation must have shape (3, 3), got {rotation.shape}")
+        rotation = check_rotation(frame.rotation, "frame.rotation")
         focal = (float(intrinsics.fx), float(intrinsics.fy))
         image_shape = (height, width)
         buffers = self._ray_buffers.get((image_shape, focal))

@@ -15,6 +15,8 @@ import octomap
 from envs.atomic_files import atomic_path
 from envs.occupancy import OccupancyMap
 
+KEY_HALF_RANGE = 32768  # OctoMap's keys are 16 bits, centred on the world origin (voxels)
+
 
 def to_octree(grid: OccupancyMap) -> octomap.OcTree:
     """OctoMap tree holding every known voxel (L ≠ 0) of ``grid`` with its exact log-odds.
@@ -29,11 +31,27 @@ def to_octree(grid: OccupancyMap) -> octomap.OcTree:
     tree.setProbHit(model.fixed_hit_probability)
     tree.setProbMiss(model.free_probability)
     known = np.argwhere(grid.known_mask())
+    _check_key_range(grid, known)
     values = grid.log_odds[tuple(known.T)].astype(np.float64)
     for centre, value in zip(grid.index_to_world(known), values, strict=True):
         tree.updateNode(centre, float(value), lazy_eval=True)
     tree.updateInnerOccupancy()
     return tree
+
+
+def _check_key_range(grid: OccupancyMap, known: np.ndarray) -> None:
+    """Refuse known voxels beyond OctoMap's 16-bit keys, which it would drop without a word."""
+    if not len(known):
+        return
+    corner = np.rint(grid.grid_origin / grid.resolution).astype(np.int64)
+    low, high = corner + known.min(axis=0), corner + known.max(axis=0)
+    if np.any(low < -KEY_HALF_RANGE) or np.any(high >= KEY_HALF_RANGE):
+        limit = KEY_HALF_RANGE * grid.resolution
+        span = [np.round(v * grid.resolution, 6).tolist() for v in (low, high + 1)]
+        raise ValueError(
+            f"known voxels span {span[0]} to {span[1]} m; OctoMap at resolution "
+            f"{grid.resolution} m holds only [-{limit:g}, {limit:g}) m per axis"
+        )
 
 
 def write_bt(grid: OccupancyMap, path: str | os.PathLike[str]) -> Path:

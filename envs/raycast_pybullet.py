@@ -19,6 +19,7 @@ __all__ = ["PYBULLET_BATCH", "PyBulletRayScene"]
 PYBULLET_BATCH = 16_383  # rayTestBatch returns nothing for exactly 16,384 rays
 # Bodies accept every ray group: rays carry Bullet's default group 1 and select by their mask.
 _ALL_GROUPS = 0xFFFF
+_MASKS = {"all": 3, "robot": 1, "scene": 2}  # the robot's links are in group 1, the scene in 2
 
 
 class PyBulletRayScene:
@@ -107,15 +108,23 @@ class PyBulletRayScene:
         return fraction, body, link
 
     def first_hit(
-        self, origins: ArrayLike, directions: ArrayLike, max_distance: float | ArrayLike = np.inf
+        self,
+        origins: ArrayLike,
+        directions: ArrayLike,
+        max_distance: float | ArrayLike = np.inf,
+        target: Target = "all",
     ) -> RayHits:
         """As :meth:`RayScene.first_hit`."""
+        check_target(target)
         o, d, _, _, _, limit = prepare_rays(origins, directions, max_distance, 0.0)
-        length = np.minimum(limit, self.far) - self.min_distance
+        # A limit inside min_distance leaves nothing to cast (not a ray cast backwards).
+        length = np.maximum(np.minimum(limit, self.far) - self.min_distance, 0.0)
         starts = o + self.min_distance * d
-        fraction, body, link = self._cast(starts, starts + length[:, None] * d, 3)
-        distance = fraction * length + self.min_distance
-        hit_robot = (body >= 0) & (body == (self._twin.body_id if self._twin else -3))
+        fraction, body, link = self._cast(starts, starts + length[:, None] * d, _MASKS[target])
+        hit = np.isfinite(fraction) & (length > 0)
+        distance = np.full(len(o), np.inf)
+        distance[hit] = fraction[hit] * length[hit] + self.min_distance
+        hit_robot = hit & (body == (self._twin.body_id if self._twin else -3))
         return RayHits(distance, hit_robot, np.where(hit_robot, link + 1, -1))
 
     def any_hit(
@@ -129,8 +138,7 @@ class PyBulletRayScene:
         blocked = np.zeros(len(s), dtype=bool)
         if len(todo):
             a = s[todo] + self.min_distance * d[todo]
-            mask = {"all": 3, "robot": 1, "scene": 2}[target]
-            fraction, _, _ = self._cast(a, a + inner[todo, None] * d[todo], mask)
+            fraction, _, _ = self._cast(a, a + inner[todo, None] * d[todo], _MASKS[target])
             blocked[todo] = np.isfinite(fraction)
         return blocked
 

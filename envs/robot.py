@@ -114,11 +114,17 @@ class Robot:
         self._client: int | None = pybullet.connect(pybullet.DIRECT)
         try:
             # Implicit cylinders stay cylinders (not convex meshes) for shape data and ray tests.
-            self._body = pybullet.loadURDF(
-                str(self._urdf_path),
-                flags=pybullet.URDF_USE_IMPLICIT_CYLINDER,
-                physicsClientId=self._client,
-            )
+            try:
+                self._body = pybullet.loadURDF(
+                    str(self._urdf_path),
+                    flags=pybullet.URDF_USE_IMPLICIT_CYLINDER,
+                    physicsClientId=self._client,
+                )
+            except pybullet.error as error:  # PyBullet says neither which file nor why
+                raise ValueError(
+                    f"cannot load URDF {self._urdf_path}: not a well-formed URDF, or one of its "
+                    f"mesh files is missing ({error})"
+                ) from None
             self._read_model()
         except Exception:
             pybullet.disconnect(self._client)

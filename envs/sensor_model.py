@@ -85,6 +85,17 @@ def endpoint_hit_probability(
     return min(p, clamp_max)
 
 
+NUMERIC_FIELDS = (
+    "resolution",
+    "axial_noise_coefficient",
+    "free_probability",
+    "fixed_hit_probability",
+    "clamp_min",
+    "clamp_max",
+    "occupied_threshold",
+)
+
+
 @dataclass(frozen=True)
 class SensorModel:
     """Inverse sensor model of one depth camera inserted into an occupancy map.
@@ -110,6 +121,10 @@ class SensorModel:
     occupied_threshold: float = 0.7
 
     def __post_init__(self) -> None:
+        for name in NUMERIC_FIELDS:
+            value = getattr(self, name)
+            if isinstance(value, bool | np.bool_) or not isinstance(value, int | float | np.number):
+                raise ValueError(f"{name} must be a number, got {value!r}")
         if not (np.isfinite(self.resolution) and self.resolution > 0):
             raise ValueError(
                 f"resolution must be a positive number of metres, got {self.resolution}"
@@ -118,9 +133,10 @@ class SensorModel:
             raise ValueError(
                 f"endpoint_model must be one of {ENDPOINT_MODELS}, got {self.endpoint_model!r}"
             )
-        if not self.axial_noise_coefficient >= 0:
+        if not 0 <= self.axial_noise_coefficient < math.inf:
             raise ValueError(
-                f"axial_noise_coefficient must be >= 0, got {self.axial_noise_coefficient}"
+                "axial_noise_coefficient must be a finite number >= 0 (1/m), got "
+                f"{self.axial_noise_coefficient}"
             )
         if not 0 < self.clamp_min < 0.5 < self.clamp_max < 1:
             raise ValueError(
@@ -133,9 +149,11 @@ class SensorModel:
             raise ValueError(
                 f"fixed_hit_probability must be in (0.5, 1), got {self.fixed_hit_probability}"
             )
-        if not 0.5 < self.occupied_threshold < 1:
+        if not 0.5 < self.occupied_threshold <= self.clamp_max:
+            # Above the clamp no voxel could ever count as surface.
             raise ValueError(
-                f"occupied_threshold must be in (0.5, 1), got {self.occupied_threshold}"
+                f"occupied_threshold must be in (0.5, clamp_max = {self.clamp_max}], got "
+                f"{self.occupied_threshold}"
             )
 
     @property

@@ -210,6 +210,15 @@ def test_bad_frames_are_rejected_and_leave_the_map_as_it_was() -> None:
     _rejected(grid, dataclasses.replace(frame, points_world=frame.points_world[:-1]), "shape")
     _rejected(grid, dataclasses.replace(frame, depth=frame.depth[:-1]), "frame.depth")
     _rejected(grid, dataclasses.replace(frame, rotation=np.eye(4)), "frame.rotation")
+    # A scaled rotation with points scaled to match still puts each point on its pixel's ray
+    # as the frame pass computes it; before it was refused, it left hit marks behind.
+    scaled = 2.0 * frame.rotation
+    on_scaled_rays = frame.points_camera / 4.0 @ scaled.T + frame.origin
+    _rejected(
+        grid,
+        dataclasses.replace(frame, rotation=scaled, points_world=on_scaled_rays),
+        "frame.rotation is not a proper rotation",
+    )
 
     # The rejected frames left no marks behind: the next insertion is still exact.
     again = OccupancyMap(center=position, size=6.0)

@@ -50,3 +50,35 @@ def test_ray_summary_stops_at_the_first_occupied_voxel() -> None:
     assert count[0] == 20 and entropy[0] == pytest.approx(1.0) and unknown[0] == 1.0
     with pytest.raises(ValueError, match="same shape"):
         ray_entropy_summary(grid, np.zeros((2, 3)), np.zeros((3, 3)))
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "message"),
+    [
+        ({"stride": 1.5}, "stride must be an integer >= 1"),
+        ({"stride": 0}, "stride must be an integer >= 1"),
+        ({"stride": True}, "stride must be an integer >= 1"),
+        ({"cells": (2.7, 2, 2)}, "cells must be 3 positive integers"),
+        ({"cells": (0, 2, 2)}, "cells must be 3 positive integers"),
+        ({"cells": (2, 2)}, "cells must be 3 positive integers"),
+        ({"extent": (1.0, float("nan"), 1.0)}, "extent contains NaN"),
+        ({"extent": (1.0, -1.0, 1.0)}, "extent must be 3 sizes > 0"),
+        ({"extent": (1.0, 1.0)}, r"extent must have shape \(3\)"),
+        ({"center": (0.0, float("nan"), 0.0)}, "center contains NaN"),
+    ],
+)
+def test_block_mean_entropy_refuses_bad_arguments(kwargs: dict, message: str) -> None:
+    grid = OccupancyMap(size=2.0, sensor_model=SensorModel(resolution=0.1))
+    args = {"center": (0.0, 0.0, 0.0), "cells": (2, 2, 2), "extent": (1.0, 1.0, 1.0), **kwargs}
+    with pytest.raises(ValueError, match=message):
+        block_mean_entropy(grid, **args)
+
+
+def test_ray_entropy_summary_refuses_bad_rays() -> None:
+    grid = OccupancyMap(size=2.0, sensor_model=SensorModel(resolution=0.1))
+    with pytest.raises(ValueError, match=r"starts must have shape \(N, 3\)"):
+        ray_entropy_summary(grid, np.zeros((2, 6)), np.ones((2, 6)))
+    with pytest.raises(ValueError, match="starts contains NaN"):
+        ray_entropy_summary(grid, [[np.nan, 0.0, 0.0]], [[0.5, 0.0, 0.0]])
+    with pytest.raises(ValueError, match="ends contains NaN or infinite"):
+        ray_entropy_summary(grid, [[0.0, 0.0, 0.0]], [[np.inf, 0.0, 0.0]])

@@ -12,7 +12,7 @@ from hypothesis import strategies as st
 from scipy import integrate, stats
 
 from envs.occupancy import OccupancyMap
-from envs.octomap_io import read_bt, write_bt
+from envs.octomap_io import read_bt, to_octree, write_bt
 from envs.sensor_model import (
     SensorModel,
     binary_entropy_bits,
@@ -79,6 +79,11 @@ def test_gaussian_hit_probability_weakens_with_range_but_stays_occupied() -> Non
         ("free_probability", 0.6),
         ("clamp_max", 1.2),
         ("occupied_threshold", 0.4),
+        ("occupied_threshold", 0.98),  # above clamp_max = 0.971: no voxel would ever count
+        ("axial_noise_coefficient", float("inf")),
+        ("axial_noise_coefficient", -0.1),
+        ("resolution", "0.05"),
+        ("free_probability", True),
     ],
 )
 def test_bad_sensor_model_settings_name_the_field(field: str, value: object) -> None:
@@ -249,6 +254,8 @@ def test_bad_grid_size_raises() -> None:
         OccupancyMap(size=0.01, sensor_model=SensorModel(resolution=0.1))
     with pytest.raises(ValueError, match="voxels"):
         OccupancyMap(size=200.0, sensor_model=SensorModel(resolution=0.01))
+    with pytest.raises(ValueError, match=r"size must be a number or 3 numbers \(m\)"):
+        OccupancyMap(size=[1.0, 2.0])
 
 
 # ------------------------------------------------------------------- OctoMap reference
@@ -311,3 +318,17 @@ def test_bt_export_reads_back(tmp_path) -> None:
         write_bt(grid, tmp_path / "map.ot")
     with pytest.raises(FileNotFoundError):
         read_bt(tmp_path / "missing.bt")
+
+
+@pytest.mark.parametrize("side", [1.0, -1.0])
+def test_export_refuses_voxels_beyond_octomaps_keys(side: float) -> None:
+    """OctoMap's 16-bit keys hold ±32768 voxels (±1638.4 m at 0.05 m); it drops voxels beyond
+    without a word, so the export refuses them, and keeps every voxel up to the edge."""
+    model = SensorModel(resolution=0.05)
+    edge = OccupancyMap(center=(side * (1638.4 - 0.5), 0, 0), size=1.0, sensor_model=model)
+    edge.fill(1.0)
+    assert to_octree(edge).getNumLeafNodes() == edge.known_mask().sum() == 8000
+    beyond = OccupancyMap(center=(side * (1638.4 - 0.45), 0, 0), size=1.0, sensor_model=model)
+    beyond.fill(1.0)
+    with pytest.raises(ValueError, match=r"holds only \[-1638.4, 1638.4\) m per axis"):
+        to_octree(beyond)

@@ -147,6 +147,12 @@ def test_agrees_with_pybullet(robot: Robot) -> None:
                 origins, targets, target
             )
             assert agree.mean() >= 0.99, target
+            c = ours.first_hit(origins, targets - origins, target=target)
+            d = reference.first_hit(origins, targets - origins, target=target)
+            assert np.mean(c.hit == d.hit) >= 0.99 and np.mean(c.hit_robot == d.hit_robot) >= 0.99
+        # A limit inside min_distance casts nothing (it used to cast backwards: -inf or NaN).
+        short = reference.first_hit(origins[:50], targets[:50] - origins[:50], 0.5e-4)
+        assert not short.hit.any() and np.all(short.distance == np.inf)
     finally:
         reference.close()
 

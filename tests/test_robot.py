@@ -206,7 +206,22 @@ def test_other_quadrupeds_load(urdf: str) -> None:
         assert set(np.unique(face_link)) <= set(range(len(other.link_names)))
         poses = other.link_poses()
         assert set(poses) == set(other.link_names)
-        np.testing.assert_allclose(poses[other.link_names[0]][0], [1.0, 2.0, 0.5])
+        # Each child of the base sits at its joint's URDF origin (zero angles, level base).
+        base = other.link_names[0]
+        children = 0
+        model = ET.parse(Path(pybullet_data.getDataPath()) / urdf).getroot()
+        for joint in model.findall("joint"):  # not the transmissions' joint references
+            if joint.find("parent").get("link") != base:
+                continue
+            origin = joint.find("origin")
+            xyz = [
+                float(v)
+                for v in (origin.get("xyz", "0 0 0") if origin is not None else "0 0 0").split()
+            ]
+            child = joint.find("child").get("link")
+            np.testing.assert_allclose(poses[child][0], np.add([1.0, 2.0, 0.5], xyz), atol=1e-6)
+            children += 1
+        assert children >= 4
         # The posed mesh follows the base: it sits around the base position.
         assert np.all(mesh.bounds[0] < [1.0, 2.0, 0.5]) and np.all(mesh.bounds[1] > [1.0, 2.0, 0.5])
 
@@ -233,3 +248,16 @@ def test_base_with_inertial_offset() -> None:
         trunk = a1.link_meshes()["trunk"]
         np.testing.assert_allclose(trunk.bounds.mean(axis=0), 0.0, atol=1e-9)
         np.testing.assert_allclose(trunk.extents, [0.267, 0.194, 0.114], atol=1e-9)
+
+
+def test_unloadable_urdf_names_the_file(tmp_path: Path) -> None:
+    broken = tmp_path / "broken.urdf"
+    broken.write_text('<robot name="x"><link name="a"><oops')
+    missing_mesh = tmp_path / "missing_mesh.urdf"
+    missing_mesh.write_text(
+        '<robot name="x"><link name="a"><collision><geometry>'
+        '<mesh filename="/nonexistent/m.stl"/></geometry></collision></link></robot>'
+    )
+    for path in (broken, missing_mesh):
+        with pytest.raises(ValueError, match=f"cannot load URDF {path}"):
+            Robot(path)
