@@ -9,6 +9,7 @@ from __future__ import annotations
 import argparse
 import math
 from collections.abc import Callable
+from pathlib import Path
 from typing import TypeVar
 
 T = TypeVar("T", int, float)
@@ -42,3 +43,10 @@ positive_float = _checked(
 """A finite number > 0 (durations, s)."""
 unit_fraction = _checked(float, lambda v: 0 < v <= 1, "a number in (0, 1]", "unit_fraction")
 """A number in (0, 1] (the camera resolution factor)."""
+
+
+def existing_file(text: str) -> Path:
+    """A path to an existing file (a config, a design)."""
+    if not Path(text).is_file():
+        raise argparse.ArgumentTypeError(f"must be an existing file, got {text!r}")
+    return Path(text)

@@ -1,9 +1,10 @@
 """Shared pieces of the placement experiments: settings, resumable runs, design evaluation.
 
 Every placement experiment takes ``--quick`` (population 60, 150 generations: minutes) or runs
-at paper scale (population 300, 1,500 generations), ``--seed``, and stores each NSGA-II run under
-``results/<experiment>/runs/<run>/``: a finished run with the same inputs is reused, an
-interrupted one is resumed from its checkpoint.
+at paper scale (population 300, 1,500 generations), ``--seed`` and ``--out`` (default
+``results/<experiment>[_quick]/``), and stores each NSGA-II run under
+``<out>/runs/<run>-pop<P>-gen<G>-seed<S>/``: a finished run with the same inputs is reused, an
+interrupted one is resumed from its checkpoint, and runs of other settings never share a folder.
 """
 
 from __future__ import annotations
@@ -16,14 +17,17 @@ from pathlib import Path
 import numpy as np
 
 from envs.robot import Robot
+from experiments.backends import BACKENDS
+from experiments.cli_types import non_negative_int, positive_int
 from experiments.provenance import PLACEMENT_CODE, code_version
+from experiments.results import results_dir
 from placement.baselines import BASELINES, baseline_design, evaluate_designs
 from placement.config import PlacementConfig, load_config
 from placement.coverage import CoverageResult
 from placement.design import Design
 from placement.optimize import RunSettings
 from placement.pipeline import design_from_solution
-from placement.runs import RunSpec, execute, load_run
+from placement.runs import CHECKPOINT, RunSpec, execute, load_run
 from placement.select import pareto_indices
 from placement.tasks import load_task
 
@@ -31,17 +35,41 @@ QUICK = {"pop_size": 60, "generations": 150}
 PAPER = {"pop_size": 300, "generations": 1500}
 
 
-def parser(description: str) -> argparse.ArgumentParser:
+def parser(
+    description: str, sensors: bool = False, backend: bool = False
+) -> argparse.ArgumentParser:
+    """The shared options; ``sensors`` adds ``--sensors``, ``backend`` adds ``--backend`` (for
+    experiments whose runs are independent: wall times compared across runs stay local)."""
     out = argparse.ArgumentParser(description=description)
     out.add_argument("--quick", action="store_true", help="population 60, 150 generations")
-    out.add_argument("--seed", type=int, default=1)
-    out.add_argument("--sensors", type=int, default=20, help="sensor count of the chosen design")
+    out.add_argument("--seed", type=non_negative_int, default=1)
+    out.add_argument("--out", type=Path, default=None, help="default results/<name>[_quick]")
+    if sensors:
+        out.add_argument(
+            "--sensors", type=positive_int, default=20, help="sensor count of the chosen design"
+        )
+    if backend:
+        out.add_argument("--backend", choices=BACKENDS, default="local", help="where runs go")
     return out
+
+
+def output_dir(args: argparse.Namespace, name: str) -> Path:
+    """``--out``, else ``results/<name>`` (``results/<name>_quick`` with ``--quick``)."""
+    if args.out is None:
+        return results_dir(name + ("_quick" if args.quick else ""))
+    args.out.mkdir(parents=True, exist_ok=True)
+    return args.out
 
 
 def settings(args: argparse.Namespace) -> RunSettings:
     scale = QUICK if args.quick else PAPER
     return RunSettings(seed=args.seed, checkpoint_every=50, **scale)
+
+
+def run_folder(out: Path, label: str, run: RunSettings) -> Path:
+    """``out/runs/<label>-pop<P>-gen<G>-seed<S>``: one folder per run and settings, so a quick
+    run or another seed never discards a stored or interrupted run."""
+    return out / "runs" / f"{label}-pop{run.pop_size}-gen{run.generations}-seed{run.seed}"
 
 
 def ensure_run(folder: Path, spec: RunSpec) -> tuple[dict, dict[str, np.ndarray]]:
@@ -52,7 +80,7 @@ def ensure_run(folder: Path, spec: RunSpec) -> tuple[dict, dict[str, np.ndarray]
     may be an interrupted re-run under the current code. The checkpoint's fingerprint (problem,
     settings, inputs, code version) refuses any other run's, which then starts afresh.
     """
-    resume = (folder / "checkpoint.pkl").is_file()
+    resume = (folder / CHECKPOINT).is_file()
     if (folder / "run.json").is_file():
         stored, info, populations = load_run(folder)
         if stored == spec and info.get("code_version") == code_version(PLACEMENT_CODE):

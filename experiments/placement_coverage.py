@@ -1,6 +1,6 @@
 """[P] Tables 2-3: coverage of the chosen design against the baselines, optimised and new tasks.
 
-``python -m experiments.placement_coverage [--design PATH]`` writes
+``python -m experiments.placement_coverage [--design PATH] [--out DIR]`` writes
 ``results/placement_coverage/``: ``table2_sphere.csv``, ``table2_task.csv``, ``table3_sphere.csv``
 and ``summary.md``. The chosen design defaults to the shipped one
 (``envs/assets/default_design.json``, made by the paper-scale run); ``--design`` takes another
@@ -11,11 +11,13 @@ tasks (spherical) or the pooled task points (task coverage); "n/a" marks tasks w
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 
 import numpy as np
 
 from envs.rig import default_design_path
 from envs.robot import POSTURES, Robot
+from experiments.cli_types import existing_file
 from experiments.placement_common import baselines, coverage_table, evaluate
 from experiments.results import markdown_table, results_dir, save_figure, write_csv, write_text
 from placement.config import load_config
@@ -25,9 +27,11 @@ from placement.plotting import sensors_figure, world_poses
 
 def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--design", default=str(default_design_path()))
+    parser.add_argument("--design", type=existing_file, default=default_design_path())
+    parser.add_argument("--out", type=Path, default=None, help="default results/<name>")
     args = parser.parse_args(argv)
-    out = results_dir("placement_coverage")
+    out = args.out if args.out is not None else results_dir("placement_coverage")
+    out.mkdir(parents=True, exist_ok=True)
     config = load_config()
     chosen = load_design(args.design)
     designs = [chosen, *baselines()]

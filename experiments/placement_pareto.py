@@ -1,7 +1,7 @@
 """[P] Fig. 6: initial and final NSGA-II populations, the Pareto front and the baseline designs.
 
-``python -m experiments.placement_pareto [--quick] [--seed S]`` writes
-``results/placement_pareto/``: ``front.csv``, ``populations.csv``, ``baselines.csv``,
+``python -m experiments.placement_pareto [--quick] [--seed S] [--out DIR]`` writes
+``results/placement_pareto[_quick]/``: ``front.csv``, ``populations.csv``, ``baselines.csv``,
 ``pareto.png`` and ``summary.md``: our best final-population coverage at each baseline's sensor
 count or fewer, among designs with 100 % task coverage and among all, against the baseline's.
 """
@@ -10,8 +10,16 @@ from __future__ import annotations
 
 import numpy as np
 
-from experiments.placement_common import baselines, ensure_run, evaluate, parser, settings
-from experiments.results import markdown_table, results_dir, save_figure, write_csv, write_text
+from experiments.placement_common import (
+    baselines,
+    ensure_run,
+    evaluate,
+    output_dir,
+    parser,
+    run_folder,
+    settings,
+)
+from experiments.results import markdown_table, save_figure, write_csv, write_text
 from placement.config import load_config
 from placement.plotting import front_figure
 from placement.runs import RunSpec
@@ -19,9 +27,9 @@ from placement.runs import RunSpec
 
 def main(argv: list[str] | None = None) -> None:
     args = parser(__doc__.splitlines()[0]).parse_args(argv)
-    out = results_dir("placement_pareto")
+    out = output_dir(args, "placement_pareto")
     spec = RunSpec(settings(args))
-    info, populations = ensure_run(out / "runs" / "symmetric", spec)
+    info, populations = ensure_run(run_folder(out, "symmetric", spec.settings), spec)
     pipeline = spec.pipeline()
     try:
         initial = _count_coverage(pipeline, populations["initial_x"])

@@ -1,17 +1,19 @@
 """[P] Table 1: NSGA-II with and without the symmetry reformulation, same budget of generations.
 
-``python -m experiments.placement_symmetry [--quick] [--seed S]`` writes
-``results/placement_symmetry/``: ``table1.csv`` and ``summary.md`` (variables, wall time, and the
-ranges of sensor count, spherical coverage and coverage per sensor in the final population).
-Coverage per sensor is in percentage points per sensor (designs with at least one sensor).
+``python -m experiments.placement_symmetry [--quick] [--seed S] [--out DIR]`` writes
+``results/placement_symmetry[_quick]/``: ``table1.csv``, ``populations.png`` (both final
+populations) and ``summary.md`` (variables, wall time, and the ranges of sensor count, spherical
+coverage and coverage per sensor in the final population). Coverage per sensor is in percentage
+points per sensor (designs with at least one sensor). The two runs go one after the other.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from experiments.placement_common import ensure_run, parser, settings
-from experiments.results import markdown_table, results_dir, write_csv, write_text
+from experiments.placement_common import ensure_run, output_dir, parser, run_folder, settings
+from experiments.results import markdown_table, save_figure, write_csv, write_text
+from placement.plotting import populations_figure
 from placement.runs import RunSpec
 
 COLUMNS = ("condition", "num_vars", "time_s", "num_sensors", "coverage_%", "coverage_per_sensor")
@@ -19,17 +21,20 @@ COLUMNS = ("condition", "num_vars", "time_s", "num_sensors", "coverage_%", "cove
 
 def main(argv: list[str] | None = None) -> None:
     args = parser(__doc__.splitlines()[0]).parse_args(argv)
-    out = results_dir("placement_symmetry")
+    out = output_dir(args, "placement_symmetry")
     rows = []
+    scatter: dict[str, tuple[np.ndarray, np.ndarray]] = {}
+    # The two runs go one after the other: the table compares their wall times.
     for condition, symmetric in (("ours", True), ("ours no symmetry", False)):
         spec = RunSpec(settings(args), symmetric=symmetric)
-        folder = out / "runs" / ("symmetric" if symmetric else "no_symmetry")
+        folder = run_folder(out, "symmetric" if symmetric else "no_symmetry", spec.settings)
         info, populations = ensure_run(folder, spec)
         pipeline = spec.pipeline()
         try:
             counts, result = pipeline.problem.coverage(populations["x"])
         finally:
             pipeline.close()
+        scatter[condition] = (counts, result.sphere)
         sphere = 100 * result.sphere
         per_sensor = sphere[counts > 0] / counts[counts > 0]
         rows.append(
@@ -53,6 +58,7 @@ def main(argv: list[str] | None = None) -> None:
         f"generations, seed {args.seed}, same settings for both.\n\n"
         + markdown_table(rows, columns)
     )
+    save_figure(populations_figure(scatter), out / "populations.png")
     write_text(out / "summary.md", text)
     print(text)
 

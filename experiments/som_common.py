@@ -34,6 +34,7 @@ from agents.som.plan import Plan  # noqa: E402
 from agents.som.planner import SOMConfig  # noqa: E402
 from agents.som.problem import Problem  # noqa: E402
 from experiments.backends import BACKENDS, map_tasks  # noqa: E402
+from experiments.cli_types import positive_float, positive_int  # noqa: E402
 from experiments.provenance import ROOT, code_version  # noqa: E402
 from experiments.results import markdown_table, save_figure, write_csv, write_text  # noqa: E402
 
@@ -66,21 +67,33 @@ class RunOptions:
         return f"sigma0 = {self.sigma0:g}, delta = {self.delta:g}"
 
     @classmethod
-    def parse(cls, name: str, description: str, argv: list[str] | None = None) -> RunOptions:
+    def parse(
+        cls,
+        name: str,
+        description: str,
+        argv: list[str] | None = None,
+        n_envs: str | None = "number of random environments",
+    ) -> RunOptions:
+        """The shared options; ``n_envs`` is the help of ``--n-envs``, None where the
+        experiment has no such count (the option is then refused)."""
         ap = argparse.ArgumentParser(prog=f"python -m experiments.{name}", description=description)
         ap.add_argument("--quick", action="store_true", help="small settings for a smoke run")
         ap.add_argument("--backend", choices=BACKENDS, default="local")
         ap.add_argument("--out", type=Path, default=None, help=f"default results/{name}")
-        ap.add_argument("--n-envs", type=int, default=None, help="number of random environments")
-        ap.add_argument("--sigma0", type=float, default=1.0, help="SOM sigma0 ([S] §5.2: 1)")
+        if n_envs is not None:
+            ap.add_argument("--n-envs", type=positive_int, default=None, help=n_envs)
+        ap.add_argument(
+            "--sigma0", type=positive_float, default=1.0, help="SOM sigma0 ([S] §5.2: 1)"
+        )
         ap.add_argument("--delta", type=float, default=0.001, help="SOM delta ([S] §5.2: 0.001)")
         a = ap.parse_args(argv)
-        if a.n_envs is not None and a.n_envs < 1:
-            ap.error("--n-envs must be >= 1")
-        SOMConfig(sigma0=a.sigma0, delta=a.delta)  # validates both
+        try:
+            SOMConfig(sigma0=a.sigma0, delta=a.delta)  # validates both
+        except ValueError as error:
+            ap.error(str(error).replace("SOMConfig.", "--"))
         tag = "" if (a.sigma0, a.delta) == (1.0, 0.001) else f"_s{a.sigma0:g}_d{a.delta:g}"
         out = a.out or Path("results") / (name + tag + ("_quick" if a.quick else ""))
-        return cls(a.quick, a.backend, out, a.n_envs, a.sigma0, a.delta)
+        return cls(a.quick, a.backend, out, getattr(a, "n_envs", None), a.sigma0, a.delta)
 
 
 def read_rows(path: Path) -> list[Row]:

@@ -61,7 +61,7 @@ def run_task(task: Task) -> list[Row]:
 
 
 def main(argv: list[str] | None = None) -> None:
-    opt = RunOptions.parse(NAME, __doc__, argv)
+    opt = RunOptions.parse(NAME, __doc__, argv, n_envs=None)  # one environment
     n_trials = 3 if opt.quick else 10
     SOMPlanner(SOMConfig(delta=0.2)).plan(random_environment(1))  # load compiled kernels first
     tasks = [

@@ -65,7 +65,7 @@ def run_task(task: Task) -> list[Row]:
 
 
 def main(argv: list[str] | None = None) -> list[Row]:
-    opt = RunOptions.parse(NAME, __doc__, argv)
+    opt = RunOptions.parse(NAME, __doc__, argv, n_envs="number of trials (roadmaps)")
     n_trials = opt.n_envs or (3 if opt.quick else 10)
     sizes = (50, 200) if opt.quick else (50, 100, 200, 400, 800)
     mcts = {"rounds": 10, "iterations": 60} if opt.quick else {"rounds": 60, "iterations": 200}

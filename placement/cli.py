@@ -16,15 +16,16 @@ from pathlib import Path
 import numpy as np
 
 from envs.robot import POSTURES
+from experiments.cli_types import existing_file, non_negative_int, positive_int
 from experiments.results import results_dir, save_figure
 from placement.config import load_config
 from placement.design import save_design
 from placement.optimize import RunSettings
 from placement.pipeline import build, design_from_solution
 from placement.plotting import configurations_figure, sensors_figure, world_poses
-from placement.runs import RunSpec, execute, load_run
+from placement.runs import CHECKPOINT, RunSpec, execute, load_run
 from placement.select import pick_by_count
-from placement.tasks import load_task
+from placement.tasks import TASK_DIR, load_task
 
 
 def _candidates(args: argparse.Namespace) -> None:
@@ -58,7 +59,7 @@ def _candidates(args: argparse.Namespace) -> None:
 def _optimize(args: argparse.Namespace) -> None:
     spec = RunSpec(
         settings=RunSettings(args.pop, args.generations, args.seed, args.checkpoint_every),
-        config_path=args.config,
+        config_path=str(args.config) if args.config is not None else None,
         tasks=tuple(args.tasks) if args.tasks else None,
         symmetric=not args.no_symmetry,
     )
@@ -97,19 +98,36 @@ def _select(args: argparse.Namespace) -> None:
         pipeline.close()
 
 
+def _task(text: str) -> str:
+    """A shipped task name or a task file (``.json``), as :func:`load_task` takes them."""
+    if text.endswith(".json"):
+        if not Path(text).is_file():
+            raise argparse.ArgumentTypeError(f"no such task file: {text!r}")
+        return text
+    shipped = sorted(p.stem for p in TASK_DIR.glob("*.json"))
+    if text not in shipped:
+        raise argparse.ArgumentTypeError(
+            f"must be a task file (.json) or one of {shipped}, got {text!r}"
+        )
+    return text
+
+
 def parser() -> argparse.ArgumentParser:
     top = argparse.ArgumentParser(prog="python -m placement", description=__doc__.splitlines()[0])
     sub = top.add_subparsers(dest="command", required=True)
     candidates = sub.add_parser("candidates", help="count and draw the candidate sensors")
-    candidates.add_argument("--config", help="placement config JSON (default: shipped)")
+    config_help = "placement config JSON (default: shipped)"
+    candidates.add_argument("--config", type=existing_file, help=config_help)
     candidates.set_defaults(handler=_candidates)
     optimize = sub.add_parser("optimize", help="run NSGA-II")
-    optimize.add_argument("--config", help="placement config JSON (default: shipped)")
-    optimize.add_argument("--pop", type=int, default=300)
-    optimize.add_argument("--generations", type=int, default=1500)
-    optimize.add_argument("--seed", type=int, default=1)
-    optimize.add_argument("--checkpoint-every", type=int, default=50)
-    optimize.add_argument("--tasks", nargs="+", help="task names (default: optimisation tasks)")
+    optimize.add_argument("--config", type=existing_file, help=config_help)
+    optimize.add_argument("--pop", type=positive_int, default=300)
+    optimize.add_argument("--generations", type=positive_int, default=1500)
+    optimize.add_argument("--seed", type=non_negative_int, default=1)
+    optimize.add_argument("--checkpoint-every", type=positive_int, default=50)
+    optimize.add_argument(
+        "--tasks", nargs="+", type=_task, help="task names or files (default: optimisation tasks)"
+    )
     optimize.add_argument("--no-symmetry", action="store_true")
     optimize.add_argument(
         "--resume", action="store_true", help="continue from the checkpoint (same inputs and code)"
@@ -118,14 +136,19 @@ def parser() -> argparse.ArgumentParser:
     optimize.set_defaults(handler=_optimize)
     select = sub.add_parser("select", help="write the design with a given sensor count")
     select.add_argument("--run", type=Path, default=Path("results/placement_run"))
-    select.add_argument("--sensors", type=int, default=20)
+    select.add_argument("--sensors", type=positive_int, default=20)
     select.add_argument("--output", type=Path, default=Path("results/placement_run/design.json"))
     select.set_defaults(handler=_select)
     return top
 
 
 def main(argv: Sequence[str] | None = None) -> None:
-    args = parser().parse_args(argv)
+    top = parser()
+    args = top.parse_args(argv)
+    if args.command == "optimize" and args.resume and not (args.out / CHECKPOINT).is_file():
+        top.error(f"--resume: no checkpoint {args.out / CHECKPOINT} to resume")
+    if args.command == "select" and not (args.run / "run.json").is_file():
+        top.error(f"--run: {args.run} holds no finished run (no run.json)")
     args.handler(args)
 
 

@@ -1,4 +1,5 @@
-"""Pictures: the robot with candidate mounts, task configurations, Pareto fronts with baselines."""
+"""Pictures: the robot with candidate mounts, task configurations, Pareto fronts with baselines,
+populations and designs' coverage."""
 
 from __future__ import annotations
 
@@ -104,3 +105,32 @@ def world_poses(
         out_p.append(origin + frame @ position)
         out_d.append(frame @ rotation[:, 2])
     return np.array(out_p), np.array(out_d)
+
+
+def coverage_bars_figure(overall: Mapping[str, tuple[float, float]]) -> Figure:
+    """Horizontal bars of each named design's (spherical, task) coverage, fractions in [0, 1]."""
+    names = list(overall)
+    values = 100 * np.array([overall[n] for n in names], dtype=float).reshape(-1, 2)
+    fig, ax = plt.subplots(figsize=(8, 0.35 * len(names) + 1.5))
+    y = np.arange(len(names))
+    ax.barh(y - 0.2, values[:, 0], 0.4, label="spherical")
+    ax.barh(y + 0.2, values[:, 1], 0.4, label="task")
+    ax.set_yticks(y, names)
+    ax.invert_yaxis()
+    ax.set_xlabel("coverage (%)")
+    ax.legend()
+    fig.tight_layout()
+    return fig
+
+
+def populations_figure(populations: Mapping[str, tuple[NDArray, NDArray]]) -> Figure:
+    """Scatter of final populations: per name, sensor counts (N,) and spherical coverage (N,)
+    as a fraction in [0, 1]."""
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for name, (counts, sphere) in populations.items():
+        ax.scatter(counts, 100 * np.asarray(sphere), s=10, alpha=0.6, label=name)
+    ax.set_xlabel("number of sensors")
+    ax.set_ylabel("spherical coverage (%)")
+    ax.legend()
+    fig.tight_layout()
+    return fig

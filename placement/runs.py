@@ -25,6 +25,9 @@ from placement.select import pareto_indices
 FRONT_COLUMNS = ("n_sensors", "sphere", "task", "objective")
 
 
+CHECKPOINT = "checkpoint.pkl"  # a run folder's NSGA-II checkpoint (see run_nsga2)
+
+
 @dataclass(frozen=True)
 class RunSpec:
     """Inputs of a run: config file (None: shipped), tasks (None: optimisation tasks), symmetry."""
@@ -60,7 +63,7 @@ def execute(
         result = run_nsga2(
             pipeline.problem,
             spec.settings,
-            out / "checkpoint.pkl",
+            out / CHECKPOINT,
             resume=resume,
             progress=progress,
             inputs=spec.inputs(pipeline.config),
@@ -74,6 +77,9 @@ def execute(
 def store(
     out: Path, spec: RunSpec, pipeline: Pipeline, result: RunResult, load_before: tuple
 ) -> None:
+    # run.json marks a finished run: gone while the other files change, written last, so a
+    # kill in between never pairs an older run.json with newer populations.
+    (out / "run.json").unlink(missing_ok=True)
     buffer = io.BytesIO()
     np.savez(buffer, x=result.x, f=result.f, initial_x=result.initial_x, initial_f=result.initial_f)
     write_bytes_atomic(out / "population.npz", buffer.getvalue())
@@ -87,7 +93,8 @@ def store(
     ]
     write_csv(out / "front.csv", rows, FRONT_COLUMNS)
     info: dict[str, Any] = {
-        "command": " ".join(["python", "-m", "placement", *sys.argv[1:]]) if sys.argv else "",
+        # The command line as typed (python -m placement, or an experiment that called it).
+        "command": " ".join(["python", *sys.orig_argv[1:]]),
         "settings": asdict(spec.settings),
         "config_path": spec.config_path,
         "tasks": list(spec.tasks) if spec.tasks else None,

@@ -39,6 +39,15 @@ BAD_ARGS = [
     ("render_episode", ["--steps", "0"], "--steps"),
     ("render_episode", ["--env", "Nope"], "--env"),
     ("demo", ["--seed", "-1"], "--seed"),
+    ("placement_sensitivity", ["--sensors", "0"], "--sensors"),
+    ("placement_sensitivity", ["--seed", "-1"], "--seed"),
+    ("placement_sensitivity", ["--backend", "slurm"], "--backend"),
+    ("placement_pareto", ["--seed", "-1"], "--seed"),
+    ("placement_symmetry", ["--sensors", "3"], "--sensors"),  # it picks no design
+    ("placement_coverage", ["--design", "/nonexistent.json"], "--design"),
+    ("som_greedy", ["--sigma0", "inf"], "--sigma0"),
+    ("som_convergence", ["--delta", "0"], "--delta"),
+    ("som_convergence", ["--n-envs", "1"], "--n-envs"),  # one environment, trials fixed
 ]
 
 
@@ -98,3 +107,42 @@ def test_design_names_must_be_unique(tmp_path: Path) -> None:
         design_files(tmp_path / "designs", [], [a, b])
     with pytest.raises(ValueError, match="'default'"):
         design_files(tmp_path / "designs", [], [_extra_design(tmp_path / "default.json", "d")])
+
+
+PLACEMENT_BAD_ARGS = [
+    (["optimize", "--pop", "0"], "--pop"),
+    (["optimize", "--generations", "-1"], "--generations"),
+    (["optimize", "--checkpoint-every", "0"], "--checkpoint-every"),
+    (["optimize", "--seed", "-1"], "--seed"),
+    (["optimize", "--tasks", "nosuchtask"], "--tasks"),
+    (["optimize", "--config", "/nonexistent.json"], "--config"),
+    (["select", "--sensors", "0"], "--sensors"),
+]
+
+
+@pytest.mark.parametrize(("argv", "option"), PLACEMENT_BAD_ARGS)
+def test_placement_cli_bad_input_is_an_argparse_error(
+    argv: list[str], option: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from placement.cli import main
+
+    out = ["--out", str(tmp_path / "run")] if argv[0] == "optimize" else []
+    with pytest.raises(SystemExit) as exit_info:
+        main([*argv, *out])
+    assert exit_info.value.code == 2
+    assert option in capsys.readouterr().err
+    assert not (tmp_path / "run").exists()
+
+
+def test_placement_cli_refuses_resume_without_checkpoint_and_select_without_run(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from placement.cli import main
+
+    for argv, option in (
+        (["optimize", "--resume", "--out", str(tmp_path)], "--resume"),
+        (["select", "--run", str(tmp_path)], "--run"),
+    ):
+        with pytest.raises(SystemExit) as exit_info:
+            main(argv)
+        assert exit_info.value.code == 2 and option in capsys.readouterr().err

@@ -146,3 +146,34 @@ def test_ensure_run_resumes_a_checkpoint_beside_a_stale_run(tmp_path, monkeypatc
     _stale_run(tmp_path / "b", spec)
     common.ensure_run(tmp_path / "b", spec)
     assert calls == [True, False]  # the finished older run's checkpoint: start afresh
+
+
+def test_a_store_killed_halfway_leaves_no_finished_run(tmp_path, monkeypatch) -> None:
+    """run.json marks a finished run; a kill between the new populations and the new run.json
+    must not leave the older run.json beside them."""
+    import json
+    from types import SimpleNamespace
+
+    import placement.runs as runs
+
+    (tmp_path / "run.json").write_text(json.dumps({"settings": {"seed": 1}}))
+    result = SimpleNamespace(
+        x=np.ones((2, 3)), f=np.ones((2, 2)), initial_x=np.ones((2, 3)), initial_f=np.ones((2, 2))
+    )
+
+    def coverage(x):
+        return np.ones(len(x)), SimpleNamespace(sphere=np.ones(len(x)), task=np.ones(len(x)))
+
+    pipeline = SimpleNamespace(problem=SimpleNamespace(coverage=coverage))
+
+    def killed(*args, **kwargs):
+        raise Killed
+
+    monkeypatch.setattr(runs, "write_csv", killed)  # dies after population.npz is written
+    spec = runs.RunSpec(RunSettings(pop_size=8, generations=2, seed=2, checkpoint_every=1))
+    with pytest.raises(Killed):
+        runs.store(tmp_path, spec, pipeline, result, (0.0, 0.0, 0.0))
+    assert (tmp_path / "population.npz").is_file()
+    assert not (tmp_path / "run.json").exists()
+    with pytest.raises(ValueError, match="not a finished run: run.json is missing"):
+        runs.load_run(tmp_path)

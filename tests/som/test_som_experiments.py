@@ -78,13 +78,22 @@ def test_compare_pairs_by_environment():
     assert s["n_envs"] == 3 and s["wins"] == 3 and s["mean_diff"] == pytest.approx(0.25 / 3)
 
 
-def test_options_validate_and_name_the_output():
+def test_options_validate_and_name_the_output(capsys):
     opt = RunOptions.parse("som_x", "doc", ["--quick", "--sigma0", "4", "--delta", "0.002"])
     assert str(opt.out) == "results/som_x_s4_d0.002_quick"
-    with pytest.raises(SystemExit):
-        RunOptions.parse("som_x", "doc", ["--backend", "mpi"])
-    with pytest.raises(ValueError, match="sigma0"):
-        RunOptions.parse("som_x", "doc", ["--sigma0", "-1"])
+    # Bad values are usage errors naming the option, before any environment is made.
+    for argv, option in (
+        (["--backend", "mpi"], "--backend"),
+        (["--sigma0", "-1"], "--sigma0"),
+        (["--sigma0", "inf"], "--sigma0"),
+        (["--delta", "0"], "--delta"),
+        (["--delta", "nan"], "--delta"),
+        (["--n-envs", "0"], "--n-envs"),
+    ):
+        with pytest.raises(SystemExit) as exit_info:
+            RunOptions.parse("som_x", "doc", argv)
+        assert exit_info.value.code == 2
+        assert option in capsys.readouterr().err
 
 
 def test_comparison_experiment_end_to_end_and_resumed(tmp_path):

@@ -138,6 +138,10 @@ def test_duplication_counts():
     ("kwargs", "match"),
     [
         ({"sigma0": 0}, "sigma0"),
+        ({"sigma0": math.inf}, "sigma0 must be finite"),
+        ({"reward_divisor": math.inf}, "reward_divisor must be finite"),
+        ({"nudge": math.nan}, "nudge must be finite"),
+        ({"init_radius": math.inf}, "init_radius must be finite"),
         ({"delta": 1.5}, "delta"),
         ({"geometry": "gpu"}, "numba"),
         ({"patience": 0}, "patience"),
