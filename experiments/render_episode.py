@@ -17,6 +17,7 @@ import numpy as np
 from PIL import Image
 
 import envs  # registers the environments
+from envs.atomic_files import atomic_path
 from experiments.cli_types import non_negative_int, positive_int
 from experiments.results import results_dir
 
@@ -34,10 +35,10 @@ def record(env_id: str, steps: int, k_max: int, seed: int, out: Path) -> Path:
             frames.append(Image.fromarray(env.render()))
     finally:
         env.close()
-    out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = out.with_name(f".{out.name}.tmp")
-    frames[0].save(tmp, format="GIF", save_all=True, append_images=frames[1:], duration=150, loop=0)
-    tmp.replace(out)
+    with atomic_path(out, suffix=".gif") as tmp:
+        frames[0].save(
+            tmp, format="GIF", save_all=True, append_images=frames[1:], duration=150, loop=0
+        )
     return out
 
 
@@ -50,6 +51,8 @@ def main(argv: Sequence[str] | None = None) -> None:
     parser.add_argument("--seed", type=non_negative_int, default=0)
     parser.add_argument("--out", type=Path, default=None)
     args = parser.parse_args(argv)
+    if args.out is not None and args.out.suffix.lower() != ".gif":
+        parser.error(f"--out: the episode is written as a GIF, so it must end in .gif: {args.out}")
     name = args.env.split("/")[-1].split("-")[0]
     out = args.out or results_dir("render_episode") / f"{name}.gif"
     print(f"wrote {record(args.env, args.steps, args.k_max, args.seed, out)}")

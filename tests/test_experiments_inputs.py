@@ -38,6 +38,7 @@ BAD_ARGS = [
     ("ucb_diagnostics", ["--seeds", "0"], "--seeds"),
     ("render_episode", ["--steps", "0"], "--steps"),
     ("render_episode", ["--env", "Nope"], "--env"),
+    ("render_episode", ["--out", "episode.png"], "--out"),
     ("demo", ["--seed", "-1"], "--seed"),
     ("placement_sensitivity", ["--sensors", "0"], "--sensors"),
     ("placement_sensitivity", ["--seed", "-1"], "--seed"),
