@@ -5,7 +5,9 @@ a jitted function of another module keeps the callee's old machine code after th
 changes, silently (a stale frame insertion crashed on a bug already fixed in its callee). So
 the first import of a project package hashes every source file that uses numba and, when the
 hash differs from the one the cache was built with, deletes the project's numba cache files
-before any kernel loads; they are rebuilt on first use.
+before any kernel loads; they are rebuilt on first use. With ``NUMBA_CACHE_DIR`` set, numba keeps
+the cache there instead of in ``__pycache__``; the guard then clears the project's folders
+there and keeps its stamp there too, since each cache location has its own state.
 """
 
 from __future__ import annotations
@@ -13,6 +15,8 @@ from __future__ import annotations
 import hashlib
 import os
 from pathlib import Path
+
+from numba.core import caching, config
 
 PACKAGES = ("envs", "agents", "placement")  # top-level packages with cached kernels
 STAMP = "numba_sources.sha256"  # kept in envs/__pycache__ beside numba's own files
@@ -47,6 +51,19 @@ def sources_digest(root: Path) -> str:
     return files_digest(root, kernel_sources(root))
 
 
+def cache_dirs(root: Path) -> list[Path]:
+    """Existing folders where numba keeps the cache of the project's kernels: each source
+    folder's ``__pycache__``, or with ``NUMBA_CACHE_DIR`` the folder numba derives there from
+    each source folder (:class:`numba.core.caching.UserProvidedCacheLocator`)."""
+    folders = {path.parent for package in PACKAGES for path in (root / package).rglob("*.py")}
+    if config.CACHE_DIR:
+        subpath = caching.UserProvidedCacheLocator.get_suitable_cache_subpath
+        found = [Path(config.CACHE_DIR) / subpath(str(folder / "x.py")) for folder in folders]
+    else:
+        found = [folder / "__pycache__" for folder in folders]
+    return sorted(folder for folder in found if folder.is_dir())
+
+
 def refresh_kernel_cache(root: Path | None = None) -> bool:
     """Delete the project's numba cache files if the kernel sources changed since they were
     built; returns whether it did. Runs once per process; a read-only tree is left alone
@@ -56,7 +73,12 @@ def refresh_kernel_cache(root: Path | None = None) -> bool:
         return False
     _checked = True
     root = Path(__file__).resolve().parent.parent if root is None else root
-    stamp = root / "envs" / "__pycache__" / STAMP
+    user_dir = config.CACHE_DIR
+    stamp = (
+        Path(user_dir) / f"{STAMP}.{hashlib.sha1(str(root).encode()).hexdigest()[:12]}"
+        if user_dir
+        else root / "envs" / "__pycache__" / STAMP
+    )
     digest = sources_digest(root)
     try:
         if stamp.read_text(encoding="utf-8").strip() == digest:
@@ -64,12 +86,11 @@ def refresh_kernel_cache(root: Path | None = None) -> bool:
     except OSError:
         pass  # no stamp yet: a fresh tree, or one cached before this check existed
     try:
-        for package in PACKAGES:
-            for cache_dir in (root / package).rglob("__pycache__"):
-                for path in cache_dir.iterdir():
-                    if path.suffix in CACHE_SUFFIXES:
-                        path.unlink(missing_ok=True)
-        stamp.parent.mkdir(exist_ok=True)
+        for cache_dir in cache_dirs(root):
+            for path in cache_dir.iterdir():
+                if path.suffix in CACHE_SUFFIXES:
+                    path.unlink(missing_ok=True)
+        stamp.parent.mkdir(parents=True, exist_ok=True)
         temporary = stamp.with_name(f"{STAMP}.{os.getpid()}.tmp")
         temporary.write_text(digest + "\n", encoding="utf-8")
         temporary.replace(stamp)

@@ -39,3 +39,28 @@ def test_cache_files_go_when_a_kernel_source_changes(tmp_path: Path) -> None:
     kernel.write_text("from numba import njit\n\nX = 1\n")
     assert refresh_kernel_cache(tmp_path)
     assert not cached.exists()
+
+
+def test_a_user_cache_dir_is_cleared_too(tmp_path: Path, monkeypatch) -> None:
+    """With NUMBA_CACHE_DIR numba caches outside the tree, in a folder per source folder; a
+    stale callee's code there must go as well (it did not: only __pycache__ was cleared)."""
+    from numba.core import caching, config
+
+    tree = tmp_path / "tree"
+    kernel, _, _ = _tree(tree)
+    user = tmp_path / "numba_cache"
+    monkeypatch.setattr(config, "CACHE_DIR", str(user))
+    locator = caching.UserProvidedCacheLocator.get_suitable_cache_subpath
+    folder = user / locator(str(kernel))
+    folder.mkdir(parents=True)
+    cached = folder / "kernels.f-1.py311.nbi"
+    cached.write_text("")
+    assert refresh_kernel_cache(tree)
+    assert not cached.exists()
+    assert not (tree / "envs" / "__pycache__" / STAMP).exists()  # the stamp lives with the cache
+    cached.write_text("")
+    assert not refresh_kernel_cache(tree)  # same sources
+    assert cached.exists()
+    kernel.write_text("from numba import njit\n\nX = 2\n")
+    assert refresh_kernel_cache(tree)
+    assert not cached.exists()
