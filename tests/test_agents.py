@@ -14,6 +14,7 @@ import envs  # noqa: F401
 from agents import KriegelScheduler, RoundRobin, UCBEntropyScheduler, make_scheduler
 from agents.info_gain import camera_scores, rays_information
 from agents.sampling import OrientationPrior, a_expj_sample, sample_pixel_sets
+from agents.ucb_entropy import REALISED_GAIN_MEMORY
 from agents.voxel_loss import expected_entropy_loss, known_voxel_loss, loss_tables
 from envs.occupancy import OccupancyMap
 from envs.sensor_model import SensorModel
@@ -290,6 +291,48 @@ def test_ucb_scale_multiplies_the_ucb_term() -> None:
         env.close()
 
 
+def test_ground_prior_weights_the_downward_cameras_most() -> None:
+    """Weights use each camera's optical axis (its rotation's third column) in the base frame:
+    under the ground prior the most downward-looking camera weighs most, the most upward least."""
+    env = gym.make("ManySensor/LadderScan-v0", **FAST)
+    try:
+        env.reset(seed=0)
+        model = env.unwrapped.model
+        agent = UCBEntropyScheduler(prior="ground")
+        agent.reset(model, seed=0)
+        _, rotations = model.camera_poses()
+        _, base = model.base_pose()
+        axes = np.array([base.T @ r[:, 2] for r in rotations])  # optical axes, base frame
+        weights = agent.sampling_weights(model)
+        score = np.maximum(0.0, axes @ agent._directions.T).sum(axis=1)
+        np.testing.assert_allclose(weights, score + 1e-3 * score.mean(), rtol=1e-12)
+        # Mirrored cameras share an axis height; the extremes are among the extreme axes.
+        assert axes[np.argmax(weights), 2] == pytest.approx(axes[:, 2].min())
+        assert axes[np.argmin(weights), 2] == pytest.approx(axes[:, 2].max())
+    finally:
+        env.close()
+
+
+def test_realised_gain_correction_inhibits_a_camera_that_sees_nothing() -> None:
+    """LadderScan's camera 2 looks at open sky: its realised/predicted ratio decays towards 0
+    with each use, while the cameras that insert points keep theirs near 1."""
+    env = gym.make("ManySensor/LadderScan-v0", episode_length=60, **FAST)
+    try:
+        obs, _ = env.reset(seed=0)
+        model = env.unwrapped.model
+        agent = UCBEntropyScheduler(realised_gain_correction=True)
+        agent.reset(model, seed=0)
+        for _ in range(60):
+            obs, *_ = env.step(agent.act(obs, model))
+        # Each use of it realises nothing: the ratio's target is 0, so it decays by the memory.
+        assert agent._uses[2] >= 2
+        assert agent._ratio[2] == pytest.approx(REALISED_GAIN_MEMORY ** agent._uses[2])
+        productive = [k for k in range(20) if k != 2 and agent._uses[k] >= 2]
+        assert np.median(agent._ratio[productive]) > 0.5
+    finally:
+        env.close()
+
+
 def test_round_robin_visits_every_camera_once_per_cycle() -> None:
     env = gym.make("ManySensor/LadderScan-v0", k_max=3, **FAST)
     try:
@@ -328,6 +371,7 @@ def test_kriegel_defaults_are_the_papers() -> None:
         False,
         False,
     )
+    assert s.prior is None and not s.realised_gain_correction  # cameras drawn with equal weight
     with pytest.raises(ValueError, match="unknown scheduler"):
         make_scheduler("oracle")
     with pytest.raises(ValueError, match="metric"):

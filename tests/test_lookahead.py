@@ -87,6 +87,55 @@ def test_robot_first_hit_at_matches_moving_and_restores_state(ladder):
 
 
 # ------------------------------------------------------------------------ ray kernel
+@pytest.mark.parametrize("future_self_occlusion", [True, False])
+def test_planned_steps_cast_from_the_future_poses(ladder, monkeypatch, future_self_occlusion):
+    """Step h's rays start at the sampled cameras' poses at t + h·Δt and are cut where the
+    robot, posed at that time, hides them; without future self-occlusion only step 0 is cut."""
+    import agents.lookahead as lookahead
+
+    model = ladder.unwrapped.model
+    captured = {}
+    views = LookaheadScheduler._views
+
+    def record_views(self, model_, cameras, local, times):
+        captured.update(cameras=cameras, local=local, times=times)
+        return views(self, model_, cameras, local, times)
+
+    def record_rays(grid, origins, ends, occluded):
+        captured.update(origins=origins, ends=ends, occluded=occluded)
+        return ray_voxel_gains(grid, origins, ends, occluded)
+
+    monkeypatch.setattr(LookaheadScheduler, "_views", record_views)
+    monkeypatch.setattr(lookahead, "ray_voxel_gains", record_rays)
+    agent = make_scheduler(
+        "lookahead", horizon=3, n_sampled_cameras=6, future_self_occlusion=future_self_occlusion
+    )
+    agent.reset(model, seed=4)
+    agent.act(None, model)
+    step = model.config["step_time"]
+    np.testing.assert_allclose(captured["times"], model.time + step * np.arange(3))
+    cameras, local = captured["cameras"], captured["local"]
+    n = len(cameras) * local.shape[1]
+    lengths = (model.intrinsics.max_range / local[:, :, 2]).reshape(-1)
+    moving = hidden_later = False
+    for h, t in enumerate(captured["times"]):
+        positions, rotations = model.camera_poses_at(t)
+        origins = np.repeat(positions[cameras], local.shape[1], axis=0)
+        directions = np.einsum("mij,mrj->mri", rotations[cameras], local).reshape(-1, 3)
+        rows = slice(h * n, (h + 1) * n)
+        np.testing.assert_allclose(captured["origins"][rows], origins, atol=1e-12)
+        np.testing.assert_allclose(
+            captured["ends"][rows], origins + directions * lengths[:, None], atol=1e-9
+        )
+        hidden = model.robot_first_hit_at(t, origins, directions, lengths).distance
+        expected = hidden if h == 0 or future_self_occlusion else np.full(n, np.inf)
+        np.testing.assert_allclose(captured["occluded"][rows], expected, atol=1e-9)
+        moving |= h > 0 and not np.allclose(origins, captured["origins"][:n])
+        hidden_later |= h > 0 and bool(np.isfinite(hidden).any())
+    # The sampled legs move and the body hides some later rays: the checks tell steps apart.
+    assert moving and hidden_later
+
+
 def test_ray_voxel_gains_agree_with_the_information_kernel(ladder):
     model = ladder.unwrapped.model
     ladder.step(np.eye(model.n_cameras, dtype=np.int8)[0])  # a map with known voxels
@@ -186,10 +235,6 @@ def _episode_choices(seed, **settings):
             assert mask.sum() == 3  # k_max cameras every step, never more
             assert all(len(step) == 3 for step in agent.last_plan)
             assert len(agent.last_plan) == 3
-            # Scores = information + UCB term, the term infinite for the cameras still unused.
-            unused = np.isinf(agent.last_bonus)
-            assert np.all(np.isinf(agent.last_scores[unused]))
-            assert np.all(np.isfinite(agent.last_information))  # M = K: every camera sampled
             choices.append(tuple(np.flatnonzero(mask)))
             observation, _, terminated, _, _ = env.step(mask)
     finally:

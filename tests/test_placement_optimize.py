@@ -41,12 +41,18 @@ def problem():
 
 
 def test_resume_after_a_kill_equals_an_uninterrupted_run(problem, tmp_path) -> None:
-    whole = run_nsga2(problem, SETTINGS, tmp_path / "whole.pkl", progress=False)
+    counted = DiesAfter(problem, 10**9)
+    whole = run_nsga2(counted, SETTINGS, tmp_path / "whole.pkl", progress=False)
+    whole_evaluations = 10**9 - counted.left
     checkpoint = tmp_path / "killed.pkl"
     with pytest.raises(Killed):
         run_nsga2(DiesAfter(problem, 7), SETTINGS, checkpoint, progress=False)
     assert checkpoint.is_file()  # written at generation 6
-    resumed = run_nsga2(problem, SETTINGS, checkpoint, resume=True, progress=False)
+    counted = DiesAfter(problem, 10**9)
+    resumed = run_nsga2(counted, SETTINGS, checkpoint, resume=True, progress=False)
+    # It went on from generation 6: only the last generations were evaluated, not all again
+    # (a silent restart would give the same final population, with the same seed).
+    assert 10**9 - counted.left == whole_evaluations - 6 == SETTINGS.generations - 6
     assert resumed.generations == whole.generations == SETTINGS.generations
     np.testing.assert_array_equal(resumed.x, whole.x)
     np.testing.assert_array_equal(resumed.f, whole.f)

@@ -53,6 +53,18 @@ def test_penalty_ranks_incomplete_task_coverage_below_complete(pipeline, count, 
     assert f[: len(full), 1].max() < f[len(full) :, 1].min()
 
 
+def test_objectives_are_count_and_minus_weighted_coverage(pipeline) -> None:
+    """Objective (2): f = (sensor count, −(sphere + α·task)), so more coverage is better at equal
+    count, and a task set without points (NaN) adds nothing."""
+    alpha = pipeline.problem.alpha
+    sphere = np.array([0.2, 0.8, 0.5, 0.5])
+    task = np.array([1.0, 1.0, 0.5, np.nan])
+    f = pipeline.problem.objectives(np.array([3, 3, 7, 7]), _result(sphere, task))
+    np.testing.assert_array_equal(f[:, 0], [3, 3, 7, 7])
+    np.testing.assert_allclose(f[:, 1], [-0.2 - alpha, -0.8 - alpha, -0.5 - alpha / 2, -0.5])
+    assert f[1, 1] < f[0, 1]  # at equal count and task coverage, more sphere coverage wins
+
+
 def test_decode_expands_children_and_counts_them(pipeline) -> None:
     problem, symmetry = pipeline.problem, pipeline.symmetry
     x = np.zeros((1, problem.n_var))

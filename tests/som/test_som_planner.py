@@ -151,3 +151,63 @@ def test_duplication_counts():
 def test_config_validation(kwargs, match):
     with pytest.raises(ValueError, match=match):
         SOMConfig(**kwargs)
+
+
+@pytest.mark.parametrize("closed", [True, False])
+def test_adaptation_moves_each_waypoint_by_the_neighbourhood_function(closed):
+    """[S] Eq. 1 / Alg. 2: every free waypoint moves towards z by f = μ·exp(−l²/σ²), l the hop
+    count from the winner, counted around the loop when the path is closed."""
+    from agents.som.kernels import adapt_path
+
+    path = np.array([[0.0, 0.0], [10.0, 0.0], [10.0, 10.0], [0.0, 10.0], [-5.0, 5.0]])
+    fixed = np.zeros(5, bool)
+    fixed[2] = True  # a fixed waypoint never moves
+    z = np.array([3.0, 4.0])
+    sigma, mu = 1.7, 0.5
+    new, new_fixed, length = adapt_path(path, fixed, closed, False, 0, *z, 0.0, 0.0, sigma, mu)
+    hops = np.abs(np.arange(5) - 0)
+    if closed:
+        hops = np.minimum(hops, 5 - hops)  # waypoint 4 is one hop from waypoint 0
+    f = mu * np.exp(-(hops**2) / sigma**2)
+    expected = path + f[:, None] * (z - path)
+    expected[2] = path[2]
+    np.testing.assert_allclose(new, expected, rtol=1e-12)
+    np.testing.assert_array_equal(new_fixed, fixed)
+    segments = np.diff(np.vstack([expected, expected[:1]]) if closed else expected, axis=0)
+    assert length == pytest.approx(np.hypot(*segments.T).sum())
+
+
+def _square(x: float, y: float, side: float = 10.0) -> np.ndarray:
+    return np.array([[x, y], [x + side, y], [x + side, y + side], [x, y + side]], dtype=float)
+
+
+def test_nodes_are_presented_by_reward_and_go_to_the_least_loaded_robot():
+    """[S] §4.3: a node is presented round(w / divisor) times per epoch; it goes to the feasible
+    robot whose adapted path uses the smallest share of its budget (not the first feasible)."""
+    from agents.som import kernels
+    from agents.som.planner import _Run
+    from agents.som.problem import Node, Problem
+
+    nodes = (
+        Node(_square(100, 100), 1.0),
+        Node(_square(500, 500), 3.0),
+        Node(_square(900, 100), 2.0),
+    )
+    robots = (Robot(1.0, 2000.0, PathMode.CLOSED), Robot(1.0, 5000.0, PathMode.CLOSED))
+    problem = Problem(robots, nodes)
+    run = _Run(problem, SOMConfig(seed=0), 1.0, None)
+    counts = np.bincount(run.presentations[run.presentations >= 0], minlength=3)
+    np.testing.assert_array_equal(counts, [1, 3, 2])
+    # Both loops are the same distance from node 0; robot 1 has the larger budget.
+    paths = [_square(300, 300, 100), _square(300, 300, 100) + [0.0, 0.5]]
+    fixed = [np.zeros(4, bool), np.zeros(4, bool)]
+    shares = []
+    for i in range(2):
+        winner = run.geo.winner(paths[i], True, 0, run.eps)
+        args = (paths[i], fixed[i], True, *winner, 1.0, run.cfg.mu)
+        shares.append(kernels.adapted_length(*args) / robots[i].budget)
+    assert shares[1] < shares[0] <= 1.0  # both feasible; robot 1 is the less loaded
+    before = [p.copy() for p in paths]
+    assert run.present(0, paths, fixed, 1.0)
+    np.testing.assert_array_equal(paths[0], before[0])  # robot 0 did not take it
+    assert not np.array_equal(paths[1], before[1])

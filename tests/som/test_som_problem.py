@@ -281,3 +281,19 @@ def test_feasibility_checks_the_fixed_start_and_end():
     detour = Plan.evaluate(tight, [np.array([[420.0, 500.0], [0.0, 0.0], [420.0, 600.0]])])
     assert detour.costs[0] > 150.0 and not detour.is_feasible(tight)
     assert [v for v in detour.violations(tight) if "budget" in v] == detour.violations(tight)
+
+
+def test_closed_loop_cost_includes_the_return_leg():
+    """A closed loop's travel time includes the leg back to its first waypoint (shapely's ring
+    length as the reference); a plan that fits only without that leg is infeasible."""
+    path = np.array([[0.0, 0.0], [300.0, 0.0], [300.0, 400.0]])
+    ring = shapely.LinearRing(path).length  # 300 + 400 + 500
+    base = random_environment(3, EnvConfig(n_nodes=5))
+    for speed in (1.0, 2.5):
+        closed = base.with_robots((Robot(speed, 10_000.0, PathMode.CLOSED),))
+        plan = Plan.evaluate(closed, [path])
+        assert plan.costs[0] == pytest.approx(ring / speed)
+        free = base.with_robots((Robot(speed, 10_000.0, PathMode.OPEN),))
+        assert Plan.evaluate(free, [path]).costs[0] == pytest.approx(700.0 / speed)
+    tight = base.with_robots((Robot(1.0, 1000.0, PathMode.CLOSED),))
+    assert not Plan.evaluate(tight, [path]).is_feasible(tight)  # 1,200 s with the return leg
