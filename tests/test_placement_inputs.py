@@ -185,3 +185,49 @@ def test_baselines_are_valid_designs(name: str, tmp_path) -> None:
     expected = {"robosimian": 8, "robosimian-dbl": 14, "spotmini": 4, "spotmini-new": 4}
     expected |= {"e2dr": 26, "e2dr-dbl": 52}
     assert design.n_sensors == expected[name]
+
+
+@pytest.mark.parametrize(
+    ("name", "elevations"),
+    [
+        ("robosimian", {0.0: 2, -45.0: 4, -90.0: 2}),
+        ("robosimian-dbl", {0.0: 2, -45.0: 4, -90.0: 2, 45.0: 4, 90.0: 2}),
+        ("spotmini", {0.0: 4}),
+        ("spotmini-new", {0.0: 4}),
+        ("e2dr", {0.0: 2, -67.5: 6, -22.5: 6, 22.5: 6, 67.5: 6}),
+    ],
+)
+def test_baseline_cameras_look_where_documented(name: str, elevations: dict) -> None:
+    """Each baseline camera's optical axis (trunk frame) at the documented elevations, and the
+    horizontal ones of spotmini-new to the four sides."""
+    axes = np.array([s.rotation[:, 2] for s in baseline_design(name).sensors])
+    found = np.round(np.degrees(np.arcsin(np.clip(axes[:, 2], -1, 1))), 6)
+    values, counts = np.unique(found, return_counts=True)
+    assert dict(zip(values.tolist(), counts.tolist(), strict=True)) == elevations
+    if name == "spotmini-new":
+        yaws = np.round(np.degrees(np.arctan2(axes[:, 1], axes[:, 0])), 6)
+        assert sorted(yaws.tolist()) == [-90.0, 0.0, 90.0, 180.0]
+
+
+@pytest.mark.parametrize(
+    ("normal", "x_axis"),
+    [
+        ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0)),  # dominant x: x along the link's y axis
+        ((-1.0, 0.0, 0.0), (0.0, 1.0, 0.0)),
+        ((0.0, 1.0, 0.0), (0.0, 0.0, 1.0)),  # dominant y: x along z
+        ((0.0, -1.0, 0.0), (0.0, 0.0, 1.0)),
+        ((0.0, 0.0, 1.0), (1.0, 0.0, 0.0)),  # dominant z: x along x (cyclically)
+        ((0.0, 0.0, -1.0), (1.0, 0.0, 0.0)),
+    ],
+)
+def test_face_frame_takes_the_next_link_axis_cyclically(normal, x_axis) -> None:
+    """A face's base optical frame: z the outward normal, x the link axis after the normal's
+    dominant one, y completing a right-handed frame. Pitch and yaw bounds differ, so which axis
+    is x decides the search space."""
+    from placement.candidates import face_frame
+
+    frame = face_frame(np.array(normal))
+    np.testing.assert_allclose(frame[:, 2], normal)
+    np.testing.assert_allclose(frame[:, 0], x_axis)
+    np.testing.assert_allclose(frame.T @ frame, np.eye(3), atol=1e-12)
+    assert np.linalg.det(frame) == pytest.approx(1.0)

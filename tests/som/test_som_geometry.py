@@ -150,3 +150,16 @@ def test_point_regions_and_path_length():
 def test_unknown_backend_is_an_error():
     with pytest.raises(ValueError, match="numba"):
         make_backend("cgal", Regions.from_polygons([np.zeros((1, 2))]))
+
+
+def test_the_closing_edge_of_a_loop_can_win():
+    """A closed path's edge from its last waypoint back to the first is an edge like the others:
+    a region beside it is won there by both back ends; on the open path it is not an edge."""
+    path = np.array([[0.0, 0.0], [100.0, 0.0], [50.0, 100.0]])
+    square = np.array([[-30.0, 40.0], [-20.0, 40.0], [-20.0, 50.0], [-30.0, 50.0]])
+    regions = Regions.from_polygons([square])
+    for backend in (NumbaGeometry(regions), ShapelyGeometry(regions)):
+        is_edge, index, *_ = backend.winner(path, True, 0, 1e-3)
+        assert (is_edge, index) == (True, 2)  # the edge 2 -> 0
+        is_edge, index, *_ = backend.winner(path, False, 0, 1e-3)
+        assert (is_edge, index) != (True, 2)
