@@ -179,16 +179,24 @@ def test_compute_time_mode_uses_declared_planning_time() -> None:
 def test_wrappers_map_actions_and_masks() -> None:
     discrete = DiscreteCamera(gym.make("ManySensor/LadderScan-v0", **FAST), forbidden=[3])
     try:
-        assert discrete.action_space == gym.spaces.Discrete(20)
-        np.testing.assert_array_equal(discrete.action(7), _one_hot(7))
-        assert discrete.action_masks().sum() == 19 and not discrete.action_masks()[3]
-        with pytest.raises(ValueError, match="forbidden"):
-            discrete.action(3)
+        # The forbidden camera is not in the space: actions index the 19 allowed cameras.
+        assert discrete.action_space == gym.spaces.Discrete(19)
+        np.testing.assert_array_equal(discrete.action(2), _one_hot(2))
+        np.testing.assert_array_equal(discrete.action(3), _one_hot(4))
+        chosen = {int(np.flatnonzero(discrete.action(a))[0]) for a in range(19)}
+        assert chosen == set(range(20)) - {3}
+        assert discrete.action_masks().all() and discrete.action_masks().shape == (19,)
+        with pytest.raises(ValueError, match=r"action must be in \[0, 18\]"):
+            discrete.action(19)
         discrete.reset(seed=0)
         _, _, _, _, info = discrete.step(7)
-        assert info["cameras"] == (7,)
+        assert info["cameras"] == (8,)
     finally:
         discrete.close()
+    plain = DiscreteCamera(gym.make("ManySensor/LadderScan-v0", **FAST))
+    assert plain.action_space == gym.spaces.Discrete(20)
+    np.testing.assert_array_equal(plain.action(7), _one_hot(7))
+    plain.close()
     base = gym.make("ManySensor/LadderScan-v0", k_max=3, **FAST)
     with pytest.raises(ValueError, match="k_max = 1"):
         DiscreteCamera(base)

@@ -1,14 +1,16 @@
 """Action wrappers of the scheduling environment for agents that want other action spaces.
 
-- :class:`DiscreteCamera`: ``Discrete(K)`` (one camera per step; needs ``k_max == 1``), e.g. DQN.
+- :class:`DiscreteCamera`: ``Discrete(K)`` (one camera per step; needs ``k_max == 1``), e.g. DQN;
+  with ``forbidden`` cameras ``Discrete(K − F)`` over the allowed ones, since DQN has no masks.
 - :class:`TopKScores`: ``Box(K)`` scores, the ``k_max`` highest are acquired, e.g. PPO/A2C with a
   Gaussian policy.
 - :class:`CameraSlots`: ``MultiDiscrete([K + 1] * k_max)``, each slot names a camera or "none"
   (value K); repeated cameras count once, so no action exceeds ``k_max``. Its
   ``action_masks()`` serves sb3-contrib's MaskablePPO.
 
-:class:`DiscreteCamera` and :class:`CameraSlots` take ``forbidden`` camera indices that their
-``action_masks()`` rule out (and that the wrappers reject), e.g. to model broken cameras.
+:class:`CameraSlots` takes ``forbidden`` camera indices that its ``action_masks()`` rule out (and
+that it rejects), e.g. to model broken cameras; :class:`DiscreteCamera` leaves them out of its
+action space.
 """
 
 from __future__ import annotations
@@ -37,7 +39,12 @@ def _forbidden_set(forbidden: Sequence[int], n_cameras: int) -> frozenset[int]:
 
 
 class DiscreteCamera(gym.ActionWrapper, gym.utils.RecordConstructorArgs):
-    """``Discrete(K)``: the action is the index of the one camera to acquire."""
+    """``Discrete(A)``: the action indexes the one camera to acquire among the A allowed ones.
+
+    Without ``forbidden`` cameras, action k is camera k (A = K). With them, action a is camera
+    ``cameras[a]``, the allowed cameras in increasing order, so every action in the space is
+    valid: DQN and random sampling (Gymnasium's and SB3's checkers) know no masks.
+    """
 
     def __init__(self, env: gym.Env, forbidden: Sequence[int] = ()) -> None:
         # Recording the arguments puts this wrapper in ``env.spec``, which Gymnasium's checker
@@ -49,23 +56,22 @@ class DiscreteCamera(gym.ActionWrapper, gym.utils.RecordConstructorArgs):
             raise ValueError(f"DiscreteCamera needs k_max = 1, the env has k_max = {inner.k_max}")
         self.n_cameras: int = inner.n_cameras
         self.forbidden = _forbidden_set(forbidden, self.n_cameras)
-        self.action_space = spaces.Discrete(self.n_cameras)
+        self.cameras = np.array([k for k in range(self.n_cameras) if k not in self.forbidden])
+        if not len(self.cameras):
+            raise ValueError("forbidden leaves no camera to choose")
+        self.action_space = spaces.Discrete(len(self.cameras))
 
     def action(self, action: Any) -> NDArray[np.int8]:
-        k = int(np.asarray(action).item())
-        if not 0 <= k < self.n_cameras:
-            raise ValueError(f"action must be a camera index in [0, {self.n_cameras - 1}], got {k}")
-        if k in self.forbidden:
-            raise ValueError(f"camera {k} is forbidden by this wrapper")
+        a = int(np.asarray(action).item())
+        if not 0 <= a < len(self.cameras):
+            raise ValueError(f"action must be in [0, {len(self.cameras) - 1}], got {a}")
         mask = np.zeros(self.n_cameras, dtype=np.int8)
-        mask[k] = 1
+        mask[self.cameras[a]] = 1
         return mask
 
     def action_masks(self) -> NDArray[np.bool_]:
-        """(K,) True for every camera that may be chosen."""
-        allowed = np.ones(self.n_cameras, dtype=bool)
-        allowed[list(self.forbidden)] = False
-        return allowed
+        """(A,) all True: the forbidden cameras are not in the action space."""
+        return np.ones(len(self.cameras), dtype=bool)
 
 
 class TopKScores(gym.ActionWrapper, gym.utils.RecordConstructorArgs):
