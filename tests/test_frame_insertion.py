@@ -220,9 +220,12 @@ def test_bad_frames_are_rejected_and_leave_the_map_as_it_was() -> None:
         "frame.rotation is not a proper rotation",
     )
 
-    # The rejected frames left no marks behind: the next insertion is still exact.
+    # The rejected frames left no marks behind: the next insertion is exact. It is another
+    # noisy frame from the same pose, so some of its voxels are free where the rejected ones'
+    # hits were (a stale hit mark would be applied there).
+    other = _frame(tuple(position), look_at(position, (1.0, 1.0, 0.0)), DepthCameraIntrinsics(), 5)
     again = OccupancyMap(center=position, size=6.0)
     again.insert_point_cloud(frame.origin, frame.points_world)
-    grid.insert_depth_frame(frame)
-    again.insert_point_cloud(frame.origin, frame.points_world)
+    grid.insert_depth_frame(other)
+    again.insert_point_cloud(other.origin, other.points_world)
     _assert_same_map(grid, again)

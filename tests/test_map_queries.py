@@ -52,6 +52,16 @@ def test_ray_summary_stops_at_the_first_occupied_voxel() -> None:
         ray_entropy_summary(grid, np.zeros((2, 3)), np.zeros((3, 3)))
 
 
+def test_ray_summary_stops_at_a_voxel_exactly_at_the_occupied_threshold() -> None:
+    """P ≥ P_occ counts as occupied: one fixed-model hit gives P = 0.7 = P_occ exactly."""
+    grid = OccupancyMap(size=2.0, sensor_model=SensorModel(resolution=0.1, endpoint_model="fixed"))
+    origin = np.array([-0.95, 0.05, 0.05])
+    grid.insert_point_cloud(origin, [[0.35, 0.05, 0.05]])
+    assert grid.probabilities()[13, 10, 10] == pytest.approx(0.7, abs=1e-6)
+    _, _, count = ray_entropy_summary(grid, origin[None], [[0.95, 0.05, 0.05]])
+    assert count[0] == 14  # voxels 0 … 13, the one at P_occ included
+
+
 @pytest.mark.parametrize(
     ("kwargs", "message"),
     [

@@ -110,6 +110,24 @@ def test_single_ray_on_a_tiny_grid_gives_hand_computed_metrics() -> None:
     np.testing.assert_allclose(probs[0:3, 2, 2], 0.4, atol=1e-6)
 
 
+@pytest.mark.parametrize("distance", [2.0, 3.0, 4.2])
+def test_gaussian_hit_uses_the_range_of_the_endpoint_voxels_centre(distance: float) -> None:
+    """SPEC §3: the endpoint voxel gets logit(0.5 + 0.5·P_in) with P_in the normal mass of the
+    voxel, σ = λ·d², d the range of that voxel's centre (not of the point inside it)."""
+    model = SensorModel(resolution=0.05)
+    grid = OccupancyMap(center=(0.0, 0.0, 0.0), size=10.0, sensor_model=model)
+    origin = grid.index_to_world([[10, 100, 100]])[0]
+    point = origin + [distance + 0.013, 0.011, -0.007]  # off the voxel centre
+    grid.insert_point_cloud(origin, point[None])
+    index = grid.world_to_index(point[None])[0]
+    centre = grid.index_to_world(index[None])[0]
+    d = float(np.linalg.norm(centre - origin))
+    sigma = model.axial_noise_coefficient * d * d
+    inside = stats.norm.cdf(0.025, scale=sigma) - stats.norm.cdf(-0.025, scale=sigma)
+    p = min(0.5 + 0.5 * inside, model.clamp_max)
+    assert grid.log_odds[tuple(index)] == pytest.approx(math.log(p / (1 - p)), abs=2e-6)
+
+
 def test_repeated_updates_clamp_at_octomap_thresholds() -> None:
     model = SensorModel(resolution=0.1, endpoint_model="fixed")
     grid = OccupancyMap(size=1.0, sensor_model=model)
@@ -186,9 +204,15 @@ def test_free_update_of_unknown_voxel_never_raises_entropy(seed: int) -> None:
     origin = rng.uniform(-0.9, 0.9, 3)
     result = grid.insert_point_cloud(origin, origin + rng.normal(size=(200, 3)))
     assert result.entropy_change <= 0.0
-    known = grid.known_mask()
-    voxel_entropy = binary_entropy_bits(grid.probabilities()[known])
-    assert np.all(voxel_entropy < 1.0)
+    # One cloud into a fresh map: every updated voxel got exactly one free update (P = P_free)
+    # or one hit (P > 0.5), and the entropy change is the sum of their changes from 1 bit.
+    p = grid.probabilities()[grid.known_mask()]
+    free, hit = p < 0.5, p > 0.5
+    np.testing.assert_allclose(p[free], grid.sensor_model.free_probability, atol=1e-6)
+    assert (free.sum(), hit.sum()) == (result.n_free_updates, result.n_hit_updates)
+    assert np.all(free | hit)
+    loss = np.sum(binary_entropy_bits(p) - 1.0)
+    assert result.entropy_change == pytest.approx(loss, rel=1e-6, abs=1e-6)
 
 
 # --------------------------------------------------------------------- grid boundaries
@@ -332,3 +356,20 @@ def test_export_refuses_voxels_beyond_octomaps_keys(side: float) -> None:
     beyond.fill(1.0)
     with pytest.raises(ValueError, match=r"holds only \[-1638.4, 1638.4\) m per axis"):
         to_octree(beyond)
+
+
+def test_world_to_index_is_half_open_at_the_grid_faces() -> None:
+    """The grid spans [low, high) per axis: the low face is inside, the high face outside."""
+    grid = OccupancyMap(center=(0.3, -0.2, 0.1), size=(1.0, 2.0, 0.5))
+    low, high = grid.bounds
+    res = grid.resolution
+    inside_top = high - 1e-9
+    points = np.array([low, inside_top, high, high + 0.5 * res, low - 1e-9])
+    idx = grid.world_to_index(points)
+    np.testing.assert_array_equal(idx[0], [0, 0, 0])
+    np.testing.assert_array_equal(idx[1], np.array(grid.shape) - 1)
+    np.testing.assert_array_equal(idx[2:], -1)
+    for axis in range(3):  # one face at a time
+        point = (low + high) / 2
+        point[axis] = high[axis]
+        assert grid.world_to_index(point[None])[0, 0] == -1

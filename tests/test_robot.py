@@ -196,6 +196,16 @@ def test_errors(robot: Robot) -> None:
     robot.set_configuration(joint_angles=before)
 
 
+def test_base_orientation_is_normalised(robot: Robot) -> None:
+    """A quaternion of any positive length means its direction: (0, 0, s, 2c) is a yaw."""
+    yaw = 0.8
+    robot.set_configuration((0, 0, 0), (0, 0, 2 * np.sin(yaw / 2), 2 * np.cos(yaw / 2)))
+    np.testing.assert_allclose(robot.base_orientation, [0, 0, np.sin(yaw / 2), np.cos(yaw / 2)])
+    _, rotation = robot.link_pose(robot.link_names[0])
+    np.testing.assert_allclose(rotation, axis_angle_matrix((0, 0, 1), yaw), atol=1e-12)
+    robot.set_configuration((0, 0, 0), (0, 0, 0, 1))
+
+
 @pytest.mark.parametrize("urdf", ["laikago/laikago_toes_zup.urdf", "a1/a1.urdf"])
 def test_other_quadrupeds_load(urdf: str) -> None:
     with Robot(Path(pybullet_data.getDataPath()) / urdf) as other:

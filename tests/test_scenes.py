@@ -80,3 +80,34 @@ def test_bad_scene_files_name_the_field(tmp_path, path: tuple, value: object, me
 def test_unknown_scene_name_lists_the_shipped_ones() -> None:
     with pytest.raises(ValueError, match="demo_stairs"):
         load_scene("no_such_scene")
+
+
+@pytest.mark.parametrize("yaw", [np.pi / 2, -0.7, 3.0])
+def test_a_yawed_base_turns_the_trunk_about_world_z(yaw: float) -> None:
+    """Configuration.base_quaternion is a yaw about world z: the posed robot's trunk x axis
+    points at (cos ψ, sin ψ, 0) (every shipped scene uses ψ = 0, so this is its only check)."""
+    from envs.geometry import quaternion_to_matrix
+    from envs.robot import Robot
+    from envs.scenes.trajectory import Configuration
+
+    c = Configuration(np.array([0.5, -1.0, 0.4]), yaw, np.zeros(28))
+    np.testing.assert_allclose(
+        quaternion_to_matrix(c.base_quaternion)[:, 0], [np.cos(yaw), np.sin(yaw), 0.0], atol=1e-12
+    )
+    with Robot() as robot:
+        robot.set_configuration(c.base_position, c.base_quaternion, c.joint_angles)
+        position, rotation = robot.link_pose(robot.link_names[0])
+        np.testing.assert_allclose(position, c.base_position)
+        np.testing.assert_allclose(rotation[:, 0], [np.cos(yaw), np.sin(yaw), 0.0], atol=1e-6)
+        np.testing.assert_allclose(rotation[:, 2], [0.0, 0.0, 1.0], atol=1e-6)
+        # A child link follows the turned trunk (its offset is turned by ψ about z; PyBullet
+        # computes link poses in float32).
+        child = robot.link_names[1]
+        robot.set_configuration(c.base_position, (0, 0, 0, 1), c.joint_angles)
+        level = robot.link_pose(child)[0] - c.base_position
+        robot.set_configuration(c.base_position, c.base_quaternion, c.joint_angles)
+        turned = robot.link_pose(child)[0] - c.base_position
+        s, k = np.sin(yaw), np.cos(yaw)
+        np.testing.assert_allclose(
+            turned, [k * level[0] - s * level[1], s * level[0] + k * level[1], level[2]], atol=1e-6
+        )

@@ -172,6 +172,11 @@ def test_compute_time_mode_uses_declared_planning_time() -> None:
         assert info["planning_time"] == 0.2
         assert info["step_time"] == pytest.approx(0.2 + 2 * 0.45)
         assert info["sim_time"] == pytest.approx(info["step_time"])
+        # Fewer cameras than k_max: only the acquisitions made take time.
+        env.model.declare_planning_time(0.1)
+        _, _, _, _, info = env.step(_one_hot(3))
+        assert info["step_time"] == pytest.approx(0.1 + 1 * 0.45)
+        assert info["sim_time"] == pytest.approx(0.2 + 2 * 0.45 + 0.1 + 0.45)
     finally:
         env.close()
 
@@ -273,5 +278,52 @@ def test_thousand_random_steps_without_errors_or_memory_growth() -> None:
                     rss_after_first_episode = _rss_bytes()
         growth = _rss_bytes() - rss_after_first_episode
         assert growth < 20 * 2**20, f"memory grew by {growth / 2**20:.1f} MiB over 9 episodes"
+    finally:
+        env.close()
+
+
+def _summaries_recomputed(env: SensorSchedulingEnv) -> tuple[np.ndarray, bool]:
+    """(K, 2) ray-summary columns rebuilt from the map and the robot, and whether any ray is
+    blocked by the robot."""
+    from envs.map_queries import ray_entropy_summary
+
+    model, builder = env.model, env._observer
+    positions, rotations = model.camera_poses()
+    local, lengths = builder._summary_directions, builder._summary_lengths
+    out, any_blocked = np.zeros((len(positions), 2)), False
+    for k in range(len(positions)):
+        directions = local @ rotations[k].T
+        origins = np.repeat(positions[k][None], len(local), axis=0)
+        blocked = model.robot_first_hit(origins, directions, lengths).distance
+        any_blocked |= bool(np.isfinite(blocked).any())
+        share = np.minimum(blocked, lengths) / lengths
+        ends = origins + directions * (share * lengths)[:, None]
+        entropy, unknown, _ = ray_entropy_summary(model.grid, origins, ends)
+        out[k] = (entropy * share).mean(), (unknown * share).mean()
+    return out, any_blocked
+
+
+def test_observation_contents_follow_their_definitions() -> None:
+    """Beyond shapes: posture relative to the start, the ray summaries weighted by the share
+    of each ray the robot leaves free (recomputed from the map), activation counts and steps
+    since the last use (1/T for the camera used in the step just taken)."""
+    env = SensorSchedulingEnv(scene="ladder_scan", episode_length=10, summary_rays=(8, 6), **FAST)
+    try:
+        obs, _ = env.reset(seed=0)
+        np.testing.assert_array_equal(obs["posture"][:3], 0.0)
+        env.step(_one_hot(3))
+        obs, *_ = env.step(_one_hot(5))
+        summaries = obs["camera_summaries"]
+        expected_uses = np.zeros(20)
+        expected_uses[[3, 5]] = 0.1
+        np.testing.assert_allclose(summaries[:, 2], expected_uses, atol=1e-7)
+        expected_since = np.ones(20)
+        expected_since[3], expected_since[5] = 0.2, 0.1
+        np.testing.assert_allclose(summaries[:, 3], expected_since, atol=1e-7)
+        np.testing.assert_allclose(summaries[:, :2], _summaries_recomputed(env)[0], atol=1e-6)
+        obs, _ = env.reset(seed=0)  # here the robot blocks some summary rays
+        recomputed, any_blocked = _summaries_recomputed(env)
+        assert any_blocked
+        np.testing.assert_allclose(obs["camera_summaries"][:, :2], recomputed, atol=1e-6)
     finally:
         env.close()
