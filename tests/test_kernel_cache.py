@@ -19,7 +19,10 @@ def _tree(root: Path) -> tuple[Path, Path, Path]:
     return kernel, plain, cached
 
 
-def test_cache_files_go_when_a_kernel_source_changes(tmp_path: Path) -> None:
+def test_cache_files_go_when_a_kernel_source_changes(tmp_path: Path, monkeypatch) -> None:
+    from numba.core import config
+
+    monkeypatch.setattr(config, "CACHE_DIR", "")  # numba's default: caches in __pycache__
     kernel, plain, cached = _tree(tmp_path)
     keep = tmp_path / "agents" / "__pycache__" / "plain.cpython-311.pyc"
     keep.write_text("")
