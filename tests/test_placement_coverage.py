@@ -193,3 +193,28 @@ def test_task_point_self_hits_within_tolerance_and_range(
         result = model.evaluate(np.ones((1, 1), bool), np.zeros((1, 1, 3)))
     assert model.n_task_points == 1
     assert result.task[0] == (1.0 if seen else 0.0)
+
+
+def test_a_task_point_is_hidden_by_another_link_however_close() -> None:
+    """A ray to a task point may end on the point's own link within the tolerance (the point
+    lies on that surface); any other link in the way hides it, however near the point."""
+    from types import SimpleNamespace
+
+    from envs.raycast import RayHits
+    from placement.coverage import _task_rows
+
+    points = np.array([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [1.0, 1.0, 0.0]])
+    links = np.array([3, 3, 3, 3])  # every point lies on link 3
+    # Hits: own link 1 cm short (seen), another link 1 cm short (hidden), own link half-way
+    # (hidden: the surface in between is not the point's), no hit (seen).
+    length = np.linalg.norm(points, axis=1)
+    hits = RayHits(
+        np.array([length[0] - 0.01, length[1] - 0.01, 0.5, np.inf]),
+        np.array([True, True, True, False]),
+        np.array([3, 4, 3, -1]),
+    )
+    scene = SimpleNamespace(first_hit=lambda origins, directions, limit: hits)
+    rows = _task_rows(scene, np.zeros((1, 3)), np.eye(3)[None], points, links, 10, 0.03)
+    ((local, index),) = rows
+    np.testing.assert_array_equal(index, [10, 13])
+    np.testing.assert_allclose(local, points[[0, 3]])
