@@ -53,12 +53,13 @@ def parser(
     return out
 
 
-def output_dir(args: argparse.Namespace, name: str) -> Path:
-    """``--out``, else ``results/<name>`` (``results/<name>_quick`` with ``--quick``)."""
-    if args.out is None:
-        return results_dir(name + ("_quick" if args.quick else ""))
-    args.out.mkdir(parents=True, exist_ok=True)
-    return args.out
+def output_dir(out: Path | None, name: str, quick: bool = False) -> Path:
+    """``out`` (``--out``), else ``results/<name>`` (``results/<name>_quick`` when ``quick``),
+    created if needed."""
+    if out is None:
+        return results_dir(name + ("_quick" if quick else ""))
+    out.mkdir(parents=True, exist_ok=True)
+    return out
 
 
 def settings(args: argparse.Namespace) -> RunSettings:

@@ -18,8 +18,8 @@ import numpy as np
 from envs.rig import default_design_path
 from envs.robot import POSTURES, Robot
 from experiments.cli_types import existing_file
-from experiments.placement_common import baselines, coverage_table, evaluate
-from experiments.results import markdown_table, results_dir, save_figure, write_csv, write_text
+from experiments.placement_common import baselines, coverage_table, evaluate, output_dir
+from experiments.results import markdown_table, save_figure, write_csv, write_text
 from placement.config import load_config
 from placement.design import load_design
 from placement.plotting import sensors_figure, world_poses
@@ -30,8 +30,7 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--design", type=existing_file, default=default_design_path())
     parser.add_argument("--out", type=Path, default=None, help="default results/<name>")
     args = parser.parse_args(argv)
-    out = args.out if args.out is not None else results_dir("placement_coverage")
-    out.mkdir(parents=True, exist_ok=True)
+    out = output_dir(args.out, "placement_coverage")
     config = load_config()
     chosen = load_design(args.design)
     designs = [chosen, *baselines()]

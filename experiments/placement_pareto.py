@@ -27,7 +27,7 @@ from placement.runs import RunSpec
 
 def main(argv: list[str] | None = None) -> None:
     args = parser(__doc__.splitlines()[0]).parse_args(argv)
-    out = output_dir(args, "placement_pareto")
+    out = output_dir(args.out, "placement_pareto", args.quick)
     spec = RunSpec(settings(args))
     info, populations = ensure_run(run_folder(out, "symmetric", spec.settings), spec)
     pipeline = spec.pipeline()

@@ -42,7 +42,7 @@ def _run(task: RunTask) -> dict[str, np.ndarray]:
 
 def main(argv: list[str] | None = None) -> None:
     args = parser(__doc__.splitlines()[0], sensors=True, backend=True).parse_args(argv)
-    out = output_dir(args, "placement_sensitivity").resolve()
+    out = output_dir(args.out, "placement_sensitivity", args.quick).resolve()
     tasks = load_config().optimisation_tasks
     tables = {
         "table4": {"all tasks": tasks} | {f"only {t}": (t,) for t in tasks},
@@ -67,8 +67,8 @@ def main(argv: list[str] | None = None) -> None:
     for label, subsets in tables.items():
         names, designs = [], []
         for title, subset in subsets.items():
-            spec, _ = task = runs[tuple(subset)]
-            design, count = chosen_design(spec, populations[task], args.sensors)
+            task = runs[tuple(subset)]
+            design, count = chosen_design(task[0], populations[task], args.sensors)
             names.append(f"{title} (f_n={count})")
             designs.append(design)
         results = evaluate(designs, tasks)

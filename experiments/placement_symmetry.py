@@ -21,7 +21,7 @@ COLUMNS = ("condition", "num_vars", "time_s", "num_sensors", "coverage_%", "cove
 
 def main(argv: list[str] | None = None) -> None:
     args = parser(__doc__.splitlines()[0]).parse_args(argv)
-    out = output_dir(args, "placement_symmetry")
+    out = output_dir(args.out, "placement_symmetry", args.quick)
     rows = []
     scatter: dict[str, tuple[np.ndarray, np.ndarray]] = {}
     # The two runs go one after the other: the table compares their wall times.
