@@ -35,3 +35,9 @@ for _name, _scene in SCHEDULING_SCENES.items():
         entry_point="envs.scheduling.env:SensorSchedulingEnv",
         kwargs={"scene": _scene},
     )
+
+# Procedural scenes, a new one per reset (envs.scheduling.procedural).
+register(
+    id="ManySensor/Procedural-v0",
+    entry_point="envs.scheduling.procedural:ProceduralSchedulingEnv",
+)

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from functools import cache
 
 import numpy as np
 import trimesh
@@ -80,6 +81,12 @@ def world_bounds(primitive: Primitive) -> NDArray[np.float64]:
     )
 
 
+@cache
+def shared_checker() -> CollisionChecker:
+    """One checker on the shipped robot per process (loading the robot costs ~0.1 s)."""
+    return CollisionChecker(Robot())
+
+
 class CollisionChecker:
     """Robot-versus-scene collision test along a trajectory (see module docstring).
 
@@ -94,20 +101,28 @@ class CollisionChecker:
     ) -> None:
         self.robot = robot
         self.tolerance = tolerance
-        names, points, owners, boxes = [], [], [], []
+        names, points, boxes = [], [], []
         for name, mesh in robot.link_meshes().items():
             if mesh.is_empty:
                 continue
             count = max(8, int(np.ceil(mesh.area / spacing**2)))
             samples, _ = trimesh.sample.sample_surface(mesh, count, seed=0)
-            owners.append(np.full(len(mesh.vertices) + count, len(names)))
             points.append(np.vstack([mesh.vertices, samples]))
             names.append(name)
             boxes.append(np.stack(mesh.bounds))
         self._names = names
-        self._points = np.vstack(points)  # (P, 3) in the frame of link _owner[p]
-        self._owner = np.concatenate(owners)
+        self._link_points = points  # per link (P_l, 3), link frame
         self._boxes = np.stack(boxes)  # (L, 2, 3) link-frame bounds
+
+    def swept_vertices(self, trajectory: Trajectory, times: Sequence[float]) -> NDArray[np.float64]:
+        """(T, V, 3) world positions of the robot's collision-mesh vertices at ``times`` (s)."""
+        frames = []
+        for t in times:
+            c = trajectory.at(float(t))
+            joints = dict(zip(trajectory.joint_names, c.joint_angles, strict=True))
+            self.robot.set_configuration(c.base_position, c.base_quaternion, joints)
+            frames.append(self.robot.collision_vertices())
+        return np.stack(frames)
 
     def first_collision(
         self, primitives: Sequence[Primitive], trajectory: Trajectory, times: Sequence[float]
@@ -138,26 +153,31 @@ class CollisionChecker:
         poses = self.robot.link_poses()
         positions = np.stack([poses[n][0] for n in self._names])
         rotations = np.stack([poses[n][1] for n in self._names])
-        owner = self._owner
-        points = np.einsum("pij,pj->pi", rotations[owner], self._points) + positions[owner]
+        boxes = self._boxes
         # Solid centres inside a link's box (in the link frame): a solid wholly inside a link.
         in_links = np.einsum("lji,lsj->lsi", rotations, centres[None] - positions[:, None])
-        boxes = self._boxes
-        inside = np.all(
-            (in_links >= boxes[:, None, 0]) & (in_links <= boxes[:, None, 1]), axis=2
-        )  # (L, S)
-        margin = self.tolerance
-        low, high = points.min(axis=0) - margin, points.max(axis=0) + margin
+        inside = np.all((in_links >= boxes[:, None, 0]) & (in_links <= boxes[:, None, 1]), axis=2)
         if inside.any():
             link, i = (int(v) for v in np.argwhere(inside)[0])
             return Collision(time, self._names[link], i, primitives[i].label, float("nan"))
-        overlapping = np.flatnonzero(np.all((bounds[:, 1] >= low) & (bounds[:, 0] <= high), axis=1))
-        if not len(overlapping):
-            return None
-        distance = signed_distances([primitives[i] for i in overlapping], points)  # (S', P)
-        s, p = np.unravel_index(int(np.argmin(distance)), distance.shape)
-        if -distance[s, p] > margin:
-            i = int(overlapping[s])
-            link = self._names[self._owner[p]]
-            return Collision(time, link, i, primitives[i].label, float(-distance[s, p]))
+        # Broad phase: world boxes of the links (L, 3) against those of the solids (S, 2, 3).
+        middle = np.einsum("lij,lj->li", rotations, boxes.mean(axis=1)) + positions
+        extent = np.einsum("lij,lj->li", np.abs(rotations), 0.5 * (boxes[:, 1] - boxes[:, 0]))
+        margin = self.tolerance
+        near = np.all(
+            (bounds[None, :, 1] >= (middle - extent - margin)[:, None])
+            & (bounds[None, :, 0] <= (middle + extent + margin)[:, None]),
+            axis=2,
+        )  # (L, S)
+        for i in np.flatnonzero(near.any(axis=0)):
+            links = np.flatnonzero(near[:, i])
+            points = np.vstack(
+                [self._link_points[k] @ rotations[k].T + positions[k] for k in links]
+            )
+            distance = signed_distances([primitives[i]], points)[0]
+            deepest = int(np.argmin(distance))
+            if -distance[deepest] > margin:
+                sizes = np.cumsum([len(self._link_points[k]) for k in links])
+                link = self._names[links[int(np.searchsorted(sizes, deepest, side="right"))]]
+                return Collision(time, link, int(i), primitives[i].label, float(-distance[deepest]))
         return None

@@ -31,9 +31,8 @@ import numpy as np
 
 from envs.atomic_files import write_text_atomic
 from envs.kernel_cache import files_digest
-from envs.robot import Robot
 from envs.scenes.procedural import indoor, outdoor
-from envs.scenes.procedural.collision import CollisionChecker
+from envs.scenes.procedural.collision import shared_checker
 from envs.scenes.procedural.parts import Draft
 from envs.scenes.scene import Scene
 
@@ -107,12 +106,6 @@ def scene_name(family: str, split: str, seed: int) -> str:
     return f"{family}_{split}_{seed}"
 
 
-@cache
-def _checker() -> CollisionChecker:
-    """One robot for the collision checks of this process (loading it costs ~0.1 s)."""
-    return CollisionChecker(Robot())
-
-
 def draw_scene(family: str, split: str, seed: int, difficulty: float = 0.5) -> Scene:
     """Generate and check a scene (no cache; see :func:`scene_file` for the cached path)."""
     check_arguments(family, difficulty)
@@ -134,7 +127,7 @@ def draw_scene(family: str, split: str, seed: int, difficulty: float = 0.5) -> S
         )
         scene = Scene.from_dict(json.loads(json.dumps(scene.to_dict())))  # as the file holds it
         times = np.arange(0.0, scene.trajectory.duration + 1e-9, CHECK_STEP)
-        last = _checker().first_collision(scene.primitives, scene.trajectory, times)
+        last = shared_checker().first_collision(scene.primitives, scene.trajectory, times)
         if last is None:
             return scene
     raise RuntimeError(

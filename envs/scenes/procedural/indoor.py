@@ -99,23 +99,23 @@ def stairs(rng: np.random.Generator, difficulty: float) -> Draft:
     rise = draw(rng, difficulty, 0.08, 0.17)
     run = draw(rng, difficulty, 0.42, 0.3)
     width = draw(rng, difficulty, 1.9, 1.4)
-    first_x = 1.5
+    first_x = 1.2
     parts: list[Primitive] = []
     for i in range(steps):
         h = rise * (i + 1)
         parts.append(box((run, width, h), (first_x + run * (i + 0.5), 0.0, h / 2), "stairs"))
     top = rise * steps
     platform_x = first_x + steps * run
-    parts.append(box((3.0, width, top), (platform_x + 1.5, 0.0, top / 2), "platform"))
+    parts.append(box((2.2, width, top), (platform_x + 1.1, 0.0, top / 2), "platform"))
     for _ in range(draw_count(rng, difficulty, 4, 14)):
         size = rng.uniform(0.08, 0.25, 3)
-        x, y = rng.uniform(platform_x + 0.3, platform_x + 2.6), rng.uniform(-0.6, 0.6) * width
+        x, y = rng.uniform(platform_x + 0.3, platform_x + 2.0), rng.uniform(-0.4, 0.4) * width
         parts.append(box(size, (x, y, top + size[2] / 2), "rubble", yaw=rng.uniform(0, np.pi)))
     toolbox = (0.4, 0.2, 0.2)
-    parts.append(box(toolbox, (platform_x + 2.8, rng.uniform(-0.3, 0.3), top + 0.1), "toolbox"))
-    end_x = min(platform_x + 0.8, 4.5)
+    parts.append(box(toolbox, (platform_x + 1.9, rng.uniform(-0.3, 0.3), top + 0.1), "toolbox"))
+    end_x = platform_x + 0.5
     walk = PathWalk(((0.0, 0.0), (end_x, 0.0)), terrain=support_height(parts), hold=1.0)
-    parts.insert(0, ground((-3.0, -3.0), (platform_x + 3.5, 3.0)))
+    parts.insert(0, ground((-3.0, -3.0), (platform_x + 2.7, 3.0)))
     parameters = {"steps": steps, "rise": rise, "run": run, "width": width}
     return Draft(tuple(parts), walk.trajectory(), "toolbox", parameters)
 
@@ -123,12 +123,12 @@ def stairs(rng: np.random.Generator, difficulty: float) -> Draft:
 def corridor(rng: np.random.Generator, difficulty: float) -> Draft:
     """A corridor with 90° turns (alternating sides); fire extinguishers stand by its walls.
 
-    Difficulty: turns 1 → 3, width 2.9 → 2.4 m (the crawling robot turns in place, needing
-    about 2.2 m), wall height 1.0 → 2.2 m, segments 2.2 → 1.6 m, extinguishers 2 → 1.
+    Difficulty: turns 1 → 3, width 3.0 → 2.6 m (the crawling robot turns in place, sweeping
+    a circle of about 2.4 m), wall height 1.0 → 2.2 m, segments 2.2 → 1.6 m, extinguishers 2 → 1.
     Object of interest: the extinguishers.
     """
     turns = draw_count(rng, difficulty, 1, 3)
-    width = draw(rng, difficulty, 2.9, 2.4)
+    width = draw(rng, difficulty, 3.0, 2.6)
     height = draw(rng, difficulty, 1.0, 2.2)
     sign = rng.choice((-1.0, 1.0))
     heading, point, path = 0.0, np.zeros(2), [np.zeros(2)]
@@ -149,10 +149,10 @@ def corridor(rng: np.random.Generator, difficulty: float) -> Draft:
     for _ in range(draw_count(rng, difficulty, 2, 1)):
         segment = rng.integers(0, len(path_arr) - 1)
         a, b = path_arr[segment], path_arr[segment + 1]
-        s = rng.uniform(0.3, 0.8)
+        s = rng.uniform(0.35, 0.65)
         normal = np.array([-(b - a)[1], (b - a)[0]]) / np.linalg.norm(b - a)
         side = rng.choice((-1.0, 1.0))
-        xy = a + s * (b - a) + side * (width / 2 - 0.15) * normal
+        xy = a + s * (b - a) + side * (width / 2 - 0.12) * normal
         parts.append(Primitive("cylinder", (0.08, 0.5), (*xy, 0.25), (0, 0, 0), "extinguisher"))
     walk = PathWalk(tuple(map(tuple, path_arr)), posture="crawl", speed=0.3, turn_rate=0.8)
     parameters = {"turns": turns, "width": width, "wall_height": height}

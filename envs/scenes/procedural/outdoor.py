@@ -10,10 +10,12 @@ from __future__ import annotations
 import numpy as np
 
 from envs.scenes.geometry import Primitive
+from envs.scenes.procedural.collision import shared_checker
 from envs.scenes.procedural.parts import Draft, box, draw, draw_count, ground
-from envs.scenes.procedural.paths import FOOTPRINT, PathWalk, support_height
+from envs.scenes.procedural.paths import PathWalk, support_height
 
-CRAWL_TOP = 0.37  # m from the base to the top of the crawling robot
+CRAWL_TOP = 0.55  # m: top of the crawling robot on flat ground
+BEAM = 0.15  # m edge of a beam's square section
 TILE = 0.4  # m edge of an outdoor terrain tile
 
 
@@ -46,16 +48,18 @@ def rubble(rng: np.random.Generator, difficulty: float) -> Draft:
     walk = PathWalk(path, posture="crawl", speed=0.25, terrain=support_height(parts), hold=1.0)
     trajectory = walk.trajectory()
     clearance = draw(rng, difficulty, 0.3, 0.06)
-    xs, zs = trajectory.base_positions[:, 0], trajectory.base_positions[:, 2]
-    reach = FOOTPRINT["crawl"][0] + 0.2
+    # The beams clear the highest robot point that passes under them, swinging legs included.
+    times = np.arange(0.0, trajectory.duration + 1e-9, 0.1)
+    swept = shared_checker().swept_vertices(trajectory, times).reshape(-1, 3)
     for x in np.sort(rng.uniform(0.8, length, draw_count(rng, difficulty, 2, 5))):
-        under = np.abs(xs - x) < reach
-        bottom = float(zs[under].max() + CRAWL_TOP + clearance) if under.any() else 1.0
         yaw = float(rng.uniform(-0.3, 0.3))
-        parts.append(box((0.15, 3.4, 0.15), (x, 0.0, bottom + 0.075), "beam", yaw))
+        across = np.abs((swept[:, 0] - x) * np.cos(yaw) + swept[:, 1] * np.sin(yaw))
+        under = across < BEAM / 2 + 0.1
+        bottom = float(swept[under, 2].max() if under.any() else CRAWL_TOP) + clearance
+        parts.append(box((BEAM, 3.4, BEAM), (x, 0.0, bottom + BEAM / 2), "beam", yaw))
         for side in (-1.0, 1.0):
             post = np.array([x - side * 1.6 * np.sin(yaw), side * 1.6 * np.cos(yaw)])
-            parts.append(box((0.15, 0.15, bottom), (*post, bottom / 2), "beam", yaw))
+            parts.append(box((BEAM, BEAM, bottom), (*post, bottom / 2), "beam", yaw))
     radius = draw(rng, difficulty, 0.15, 0.08)
     side = rng.choice((-1.0, 1.0))
     parts += _valve(np.array([length + 1.3, side * 0.9]), 0.5, radius, side)
