@@ -26,6 +26,7 @@ _SCHEDULER_CLASSES = {
     "information_gain": "agents.ucb_entropy:InformationGainScheduler",
     "rl": "agents.rl:RLPolicyScheduler",
     "lookahead": "agents.lookahead:LookaheadScheduler",
+    "greedy_oracle": "agents.oracle:GreedyOracle",
 }
 # Public names re-exported from the submodules, resolved lazily.
 _EXPORTS = {
