@@ -1,6 +1,6 @@
 """A robot carrying the cameras of a design: world poses and depth renders of each camera.
 
-The rig ties a :class:`~placement.design.Design` to a :class:`~envs.robot.Robot`: camera k's
+The rig ties a :class:`~envs.design.Design` to a :class:`~envs.robot.Robot`: camera k's
 optical centre and orientation follow its link as the robot moves.
 """
 
@@ -14,9 +14,9 @@ import numpy as np
 from numpy.typing import NDArray
 
 from envs.camera import DepthCamera, DepthFrame, camera_pose_on_link
+from envs.design import Design, load_design
 from envs.raycast import RayScene
 from envs.robot import Robot, default_urdf_path
-from placement.design import Design, load_design
 
 SHIPPED_ROBOTS = {"warec_like": default_urdf_path}
 

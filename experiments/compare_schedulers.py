@@ -18,13 +18,13 @@ from typing import Any
 
 import envs
 from agents import SCHEDULERS
+from envs.design import load_design
 from envs.rig import default_design_path
 from experiments.backends import BACKENDS
 from experiments.cli_types import positive_int
 from experiments.harness import AgentSpec
 from experiments.results import markdown_table, results_dir, write_text
 from experiments.scheduling_common import SCENE_NAMES, Condition, run_conditions
-from placement.design import load_design
 
 DEFAULT_AGENTS = ("ours", "round_robin", "kriegel", "random")
 DISPLAY_COLUMNS = (

@@ -17,6 +17,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from pathlib import Path
 
+from envs.design import load_design, save_design
 from envs.rig import default_design_path
 from experiments.harness import AgentSpec
 from experiments.scheduling_common import (
@@ -29,7 +30,6 @@ from experiments.scheduling_common import (
 )
 from experiments.scheduling_plots import plot_bars
 from placement.baselines import BASELINES, baseline_design
-from placement.design import load_design, save_design
 
 SCENES = ("LadderScan", "StairClimb", "SurpriseValve")
 COLUMNS = (

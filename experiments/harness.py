@@ -14,141 +14,29 @@ the object of interest was first seen, and the mean planning time per step.
 
 from __future__ import annotations
 
-import hashlib
 import json
-import time
-from collections.abc import Callable, Iterable, Mapping
-from dataclasses import asdict, dataclass, field
+from collections.abc import Iterable
+from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
-import gymnasium as gym
 import numpy as np
 from tqdm import tqdm
 
-import envs  # noqa: F401  (registers the environments)
-from agents import make_scheduler
-from agents.base import Scheduler
+from agents.episodes import AgentSpec, RunResult, RunSpec, design_digest, run_episode
 from experiments.backends import map_tasks
-from experiments.provenance import code_version, json_values
 from experiments.results import write_text
-from placement.design import load_design
 
-
-@dataclass(frozen=True)
-class AgentSpec:
-    """A scheduler by registry name (:data:`agents.SCHEDULERS`) with settings, under a label."""
-
-    label: str
-    scheduler: str
-    settings: Mapping[str, Any] = field(default_factory=dict)
-
-    def build(self) -> Scheduler:
-        return make_scheduler(self.scheduler, **dict(self.settings))
-
-
-@dataclass(frozen=True)
-class RunSpec:
-    """One episode: agent × environment id × seed, with environment overrides."""
-
-    agent: AgentSpec
-    env_id: str
-    seed: int
-    env_kwargs: Mapping[str, Any] = field(default_factory=dict)
-
-    @property
-    def key(self) -> str:
-        scene = self.env_id.split("/")[-1]
-        return f"{self.agent.label}__{scene}__seed{self.seed}"
-
-    def provenance(self) -> dict[str, Any]:
-        """What a stored run must match to be reused: the full specification (JSON values)
-        and the code version. A design file is recorded by its contents, not its path, so an
-        edited file is rerun and a moved checkout (or results folder) reuses its runs."""
-        env_kwargs = dict(self.env_kwargs)
-        if env_kwargs.get("design") is not None:
-            env_kwargs["design"] = design_digest(env_kwargs["design"])
-        spec = {
-            "scheduler": self.agent.scheduler,
-            "settings": dict(self.agent.settings),
-            "env_id": self.env_id,
-            "seed": self.seed,
-            "env_kwargs": env_kwargs,
-            "code": code_version(),
-        }
-        return json_values(spec)
-
-
-def design_digest(path: str | Path) -> str:
-    """``sha256:<hex>`` of the design file's contents as loaded (key order and formatting do
-    not count); a malformed file raises :func:`placement.design.load_design`'s error."""
-    text = json.dumps(load_design(path).to_dict(), sort_keys=True)
-    return "sha256:" + hashlib.sha256(text.encode()).hexdigest()
-
-
-@dataclass
-class RunResult:
-    """Metrics and per-step curves of one episode."""
-
-    agent: str
-    env_id: str
-    seed: int
-    ig_per_step: float
-    entropy_reduction_per_step: float
-    sc_per_step: float
-    object_first_seen_time: float | None
-    planning_time_per_step: float
-    map_entropy: list[float]
-    surface_count: list[float]
-    sim_time: list[float]
-    cameras: list[list[int]]
-
-
-def run_episode(spec: RunSpec, agent_factory: Callable[[], Scheduler] | None = None) -> RunResult:
-    """Run one episode. The agent's planning time is measured; the env is told the agent's
-    declared time, else the measured one where its config asks for ``"measured"``."""
-    env = gym.make(spec.env_id, **dict(spec.env_kwargs))
-    try:
-        agent = agent_factory() if agent_factory is not None else spec.agent.build()
-        observation, info = env.reset(seed=spec.seed)
-        model = env.unwrapped.model
-        agent.reset(model, seed=spec.seed)
-        initial_entropy = info["map_entropy"]
-        # A configured t_plan (seconds) stands unless the agent declares its own.
-        measured_planning = model.config["planning_time"] == "measured"
-        planning, sim_time, cameras = [], [], []
-        terminated = truncated = False
-        while not (terminated or truncated):
-            start = time.perf_counter()
-            action = agent.act(observation, model)
-            measured = time.perf_counter() - start
-            declared = agent.declared_planning_time()
-            planning.append(measured)
-            if declared is None and measured_planning:
-                declared = measured  # the act alone, without the harness's own overhead
-            if declared is not None:
-                model.declare_planning_time(declared)
-            observation, _, terminated, truncated, info = env.step(action)
-            sim_time.append(info["sim_time"])
-            cameras.append(list(info["cameras"]))
-        summary = info["episode_summary"]
-        history = env.unwrapped.history
-    finally:
-        env.close()
-    return RunResult(
-        agent=spec.agent.label,
-        env_id=spec.env_id,
-        seed=spec.seed,
-        ig_per_step=summary["ig_per_step"],
-        entropy_reduction_per_step=initial_entropy - summary["ig_per_step"],
-        sc_per_step=summary["sc_per_step"],
-        object_first_seen_time=summary["object_first_seen_time"],
-        planning_time_per_step=float(np.mean(planning)),
-        map_entropy=history["map_entropy"],
-        surface_count=history["surface_count"],
-        sim_time=sim_time,
-        cameras=cameras,
-    )
+__all__ = [
+    "AgentSpec",
+    "RunResult",
+    "RunSpec",
+    "design_digest",
+    "load_runs",
+    "run_all",
+    "run_episode",
+    "summarise",
+]
 
 
 def _stored(path: Path, provenance: dict[str, Any]) -> RunResult | None:

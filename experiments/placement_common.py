@@ -16,6 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
+from envs.design import Design
 from envs.robot import Robot
 from experiments.backends import BACKENDS
 from experiments.cli_types import non_negative_int, positive_int
@@ -24,7 +25,6 @@ from experiments.results import results_dir
 from placement.baselines import BASELINES, baseline_design, evaluate_designs
 from placement.config import PlacementConfig, load_config
 from placement.coverage import CoverageResult
-from placement.design import Design
 from placement.optimize import RunSettings
 from placement.pipeline import design_from_solution
 from placement.runs import CHECKPOINT, RunSpec, execute, load_run

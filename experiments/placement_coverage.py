@@ -15,13 +15,13 @@ from pathlib import Path
 
 import numpy as np
 
+from envs.design import load_design
 from envs.rig import default_design_path
 from envs.robot import POSTURES, Robot
 from experiments.cli_types import existing_file
 from experiments.placement_common import baselines, coverage_table, evaluate, output_dir
 from experiments.results import markdown_table, save_figure, write_csv, write_text
 from placement.config import load_config
-from placement.design import load_design
 from placement.plotting import sensors_figure, world_poses
 
 

@@ -13,7 +13,7 @@ Modules, in pipeline order:
 - :mod:`placement.problem`, :mod:`placement.optimize`, :mod:`placement.runs` — objective (2),
   NSGA-II with checkpoint/resume, runs on disk.
 - :mod:`placement.select`, :mod:`placement.pipeline`, :mod:`placement.cli` — fronts, picking a
-  design by sensor count, design files (:mod:`placement.design`); ``python -m placement``.
+  design by sensor count, design files (:mod:`envs.design`); ``python -m placement``.
 - :mod:`placement.baselines` — [P] Fig. 5 designs on our robot; :mod:`placement.plotting`.
 """
 

@@ -23,11 +23,11 @@ from collections.abc import Sequence
 import numpy as np
 from numpy.typing import NDArray
 
+from envs.design import Design, SensorMount
 from envs.geometry import matrix_to_quaternion
 from envs.robot import Robot
 from placement.config import PlacementConfig
 from placement.coverage import CoverageModel, CoverageResult, Mount
-from placement.design import Design, SensorMount
 from placement.handmade import optical_rotation
 from placement.tasks import Task
 

@@ -15,11 +15,11 @@ from pathlib import Path
 
 import numpy as np
 
+from envs.cli_types import existing_file, non_negative_int, positive_int
+from envs.design import save_design
+from envs.result_files import results_dir, save_figure
 from envs.robot import POSTURES
-from experiments.cli_types import existing_file, non_negative_int, positive_int
-from experiments.results import results_dir, save_figure
 from placement.config import load_config
-from placement.design import save_design
 from placement.optimize import RunSettings
 from placement.pipeline import build, design_from_solution
 from placement.plotting import configurations_figure, sensors_figure, world_poses

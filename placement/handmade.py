@@ -20,9 +20,9 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from envs.camera import look_at
+from envs.design import Design, SensorMount, save_design
 from envs.geometry import matrix_to_quaternion
 from envs.robot import POSTURES, Robot
-from placement.design import Design, SensorMount, save_design
 
 MOUNT_CLEARANCE = 0.01  # m between the link's bounding box and the optical centre
 WORLD_UP = np.array([0.0, 0.0, 1.0])

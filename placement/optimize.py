@@ -25,7 +25,7 @@ from pymoo.termination import get_termination
 from tqdm import tqdm
 
 from envs.atomic_files import write_bytes_atomic
-from experiments.provenance import json_values
+from envs.provenance import json_values
 
 
 @dataclass(frozen=True)

@@ -13,12 +13,12 @@ import numpy as np
 from numpy.typing import NDArray
 
 from envs.camera import DepthCameraIntrinsics
+from envs.design import Design, SensorMount
 from envs.geometry import matrix_to_quaternion
 from envs.robot import Robot
 from placement.candidates import Candidate, generate_candidates
 from placement.config import PlacementConfig
 from placement.coverage import CoverageModel, Mount
-from placement.design import Design, SensorMount
 from placement.problem import PlacementProblem
 from placement.symmetry import SymmetryMap, build_symmetry, identity_map, sensor_rotation
 from placement.tasks import Task, load_task

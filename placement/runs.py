@@ -15,8 +15,8 @@ from typing import Any
 import numpy as np
 
 from envs.atomic_files import write_bytes_atomic
-from experiments.provenance import PLACEMENT_CODE, code_version
-from experiments.results import write_csv, write_text
+from envs.provenance import PLACEMENT_CODE, code_version
+from envs.result_files import write_csv, write_text
 from placement.config import PlacementConfig, load_config
 from placement.optimize import RunResult, RunSettings, run_nsga2
 from placement.pipeline import Pipeline, build

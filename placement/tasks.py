@@ -25,8 +25,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from envs.result_files import write_text
 from envs.robot import Robot
-from experiments.results import write_text
 from placement.config import EndEffector
 
 SCHEMA_VERSION = 1

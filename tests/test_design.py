@@ -8,6 +8,7 @@ import json
 import numpy as np
 import pytest
 
+from envs.design import Design, load_design, save_design
 from envs.raycast import RayScene
 from envs.rig import CameraRig, default_design_path
 from envs.robot import Robot
@@ -15,7 +16,6 @@ from envs.scenes import load_scene
 from placement.baselines import evaluate_designs
 from placement.candidates import generate_candidates
 from placement.config import load_config
-from placement.design import Design, load_design, save_design
 from placement.handmade import handmade_design, optical_rotation
 from placement.tasks import load_task
 

@@ -9,10 +9,10 @@ from pathlib import Path
 
 import pytest
 
+from envs.design import load_design, save_design
 from envs.rig import default_design_path
 from experiments.designs_mapping import conditions, design_files
 from experiments.harness import AgentSpec, RunSpec
-from placement.design import load_design, save_design
 
 BAD_ARGS = [
     ("compare_schedulers", ["--seeds", "0"], "--seeds"),

@@ -8,12 +8,12 @@ import numpy as np
 import pytest
 
 from envs.camera import DepthCameraIntrinsics
+from envs.design import load_design, save_design
 from envs.raycast import RayScene
 from envs.robot import POSTURES, Robot
 from placement.baselines import BASELINES, baseline_design
 from placement.candidates import generate_candidates, sensor_spacing
 from placement.config import DEFAULT_CONFIG_PATH, CandidateConfig, ManualCandidate, load_config
-from placement.design import load_design, save_design
 from placement.motion import sole_offsets, solve_limb
 from placement.tasks import effector_points, load_task, moving_effectors
 

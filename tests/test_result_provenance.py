@@ -7,6 +7,7 @@ from pathlib import Path
 
 import pytest
 
+import agents.episodes as episodes_module
 import experiments.harness as harness
 from experiments.harness import AgentSpec, RunSpec, run_all
 from experiments.provenance import ROOT, SCHEDULING_CODE, code_files, code_version
@@ -61,7 +62,7 @@ def test_other_settings_or_code_are_rerun(
     run_all([_spec(2, "kriegel", n_sampled_cameras=3)], tmp_path, progress=False)
     run_all([_spec(2, "kriegel", n_sampled_cameras=4)], tmp_path, progress=False)
     assert len(episodes) == 2
-    monkeypatch.setattr(harness, "code_version", lambda: "an edited tree")
+    monkeypatch.setattr(episodes_module, "code_version", lambda: "an edited tree")
     run_all([_spec(2, "kriegel", n_sampled_cameras=4)], tmp_path, progress=False)
     assert len(episodes) == 3
 

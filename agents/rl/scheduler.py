@@ -1,7 +1,8 @@
 """``RLPolicyScheduler``: a trained RL model as a :class:`~agents.base.Scheduler`.
 
-It lets the evaluation harness (``experiments.harness``) run RL agents with the same seeds and
-metrics as the other schedulers. Registered as ``"rl"`` in :data:`agents.SCHEDULERS`;
+It lets the evaluation harness (:mod:`agents.episodes`, :mod:`experiments.harness`) run RL agents
+with the same seeds and metrics as the other schedulers. Registered as ``"rl"`` in
+:data:`agents.SCHEDULERS`;
 ``AgentSpec("ppo", "rl", {"model": "results/train_rl/ppo_LadderScan_seed0"})`` evaluates a run,
 and ``--agents rl`` in ``experiments.compare_schedulers`` uses the shipped LadderScan PPO model
 (on that experiment's environment settings: a model evaluated on settings other than those it

@@ -29,12 +29,12 @@ import trimesh
 from numpy.typing import ArrayLike, NDArray
 
 from envs.camera import DepthCameraIntrinsics, DepthFrame
+from envs.design import load_design
 from envs.occupancy import InsertionResult, OccupancyMap
 from envs.raycast import RayHits, RayScene
 from envs.rig import CameraRig, default_design_path
 from envs.scenes import Scene, load_scene
 from envs.sensor_model import SensorModel
-from placement.design import load_design
 
 OBJECT_SURFACE_SAMPLES = 4000
 

@@ -15,7 +15,7 @@ from typing import Any
 
 from stable_baselines3.common.logger import HumanOutputFormat, KVWriter, Logger
 
-from experiments.results import write_csv
+from envs.result_files import write_csv
 
 STEP_COLUMN = "timesteps"
 

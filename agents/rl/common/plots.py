@@ -13,7 +13,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from agents.rl.common.logs import read_table
-from experiments.results import save_figure
+from envs.result_files import save_figure
 
 
 def _column(rows: list[dict[str, str]], key: str) -> np.ndarray:

@@ -33,8 +33,8 @@ from agents.rl.common.logs import make_logger, truncate_table
 from agents.rl.common.plots import plot_training
 from agents.rl.common.policy import CONFIG_FILE, MODEL_FILE, NORMALISER_FILE, ActingPolicy
 from envs.atomic_files import atomic_path
+from envs.result_files import write_text
 from envs.scheduling.config import resolve_config
-from experiments.results import write_text
 
 ACTIVATION_FUNCTIONS = {
     "tanh": th.nn.Tanh,
@@ -133,8 +133,8 @@ def _atomic_model_save(model: BaseAlgorithm, venv: VecEnv, folder: Path) -> None
 
 
 def _evaluator(config: TrainingConfig) -> Any:
+    from agents.episodes import AgentSpec, RunSpec, run_episode
     from agents.rl.scheduler import RLPolicyScheduler
-    from experiments.harness import AgentSpec, RunSpec, run_episode
 
     seeds = range(config.eval_seed, config.eval_seed + config.n_eval_episodes)
     spec = ALGORITHMS[config.algo]
@@ -154,7 +154,7 @@ def _evaluator(config: TrainingConfig) -> Any:
 
 def _reference(config: TrainingConfig, run_dir: Path) -> None:
     """Evaluate the reference schedulers once on the evaluation seeds (``reference.json``)."""
-    from experiments.harness import AgentSpec, RunSpec, run_episode
+    from agents.episodes import AgentSpec, RunSpec, run_episode
 
     path = run_dir / "reference.json"
     if path.exists() or not config.reference_agents or not config.eval_freq:
