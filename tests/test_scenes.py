@@ -23,7 +23,11 @@ GOOD = {
             "label": "valve",
         },
     ],
-    "robot": {"base_position": [0.0, 0.0, 0.4], "posture": "stand"},
+    "robot": {
+        "base_position": [0.0, 0.0, 0.4],
+        "base_quaternion": [0, 0, 0, 1],
+        "posture": "stand",
+    },
 }
 
 
@@ -84,13 +88,14 @@ def test_unknown_scene_name_lists_the_shipped_ones() -> None:
 
 @pytest.mark.parametrize("yaw", [np.pi / 2, -0.7, 3.0])
 def test_a_yawed_base_turns_the_trunk_about_world_z(yaw: float) -> None:
-    """Configuration.base_quaternion is a yaw about world z: the posed robot's trunk x axis
-    points at (cos ψ, sin ψ, 0) (every shipped scene uses ψ = 0, so this is its only check)."""
+    """A legacy yaw's quaternion turns about world z: the posed robot's trunk x axis points at
+    (cos ψ, sin ψ, 0) (every shipped scene uses ψ = 0, so this is its only check)."""
     from envs.geometry import quaternion_to_matrix
     from envs.robot import Robot
     from envs.scenes.trajectory import Configuration
+    from envs.scenes.validation import yaw_quaternion
 
-    c = Configuration(np.array([0.5, -1.0, 0.4]), yaw, np.zeros(28))
+    c = Configuration(np.array([0.5, -1.0, 0.4]), yaw_quaternion(yaw), np.zeros(28))
     np.testing.assert_allclose(
         quaternion_to_matrix(c.base_quaternion)[:, 0], [np.cos(yaw), np.sin(yaw), 0.0], atol=1e-12
     )

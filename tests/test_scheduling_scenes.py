@@ -22,7 +22,7 @@ def test_trajectory_interpolates_and_wraps() -> None:
         ("a", "b"),
         np.array([0.0, 1.0, 2.0]),
         np.array([[0.0, 0, 0], [1.0, 0, 0], [1.0, 2.0, 0]]),
-        np.array([0.0, 0.5, 1.0]),
+        np.array([[0.0, 0, 0, 1]] * 3),
         np.array([[0.0, 0.0], [1.0, -1.0], [0.0, 0.0]]),
         cyclic=True,
     )
@@ -47,7 +47,7 @@ def test_shipped_scene_files_match_the_generator() -> None:
     ("mutate", "message"),
     [
         (lambda t: t["keyframes"][1].update(time=-1.0), "strictly increase"),
-        (lambda t: t["keyframes"][0].pop("base_yaw"), r"keyframes\[0\]: missing field 'base_yaw'"),
+        (lambda t: t["keyframes"][0].pop("base_quaternion"), r"keyframes\[0\]: give exactly one"),
         (lambda t: t["keyframes"][2].update(joint_angles=[0.0]), "joint_angles"),
         (lambda t: t.update(cyclic="yes"), "cyclic"),
         # A repeated joint name used to load and silently keep only its last column.

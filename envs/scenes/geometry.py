@@ -8,12 +8,13 @@ A scene file is a JSON object; its ``"geometry"`` list holds primitives in the w
     {"kind": "cylinder", "radius": r, "height": h, "position": [x, y, z], "label": "valve"}
 
 A cylinder's axis is its local z axis; ``rpy`` is optional (default zero) and ``label`` names
-the object so metrics can ask about it (e.g. when the valve was first seen).
+the object so metrics can ask about it (e.g. when the valve was first seen). Any other key is an
+error (a cylinder has no ``size``, a box no ``radius``).
 """
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -22,36 +23,15 @@ import trimesh
 from numpy.typing import NDArray
 from scipy.spatial.transform import Rotation
 
+from envs.scenes.validation import check_keys, positive, require_object, vector
+
 PRIMITIVE_KINDS = ("box", "cylinder")
+# Fields each kind accepts (any other key is an error naming its path).
+PRIMITIVE_KEYS = {
+    "box": ("kind", "size", "position", "rpy", "label"),
+    "cylinder": ("kind", "radius", "height", "position", "rpy", "label"),
+}
 CYLINDER_SECTIONS = 32
-
-
-def _vector(entry: Mapping[str, Any], key: str, where: str, default: Sequence[float] | None = None):
-    if key not in entry:
-        if default is None:
-            raise ValueError(f"{where}: missing field '{key}'")
-        return np.asarray(default, dtype=np.float64)
-    try:
-        value = np.asarray(entry[key], dtype=np.float64)
-    except (TypeError, ValueError) as exc:
-        raise ValueError(f"{where}.{key} must be a list of 3 numbers, got {entry[key]!r}") from exc
-    if value.shape != (3,) or not np.all(np.isfinite(value)):
-        raise ValueError(f"{where}.{key} must be a list of 3 finite numbers, got {entry[key]!r}")
-    return value
-
-
-def _positive(entry: Mapping[str, Any], key: str, where: str) -> float:
-    if key not in entry:
-        raise ValueError(f"{where}: missing field '{key}'")
-    value = entry[key]
-    # ``not value > 0`` alone lets JSON's Infinity through, and an infinite cylinder has no mesh.
-    if (
-        isinstance(value, bool)
-        or not isinstance(value, int | float)
-        or not 0 < value < float("inf")
-    ):
-        raise ValueError(f"{where}.{key} must be a positive finite number of metres, got {value!r}")
-    return float(value)
 
 
 @dataclass(frozen=True)
@@ -73,25 +53,25 @@ class Primitive:
     label: str
 
     @classmethod
-    def from_dict(cls, entry: Mapping[str, Any], where: str) -> Primitive:
+    def from_dict(cls, entry: Any, where: str) -> Primitive:
         """Validated primitive from a scene-file entry; errors name ``where`` and the field."""
-        if not isinstance(entry, Mapping):
-            raise ValueError(f"{where} must be an object, got {type(entry).__name__}")
+        entry = require_object(entry, where)
         kind = entry.get("kind")
         if kind not in PRIMITIVE_KINDS:
             raise ValueError(f"{where}.kind must be one of {PRIMITIVE_KINDS}, got {kind!r}")
+        check_keys(entry, PRIMITIVE_KEYS[kind], where, required=("position",))
         if kind == "box":
-            size = _vector(entry, "size", where)
+            size = vector(entry, "size", where, 3)
             if not np.all(size > 0):
                 raise ValueError(f"{where}.size must be positive, got {entry['size']!r}")
             dimensions = tuple(float(s) for s in size)
         else:
-            dimensions = (_positive(entry, "radius", where), _positive(entry, "height", where))
+            dimensions = (positive(entry, "radius", where), positive(entry, "height", where))
         label = entry.get("label", kind)
         if not isinstance(label, str) or not label:
             raise ValueError(f"{where}.label must be a non-empty string, got {label!r}")
-        position = _vector(entry, "position", where)
-        rpy = _vector(entry, "rpy", where, default=(0.0, 0.0, 0.0))
+        position = vector(entry, "position", where, 3)
+        rpy = vector(entry, "rpy", where, 3, default=(0.0, 0.0, 0.0))
         return cls(kind, dimensions, tuple(position), tuple(rpy), label)
 
     def to_dict(self) -> dict[str, Any]:

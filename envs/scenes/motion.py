@@ -19,6 +19,7 @@ from envs.scenes.trajectory import Configuration, Trajectory, trajectory_from_sa
 JOINT_NAMES = tuple(f"{limb}_{joint}" for limb in LIMBS for joint in JOINTS)
 # Gait phase offsets: legs lift one at a time in the order of a statically stable crawl.
 CRAWL_PHASES = {"FR": 0.0, "RL": 0.25, "FL": 0.5, "RR": 0.75}
+LEVEL = np.array([0.0, 0.0, 0.0, 1.0])  # base quaternion (x, y, z, w) of both motions: no turn
 
 
 def _offset_angles(posture: str, offsets_deg: Mapping[str, Mapping[str, float]]) -> np.ndarray:
@@ -74,7 +75,7 @@ class LegWave:
         for t in times:
             lift = 0.5 * (1.0 - np.cos(2.0 * np.pi * t / self.period))
             offsets = {self.limb: {j: lift * d for j, d in self.lifted_deg}}
-            configurations.append(Configuration(base, 0.0, _offset_angles(self.posture, offsets)))
+            configurations.append(Configuration(base, LEVEL, _offset_angles(self.posture, offsets)))
         return trajectory_from_samples(JOINT_NAMES, times, configurations, cyclic=True)
 
 
@@ -129,7 +130,7 @@ class CrawlGait:
             offsets = {limb: self._leg_offsets(limb, t) for limb in LIMBS}
             configurations.append(
                 Configuration(
-                    np.array([x, self.start[1], z]), 0.0, _offset_angles(self.posture, offsets)
+                    np.array([x, self.start[1], z]), LEVEL, _offset_angles(self.posture, offsets)
                 )
             )
         return trajectory_from_samples(JOINT_NAMES, times, configurations, cyclic=False)

@@ -7,14 +7,16 @@ A scene file holds::
       "name": "demo_stairs",
       "description": "...",
       "geometry": [...primitives, see envs.scenes.geometry...],
-      "robot": {"base_position": [x, y, z], "base_yaw": 0.0, "posture": "stand"},
+      "robot": {"base_position": [x, y, z], "base_quaternion": [0, 0, 0, 1], "posture": "stand"},
       "trajectory": {...see envs.scenes.trajectory...},
       "object_of_interest": "valve"
     }
 
 A scene gives either ``robot`` (a static placement; ``posture`` names one of the shipped robot's
 :data:`envs.robot.POSTURES` or maps joint names to angles in radians) or ``trajectory`` (the
-robot's motion over the episode). ``object_of_interest`` optionally names a geometry label whose
+robot's motion over the episode). The robot's orientation is ``base_quaternion`` (x, y, z, w; unit
+norm) or the legacy ``base_yaw`` (radians about world z), exactly one of them. Unknown keys are
+errors naming their path. ``object_of_interest`` optionally names a geometry label whose
 first observation is reported. Shipped scenes live next to this module and are found by name;
 any other path to a JSON file works too.
 """
@@ -36,32 +38,47 @@ from envs.json_files import read_validated
 from envs.robot import POSTURES, Robot
 from envs.scenes.geometry import Primitive, parse_geometry, scene_mesh
 from envs.scenes.trajectory import Configuration, Trajectory
+from envs.scenes.validation import (
+    base_orientation,
+    check_keys,
+    is_number,
+    require_object,
+    vector,
+)
 
 SCHEMA_VERSION = 1
+SCENE_KEYS = (
+    "schema_version",
+    "name",
+    "description",
+    "geometry",
+    "robot",
+    "trajectory",
+    "object_of_interest",
+)
+ROBOT_KEYS = ("base_position", "base_quaternion", "base_yaw", "posture")
 
 
 @dataclass(frozen=True)
 class RobotPlacement:
-    """Static base pose and joint angles of the robot (world frame; metres, radians)."""
+    """Static base pose and joint angles of the robot (world frame; metres, radians).
+
+    Attributes:
+        base_position: (3,) base origin, metres.
+        base_quaternion: (4,) unit (x, y, z, w) rotation of the base frame into the world frame.
+        joint_angles: joint name -> angle, radians.
+    """
 
     base_position: tuple[float, float, float]
-    base_yaw: float
+    base_quaternion: tuple[float, float, float, float]
     joint_angles: Mapping[str, float]
 
     @classmethod
     def from_dict(cls, entry: Any, where: str = "robot") -> RobotPlacement:
-        if not isinstance(entry, Mapping):
-            raise ValueError(f"{where} must be an object")
-        try:
-            position = np.asarray(entry.get("base_position"), dtype=np.float64)
-        except (TypeError, ValueError):
-            position = np.empty(0)
-        if position.shape != (3,) or not np.all(np.isfinite(position)):
-            got = entry.get("base_position")
-            raise ValueError(f"{where}.base_position must be 3 finite numbers, got {got!r}")
-        yaw = entry.get("base_yaw", 0.0)
-        if isinstance(yaw, bool) or not isinstance(yaw, int | float) or not np.isfinite(yaw):
-            raise ValueError(f"{where}.base_yaw must be a finite number of radians, got {yaw!r}")
+        entry = require_object(entry, where)
+        check_keys(entry, ROBOT_KEYS, where, required=("base_position",))
+        position = vector(entry, "base_position", where, 3)
+        quaternion = base_orientation(entry, where)
         posture = entry.get("posture", "stand")
         if isinstance(posture, str):
             if posture not in POSTURES:
@@ -74,11 +91,7 @@ class RobotPlacement:
             angles = {}
             for joint, value in posture.items():
                 # float() would raise TypeError on null and accept NaN; name the field instead.
-                if (
-                    isinstance(value, bool)
-                    or not isinstance(value, int | float)
-                    or not np.isfinite(value)
-                ):
+                if not is_number(value):
                     raise ValueError(
                         f"{where}.posture[{joint!r}] must be a finite number of radians, "
                         f"got {value!r}"
@@ -86,18 +99,17 @@ class RobotPlacement:
                 angles[str(joint)] = float(value)
         else:
             raise ValueError(f"{where}.posture must be a posture name or a joint-angle map")
-        return cls(tuple(float(v) for v in position), float(yaw), angles)
+        return cls(tuple(float(v) for v in position), tuple(float(v) for v in quaternion), angles)
 
     def trajectory(self) -> Trajectory:
         """This placement as a one-keyframe trajectory."""
         names = tuple(self.joint_angles)
-        return Trajectory(
+        return Trajectory.from_arrays(
             names,
-            np.zeros(1),
-            np.asarray([self.base_position]),
-            np.array([self.base_yaw]),
-            np.asarray([[self.joint_angles[n] for n in names]]),
-            cyclic=False,
+            [0.0],
+            [self.base_position],
+            [self.base_quaternion],
+            [[self.joint_angles[n] for n in names]],
         )
 
 
@@ -137,32 +149,32 @@ class Scene:
         robot.set_configuration(c.base_position, c.base_quaternion, joints)
 
     @classmethod
-    def from_dict(cls, data: Any) -> Scene:
-        if not isinstance(data, Mapping):
-            raise ValueError("a scene must be a JSON object")
-        if data.get("schema_version") != SCHEMA_VERSION:
+    def from_dict(cls, data: Any, where: str = "scene") -> Scene:
+        """Validated scene; errors name the field's path (``scene.trajectory.keyframes[3]...``)."""
+        data = require_object(data, where)
+        check_keys(data, SCENE_KEYS, where, required=("schema_version", "name", "geometry"))
+        if data["schema_version"] != SCHEMA_VERSION:
             raise ValueError(
-                f"schema_version must be {SCHEMA_VERSION}, got {data.get('schema_version')!r}"
+                f"{where}.schema_version must be {SCHEMA_VERSION}, got {data['schema_version']!r}"
             )
-        name = data.get("name")
+        name = data["name"]
         if not isinstance(name, str) or not name:
-            raise ValueError(f"name must be a non-empty string, got {name!r}")
+            raise ValueError(f"{where}.name must be a non-empty string, got {name!r}")
+        description = data.get("description", "")
+        if not isinstance(description, str):
+            raise ValueError(f"{where}.description must be a string, got {description!r}")
         if ("robot" in data) == ("trajectory" in data):
-            raise ValueError("a scene needs exactly one of the fields 'robot' and 'trajectory'")
+            raise ValueError(f"{where} needs exactly one of the fields 'robot' and 'trajectory'")
         if "trajectory" in data:
-            trajectory = Trajectory.from_dict(data["trajectory"])
+            trajectory = Trajectory.from_dict(data["trajectory"], f"{where}.trajectory")
         else:
-            trajectory = RobotPlacement.from_dict(data["robot"]).trajectory()
-        scene = cls(
-            name=name,
-            description=str(data.get("description", "")),
-            primitives=parse_geometry(data.get("geometry")),
-            trajectory=trajectory,
-            object_of_interest=data.get("object_of_interest"),
-        )
-        if scene.object_of_interest is not None and scene.object_of_interest not in scene.labels():
+            trajectory = RobotPlacement.from_dict(data["robot"], f"{where}.robot").trajectory()
+        primitives = parse_geometry(data["geometry"], f"{where}.geometry")
+        scene = cls(name, description, primitives, trajectory, data.get("object_of_interest"))
+        label = scene.object_of_interest
+        if label is not None and label not in scene.labels():
             raise ValueError(
-                f"object_of_interest {scene.object_of_interest!r} is not a geometry label; "
+                f"{where}.object_of_interest {label!r} is not a geometry label; "
                 f"labels: {scene.labels()}"
             )
         return scene
