@@ -14,6 +14,7 @@ import json
 import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
+from functools import cached_property
 from pathlib import Path
 from typing import Any
 
@@ -25,6 +26,7 @@ from agents import make_scheduler
 from agents.base import Scheduler
 from envs.design import load_design
 from envs.provenance import code_version, json_values
+from envs.scenes import read_scene
 
 
 @dataclass(frozen=True)
@@ -41,25 +43,46 @@ class AgentSpec:
 
 @dataclass(frozen=True)
 class RunSpec:
-    """One episode: agent × environment id × seed, with environment overrides."""
+    """One episode: agent × environment id × seed, with environment overrides.
+
+    A ``scene`` override (a scene file or shipped scene name) is read once per spec: the run is
+    labelled by the scene's own ``name`` and recorded by its file's content digest.
+    """
 
     agent: AgentSpec
     env_id: str
     seed: int
     env_kwargs: Mapping[str, Any] = field(default_factory=dict)
 
+    @cached_property
+    def _scene_file(self) -> tuple[str, str] | None:
+        """(name, content digest) of the ``scene`` override; None without one."""
+        if self.env_kwargs.get("scene") is None:
+            return None
+        scene, digest = read_scene(self.env_kwargs["scene"])
+        return scene.name, digest
+
+    @property
+    def scene(self) -> str:
+        """What tables call the scene: its own ``name`` when the spec gives a scene, else the
+        environment id's (``LadderScan-v0`` of ``ManySensor/LadderScan-v0``)."""
+        scene_file = self._scene_file
+        return self.env_id.split("/")[-1] if scene_file is None else scene_file[0]
+
     @property
     def key(self) -> str:
-        scene = self.env_id.split("/")[-1]
-        return f"{self.agent.label}__{scene}__seed{self.seed}"
+        return f"{self.agent.label}__{self.scene}__seed{self.seed}"
 
     def provenance(self) -> dict[str, Any]:
         """What a stored run must match to be reused: the full specification (JSON values)
-        and the code version. A design file is recorded by its contents, not its path, so an
-        edited file is rerun and a moved checkout (or results folder) reuses its runs."""
+        and the code version. Design and scene files are recorded by their contents, not their
+        paths, so an edited file is rerun (a file that no longer loads is an error) and a moved
+        checkout (or results folder) reuses its runs."""
         env_kwargs = dict(self.env_kwargs)
         if env_kwargs.get("design") is not None:
             env_kwargs["design"] = design_digest(env_kwargs["design"])
+        if self._scene_file is not None:
+            env_kwargs["scene"] = self._scene_file[1]
         spec = {
             "scheduler": self.agent.scheduler,
             "settings": dict(self.agent.settings),
@@ -80,10 +103,11 @@ def design_digest(path: str | Path) -> str:
 
 @dataclass
 class RunResult:
-    """Metrics and per-step curves of one episode."""
+    """Metrics and per-step curves of one episode (``scene``: :attr:`RunSpec.scene`)."""
 
     agent: str
     env_id: str
+    scene: str
     seed: int
     ig_per_step: float
     entropy_reduction_per_step: float
@@ -130,6 +154,7 @@ def run_episode(spec: RunSpec, agent_factory: Callable[[], Scheduler] | None = N
     return RunResult(
         agent=spec.agent.label,
         env_id=spec.env_id,
+        scene=spec.scene,
         seed=spec.seed,
         ig_per_step=summary["ig_per_step"],
         entropy_reduction_per_step=initial_entropy - summary["ig_per_step"],

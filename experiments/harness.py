@@ -3,8 +3,9 @@
 Each run is one episode of one scheduler on one environment id with one seed; its result (the
 paper's metrics and per-step curves) is written atomically to ``<out>/runs/<key>.json`` with
 the specification and code version that made it, so an interrupted sweep resumes where it
-stopped, a stored run is reused only for the same agent settings, environment overrides and
-code (:func:`experiments.provenance.code_version`), and runs can be fanned out over a Ray
+stopped, a stored run is reused only for the same agent settings, environment overrides, design
+and scene file contents (content digests, not paths) and code
+(:func:`experiments.provenance.code_version`), and runs can be fanned out over a Ray
 cluster (``backend="ray"``). The same seeds give identical results.
 
 Metrics per run: IG/S (mean map entropy per step, bits; lower is better), the entropy reduction
@@ -51,12 +52,26 @@ def _stored(path: Path, provenance: dict[str, Any]) -> RunResult | None:
     return RunResult(**stored["result"])
 
 
+def _differences(a: dict[str, Any], b: dict[str, Any], prefix: str = "") -> str:
+    """Comma-separated dotted paths of the entries where two provenance records differ."""
+    paths = []
+    for key in sorted(set(a) | set(b)):
+        x, y = a.get(key), b.get(key)
+        if isinstance(x, dict) and isinstance(y, dict):
+            paths.append(_differences(x, y, f"{prefix}{key}."))
+        elif x != y:
+            paths.append(f"{prefix}{key} ({x!r} vs {y!r})")
+    return ", ".join(p for p in paths if p)
+
+
 def load_runs(out: Path) -> list[RunResult]:
     """Every run stored under ``out/runs`` (sorted by key), whatever made it, files from before
     runs carried their provenance included: for analysis of a finished sweep; :func:`run_all`
     is what checks that stored runs match their specs."""
     records = [json.loads(path.read_text()) for path in sorted((out / "runs").glob("*.json"))]
-    return [RunResult(**record.get("result", record)) for record in records]
+    results = [record.get("result", record) for record in records]
+    # Runs stored before results named their scene ran a registered environment's own scene.
+    return [RunResult(**{"scene": r["env_id"].split("/")[-1], **r}) for r in results]
 
 
 def run_all(
@@ -71,8 +86,13 @@ def run_all(
     provenance: dict[str, dict[str, Any]] = {}  # by key
     for spec in specs:
         record = spec.provenance()
-        if provenance.setdefault(spec.key, record) != record:
-            raise ValueError(f"two different runs share the key {spec.key!r}: relabel an agent")
+        known = provenance.setdefault(spec.key, record)
+        if known != record:
+            raise ValueError(
+                f"two different runs share the key {spec.key!r} (agent label, scene name, seed); "
+                f"they differ in {_differences(known, record)}: give the agents distinct labels "
+                "or the scene files distinct 'name's"
+            )
     runs_dir = out / "runs"
     paths = [runs_dir / f"{s.key}.json" for s in specs]
     found = [_stored(path, provenance[s.key]) for path, s in zip(paths, specs, strict=True)]
@@ -106,13 +126,13 @@ def run_all(
 
 
 def summarise(results: Iterable[RunResult]) -> list[dict[str, Any]]:
-    """Mean ± std over seeds per (agent, env id), in first-seen order."""
+    """Mean ± std over seeds per (agent, scene), in first-seen order."""
     groups: dict[tuple[str, str], list[RunResult]] = {}
     for r in results:
-        groups.setdefault((r.agent, r.env_id), []).append(r)
+        groups.setdefault((r.agent, r.scene), []).append(r)
     rows = []
-    for (agent, env_id), runs in groups.items():
-        row: dict[str, Any] = {"agent": agent, "scene": env_id.split("/")[-1], "seeds": len(runs)}
+    for (agent, scene), runs in groups.items():
+        row: dict[str, Any] = {"agent": agent, "scene": scene, "seeds": len(runs)}
         for metric in (
             "ig_per_step",
             "entropy_reduction_per_step",

@@ -119,9 +119,7 @@ def run_conditions(
 
 def runs_of(results: Sequence[RunResult], row: Mapping[str, Any]) -> list[RunResult]:
     """The runs a summary row aggregates (same agent label and scene)."""
-    return [
-        r for r in results if r.agent == row["agent"] and r.env_id.split("/")[-1] == row["scene"]
-    ]
+    return [r for r in results if r.agent == row["agent"] and r.scene == row["scene"]]
 
 
 def write_report(

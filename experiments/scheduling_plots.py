@@ -33,14 +33,14 @@ def plot_curves(
     amounts in their first step, e.g. different K_max); those curves are drawn as steps,
     since the map changes only when a step completes.
     """
-    scenes = list(dict.fromkeys(r.env_id for r in results))
+    scenes = list(dict.fromkeys(r.scene for r in results))
     agents = list(dict.fromkeys(r.agent for r in results))
     figure, axes = plt.subplots(
         2, len(scenes), figsize=(5 * len(scenes), 7), squeeze=False, layout="constrained"
     )
-    for col, env_id in enumerate(scenes):
+    for col, scene in enumerate(scenes):
         for agent in agents:
-            runs = [r for r in results if r.env_id == env_id and r.agent == agent]
+            runs = [r for r in results if r.scene == scene and r.agent == agent]
             if not runs:
                 continue
             start = 0 if from_start else 1  # x of the first point: step 0 / t = 0, or step 1
@@ -58,7 +58,7 @@ def plot_curves(
                 axes[row, col].fill_between(
                     x, mean - std, mean + std, alpha=0.2, step="post" if from_start else None
                 )
-        axes[0, col].set_title(env_id.split("/")[-1])
+        axes[0, col].set_title(scene)
         since = "the start" if from_start else "step 1"
         axes[0, col].set_ylabel(f"entropy reduction since {since} [bits]")
         axes[1, col].set_ylabel("surface voxels SC_t")
@@ -79,7 +79,7 @@ def curve_rows(results: Sequence[RunResult]) -> list[dict[str, Any]]:
     return [
         {
             "agent": r.agent,
-            "scene": r.env_id.split("/")[-1],
+            "scene": r.scene,
             "seed": r.seed,
             "step": t + 1,
             "sim_time": r.sim_time[t],

@@ -16,6 +16,7 @@ def _run(agent="a", env_id="ManySensor/LadderScan-v0", cameras=((0,), (0,), (1,)
     return RunResult(
         agent=agent,
         env_id=env_id,
+        scene=env_id.split("/")[-1],
         seed=0,
         ig_per_step=sum(entropy) / 3,
         entropy_reduction_per_step=100.0 - sum(entropy) / 3,

@@ -1,5 +1,19 @@
-"""Scene files (static geometry + robot placement) and their loader."""
+"""Scene files (static geometry + robot placement or motion) and their loader."""
 
-from envs.scenes.scene import RobotPlacement, Scene, load_scene, shipped_scene_names
+from envs.scenes.scene import (
+    RobotPlacement,
+    Scene,
+    load_scene,
+    read_scene,
+    scene_path,
+    shipped_scene_names,
+)
 
-__all__ = ["RobotPlacement", "Scene", "load_scene", "shipped_scene_names"]
+__all__ = [
+    "RobotPlacement",
+    "Scene",
+    "load_scene",
+    "read_scene",
+    "scene_path",
+    "shipped_scene_names",
+]

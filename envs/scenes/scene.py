@@ -23,7 +23,9 @@ any other path to a JSON file works too.
 
 from __future__ import annotations
 
+import hashlib
 import importlib.resources
+import json
 import os
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -198,12 +200,32 @@ def shipped_scene_names() -> tuple[str, ...]:
     return tuple(sorted(p.name[:-5] for p in folder.iterdir() if p.name.endswith(".json")))
 
 
+def scene_path(name_or_path: str | os.PathLike[str]) -> Path:
+    """The file of a shipped scene name, or ``name_or_path`` itself if it ends in ``.json``."""
+    candidate = Path(name_or_path)
+    if candidate.suffix == ".json":
+        return candidate
+    names = shipped_scene_names()
+    if str(name_or_path) not in names:
+        raise ValueError(f"unknown scene {str(name_or_path)!r}; shipped scenes: {names}")
+    return Path(str(importlib.resources.files("envs.scenes") / f"{name_or_path}.json"))
+
+
+def read_scene(name_or_path: str | os.PathLike[str]) -> tuple[Scene, str]:
+    """A scene (see :func:`load_scene`) and the ``sha256:<hex>`` digest of its file's content.
+
+    The digest is of the file's JSON values (key order and formatting do not count, every
+    value does), read in the same pass as the scene, so stored results can be keyed by what
+    the file says rather than where it lies: an edited file gets a new digest.
+    """
+
+    def parse(data: Any) -> tuple[Scene, str]:
+        text = json.dumps(data, sort_keys=True, separators=(",", ":"))
+        return Scene.from_dict(data), "sha256:" + hashlib.sha256(text.encode()).hexdigest()
+
+    return read_validated(scene_path(name_or_path), parse)
+
+
 def load_scene(name_or_path: str | os.PathLike[str]) -> Scene:
     """A shipped scene by name, or a scene file by path; errors name the file and field."""
-    candidate = Path(name_or_path)
-    if candidate.suffix != ".json":
-        names = shipped_scene_names()
-        if str(name_or_path) not in names:
-            raise ValueError(f"unknown scene {str(name_or_path)!r}; shipped scenes: {names}")
-        candidate = Path(str(importlib.resources.files("envs.scenes") / f"{name_or_path}.json"))
-    return read_validated(candidate, Scene.from_dict)
+    return read_scene(name_or_path)[0]
