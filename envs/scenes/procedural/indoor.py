@@ -34,13 +34,12 @@ def _then_wave(walk: Trajectory, x: float) -> Trajectory:
     times = np.arange(1, int(round(WAVE_CYCLES * wave.period / 0.05)) + 1) * 0.05
     cycle = wave.trajectory()
     frames = [cycle.at(float(t)) for t in times]
-    return Trajectory(
+    return Trajectory.from_arrays(
         JOINT_NAMES,
         np.concatenate([walk.times, walk.duration + 0.5 + times]),
         np.vstack([walk.base_positions, [c.base_position for c in frames]]),
-        np.concatenate([walk.base_yaws, [c.base_yaw for c in frames]]),
+        np.vstack([walk.base_quaternions, [c.base_quaternion for c in frames]]),
         np.vstack([walk.joint_angles, [c.joint_angles for c in frames]]),
-        cyclic=False,
     )
 
 

@@ -21,7 +21,7 @@ from numpy.typing import NDArray
 from envs.assets.warec_like import POSTURES
 from envs.scenes.geometry import Primitive
 from envs.scenes.motion import JOINT_NAMES, CrawlGait
-from envs.scenes.trajectory import Configuration, Trajectory, trajectory_from_samples
+from envs.scenes.trajectory import Trajectory
 
 SAMPLE_TIME = 0.05  # s between keyframes
 # Half extents (x forward, y left; m) of each posture's footprint, from its collision mesh.
@@ -140,11 +140,12 @@ class PathWalk:
                 poses = np.vstack([poses, poses[-1]])
                 z = np.append(z, z[-1])
                 joints.append(stand)
-        configurations = [
-            Configuration(np.array([x, y, h]), float(yaw), q)
-            for (x, y, yaw), h, q in zip(poses, z, joints, strict=True)
-        ]
-        return trajectory_from_samples(JOINT_NAMES, times, configurations, cyclic=False)
+        yaws = poses[:, 2]
+        quaternions = np.column_stack(
+            [np.zeros(len(yaws)), np.zeros(len(yaws)), np.sin(yaws / 2), np.cos(yaws / 2)]
+        )
+        positions = np.column_stack([poses[:, :2], z])
+        return Trajectory.from_arrays(JOINT_NAMES, times, positions, quaternions, joints)
 
     def _base_heights(self, poses: NDArray[np.float64]) -> NDArray[np.float64]:
         """(T,) base heights for base poses (T, 3) of (x, y, yaw)."""
