@@ -21,6 +21,7 @@ from envs.scenes.procedural import (
     FAMILIES,
     SEEDS_PER_SPLIT,
     draw_scene,
+    generator,
     scene_file,
     scene_seed,
     scene_text,
@@ -64,6 +65,16 @@ def test_scene_cache_is_keyed_by_content(tmp_path: Path, monkeypatch) -> None:  
     easy, hard = scene_file("reveal", "train", 1, 0.0), scene_file("reveal", "train", 1, 1.0)
     assert easy != hard and easy.parent == tmp_path
     assert easy.read_text() != hard.read_text()
+
+    def no_generation(*args: object) -> None:
+        raise AssertionError("a cached scene was generated again")
+
+    # A new process (empty memory cache) finds the file; the sweep does not regenerate.
+    monkeypatch.setattr(generator, "draw_scene", no_generation)
+    monkeypatch.setattr(generator, "_MEMORY", {})
+    assert scene_file("reveal", "train", 1, 0.0) == easy
+    with pytest.raises(AssertionError, match="generated again"):
+        scene_file("reveal", "train", 2, 0.0)
 
 
 @given(st.integers(0, SEEDS_PER_SPLIT - 1), st.integers(0, SEEDS_PER_SPLIT - 1))

@@ -114,13 +114,22 @@ class CollisionChecker:
         self._link_points = points  # per link (P_l, 3), link frame
         self._boxes = np.stack(boxes)  # (L, 2, 3) link-frame bounds
 
+    def _joint_order(self, trajectory: Trajectory) -> NDArray[np.int64]:
+        """Columns of ``trajectory``'s joint angles in the robot's joint order (every robot
+        joint must be in the trajectory), so a pose is set from an array, not a name map."""
+        columns = {name: i for i, name in enumerate(trajectory.joint_names)}
+        missing = [j for j in self.robot.joint_names if j not in columns]
+        if missing:
+            raise ValueError(f"trajectory.joint_names lacks the robot's joints {missing}")
+        return np.array([columns[j] for j in self.robot.joint_names])
+
     def swept_vertices(self, trajectory: Trajectory, times: Sequence[float]) -> NDArray[np.float64]:
         """(T, V, 3) world positions of the robot's collision-mesh vertices at ``times`` (s)."""
         frames = []
+        order = self._joint_order(trajectory)
         for t in times:
             c = trajectory.at(float(t))
-            joints = dict(zip(trajectory.joint_names, c.joint_angles, strict=True))
-            self.robot.set_configuration(c.base_position, c.base_quaternion, joints)
+            self.robot.set_configuration(c.base_position, c.base_quaternion, c.joint_angles[order])
             frames.append(self.robot.collision_vertices())
         return np.stack(frames)
 
@@ -130,14 +139,10 @@ class CollisionChecker:
         """The first collision at any of ``times`` (s), or None if the robot stays clear."""
         bounds = np.array([world_bounds(p) for p in primitives])  # (S, 2, 3)
         centres = np.array([p.position for p in primitives])
-        joint_names = trajectory.joint_names
+        order = self._joint_order(trajectory)
         for t in times:
             c = trajectory.at(float(t))
-            self.robot.set_configuration(
-                c.base_position,
-                c.base_quaternion,
-                dict(zip(joint_names, c.joint_angles, strict=True)),
-            )
+            self.robot.set_configuration(c.base_position, c.base_quaternion, c.joint_angles[order])
             found = self._collision_now(primitives, bounds, centres, float(t))
             if found is not None:
                 return found
@@ -169,15 +174,17 @@ class CollisionChecker:
             & (bounds[None, :, 0] <= (middle + extent + margin)[:, None]),
             axis=2,
         )  # (L, S)
-        for i in np.flatnonzero(near.any(axis=0)):
-            links = np.flatnonzero(near[:, i])
-            points = np.vstack(
-                [self._link_points[k] @ rotations[k].T + positions[k] for k in links]
-            )
-            distance = signed_distances([primitives[i]], points)[0]
-            deepest = int(np.argmin(distance))
-            if -distance[deepest] > margin:
-                sizes = np.cumsum([len(self._link_points[k]) for k in links])
-                link = self._names[links[int(np.searchsorted(sizes, deepest, side="right"))]]
-                return Collision(time, link, int(i), primitives[i].label, float(-distance[deepest]))
+        solids, links = np.flatnonzero(near.any(axis=0)), np.flatnonzero(near.any(axis=1))
+        if not len(solids):
+            return None
+        # Every sample of a link near some solid against every solid near some link: one
+        # vectorised pass (a penetration found outside the broad phase's pairs is still one).
+        points = np.vstack([self._link_points[k] @ rotations[k].T + positions[k] for k in links])
+        distance = signed_distances([primitives[i] for i in solids], points)  # (S', P')
+        s, p = np.unravel_index(int(np.argmin(distance)), distance.shape)
+        if -distance[s, p] > margin:
+            sizes = np.cumsum([len(self._link_points[k]) for k in links])
+            link = self._names[links[int(np.searchsorted(sizes, p, side="right"))]]
+            i = int(solids[s])
+            return Collision(time, link, i, primitives[i].label, float(-distance[s, p]))
         return None
