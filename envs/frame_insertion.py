@@ -14,8 +14,9 @@ else differs.
 Voxels reaching within ``NEAR_DEPTH`` voxels of the image plane cannot be projected; they lie
 within a few voxels of the optical centre, where each ray's first voxels are walked instead.
 
-Grid units: positions are ``(world − grid_origin) / resolution``, so voxel ``(i, j, k)`` is the
-box ``[i, i+1) × [j, j+1) × [k, k+1)``. Camera frame as :mod:`envs.camera` (OpenCV optical).
+Grid units: positions are :func:`envs.voxel_kernels.grid_coordinate` of world positions, so
+voxel ``(i, j, k)`` is the box ``[i, i+1) × [j, j+1) × [k, k+1)``. Camera frame as
+:mod:`envs.camera` (OpenCV optical).
 """
 
 from __future__ import annotations
@@ -33,7 +34,7 @@ from envs.frustum_voxels import (
     apply_hit,
     free_frustum_voxels,
 )
-from envs.voxel_kernels import HIT, UNMARKED, apply_update
+from envs.voxel_kernels import HIT, UNMARKED, apply_update, grid_coordinate
 
 SETTLED = np.uint8(3)  # mark of a near voxel already updated by settle_near
 
@@ -93,6 +94,15 @@ def near_reach(length: float) -> int:
 
 
 @njit(cache=True, inline="always")
+def grid_point(point: np.ndarray, grid_origin: np.ndarray, resolution: float) -> np.ndarray:
+    """(3,) grid units of the world point ``point`` (3,) (m)."""
+    out = np.empty(3)
+    for a in range(3):
+        out[a] = grid_coordinate(point[a], grid_origin[a], resolution)
+    return out
+
+
+@njit(cache=True, inline="always")
 def _voxel_of(start: np.ndarray) -> tuple[int, int, int]:
     """(i, j, k) of the voxel holding ``start`` (3,), grid units."""
     return int(math.floor(start[0])), int(math.floor(start[1])), int(math.floor(start[2]))
@@ -138,7 +148,7 @@ def trace_frame(
     tile = 1 << TILE_SHIFT
     n_tile_rows = tiles.shape[0]
     first_bad = np.full(n_tile_rows, n, np.int64)
-    start = (origin - grid_origin) / resolution
+    start = grid_point(origin, grid_origin, resolution)
     first = _voxel_of(start)
     reach = (near.shape[0] - 1) // 2
     # Each tile row of the image is one task: its points are contiguous and its tiles its own.
@@ -166,7 +176,7 @@ def trace_frame(
             low_y, high_y = min(low_y, points[r, 1]), max(high_y, points[r, 1])
             low_z, high_z = min(low_z, points[r, 2]), max(high_z, points[r, 2])
             for a in range(3):
-                end = (points[r, a] - grid_origin[a]) / resolution
+                end = grid_coordinate(points[r, a], grid_origin[a], resolution)
                 d = end - start[a]
                 segments[p, a] = d
                 length2 += d * d
@@ -214,16 +224,12 @@ def _walk_first_voxels(near, reach, first, start, segment, stop, shape) -> None:
     when it leaves the grid."""
     i, j, k = first
     dx, dy, dz = segment[0], segment[1], segment[2]
-    step_x = abs(1.0 / dx) if dx != 0.0 else np.inf
-    step_y = abs(1.0 / dy) if dy != 0.0 else np.inf
-    step_z = abs(1.0 / dz) if dz != 0.0 else np.inf
-    tx = ty = tz = np.inf
-    if dx != 0.0:
-        tx = ((i + 1 if dx > 0.0 else i) - start[0]) * (1.0 / dx)
-    if dy != 0.0:
-        ty = ((j + 1 if dy > 0.0 else j) - start[1]) * (1.0 / dy)
-    if dz != 0.0:
-        tz = ((k + 1 if dz > 0.0 else k) - start[2]) * (1.0 / dz)
+    # Each crossing parameter is its own division (face − start) / d, not a running sum of
+    # 1/d: a ray ending exactly on a face then crosses it at t = 1 exactly and stops there,
+    # instead of stepping into the voxel beyond, which it only touches at its endpoint.
+    tx = ((i + 1 if dx > 0.0 else i) - start[0]) / dx if dx != 0.0 else np.inf
+    ty = ((j + 1 if dy > 0.0 else j) - start[1]) / dy if dy != 0.0 else np.inf
+    tz = ((k + 1 if dz > 0.0 else k) - start[2]) / dz if dz != 0.0 else np.inf
     while True:
         a, b, c = i - first[0] + reach, j - first[1] + reach, k - first[2] + reach
         if near[a, b, c] == 0:
@@ -232,21 +238,21 @@ def _walk_first_voxels(near, reach, first, start, segment, stop, shape) -> None:
             if tx >= stop:
                 return
             i += 1 if dx > 0.0 else -1
-            tx += step_x
+            tx = ((i + 1 if dx > 0.0 else i) - start[0]) / dx
             if i < 0 or i >= shape[0]:
                 return
         elif ty <= tz:
             if ty >= stop:
                 return
             j += 1 if dy > 0.0 else -1
-            ty += step_y
+            ty = ((j + 1 if dy > 0.0 else j) - start[1]) / dy
             if j < 0 or j >= shape[1]:
                 return
         else:
             if tz >= stop:
                 return
             k += 1 if dz > 0.0 else -1
-            tz += step_z
+            tz = ((k + 1 if dz > 0.0 else k) - start[2]) / dz
             if k < 0 or k >= shape[2]:
                 return
 
@@ -358,7 +364,7 @@ def insert_frame(
         with ``bad_row >= 0`` (see :func:`trace_frame`) the map is left as it was.
     """
     _, marks, _, _, shape, grid_origin, resolution = grid
-    start = (origin - grid_origin) / resolution
+    start = grid_point(origin, grid_origin, resolution)
     bad_row = trace_frame(
         grid, points, pixels, origin, rotation, focal, image_shape, near_length, buffers
     )

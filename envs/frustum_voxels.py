@@ -13,8 +13,9 @@ get the occupied update instead. The rays come from :func:`envs.frame_insertion.
 Voxels reaching within ``NEAR_DEPTH`` voxels of the image plane cannot be projected; the
 caller finds those by walking each ray's first voxels.
 
-Grid units: positions are ``(world − grid_origin) / resolution``, so voxel ``(i, j, k)`` is the
-box ``[i, i+1) × [j, j+1) × [k, k+1)``. Camera frame as :mod:`envs.camera` (OpenCV optical).
+Grid units: positions are :func:`envs.voxel_kernels.grid_coordinate` of world positions, so
+voxel ``(i, j, k)`` is the box ``[i, i+1) × [j, j+1) × [k, k+1)``. Camera frame as
+:mod:`envs.camera` (OpenCV optical).
 """
 
 from __future__ import annotations
@@ -24,7 +25,14 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from envs.voxel_kernels import HIT, UNMARKED, apply_update, hit_log_odds, ordered_sum
+from envs.voxel_kernels import (
+    HIT,
+    UNMARKED,
+    apply_update,
+    grid_coordinate,
+    hit_log_odds,
+    ordered_sum,
+)
 
 PIXEL_TOLERANCE = 1e-3  # pixels: how far a frame's point may project from its own pixel centre
 NEAR_DEPTH = 0.1  # grid units: a voxel is projected when all its corners lie this far in front
@@ -52,9 +60,12 @@ def _span(s, d, index, low, high):  # noqa: ANN001, ANN202
     axis to where it lies in ``[index, index + 1)``."""
     if d == 0.0:
         return (low, high) if index <= s < index + 1 else (1.0, 0.0)
-    inv = 1.0 / d
-    t0 = (index - s) * inv
-    t1 = t0 + inv
+    # Each face by its own division: a segment ending exactly on a face (d = face − s, as
+    # trace_frame computes it) then reaches it at t = 1 exactly, so the voxel beyond, which it
+    # only touches at its endpoint, is not freed; (face − s)·(1/d) or t0 + 1/d can round
+    # below 1 (they freed voxels behind grid-aligned walls).
+    t0 = (index - s) / d
+    t1 = (index + 1 - s) / d
     return max(low, min(t0, t1)), min(high, max(t0, t1))
 
 
@@ -117,8 +128,8 @@ def _segment_box(bounds, start, grid_origin, resolution, shape):  # noqa: ANN001
         low = start[a]
         high = start[a]
         for row in range(bounds.shape[0]):
-            low = min(low, (bounds[row, 0, a] - grid_origin[a]) / resolution)
-            high = max(high, (bounds[row, 1, a] - grid_origin[a]) / resolution)
+            low = min(low, grid_coordinate(bounds[row, 0, a], grid_origin[a], resolution))
+            high = max(high, grid_coordinate(bounds[row, 1, a], grid_origin[a], resolution))
         # Clamped as floats: a point far outside the grid is beyond any int64.
         box_min[a] = int(min(max(np.floor(low), 0.0), shape[a] - 1.0))
         box_max[a] = int(min(max(np.floor(high), 0.0), shape[a] - 1.0))

@@ -183,7 +183,7 @@ def block_mean_entropy(
     center_arr = as_finite_array(center, (3,), "center")
     block = np.maximum(np.round(extent_arr / cells_arr / grid.resolution).astype(np.int64), 1)
     low_corner = center_arr - 0.5 * cells_arr * block * grid.resolution
-    first = np.floor((low_corner - grid.grid_origin) / grid.resolution).astype(np.int64)
+    first = grid.voxel_keys(low_corner)[0].astype(np.int64)
     return _block_entropy(
         grid.log_odds.reshape(-1),
         np.asarray(grid.shape, dtype=np.int64),

@@ -69,6 +69,18 @@ def _as_point(value: ArrayLike, name: str) -> NDArray[np.float64]:
     return point
 
 
+def _faces(keys: NDArray[np.float64], resolution: float) -> NDArray[np.float64]:
+    """(3,) per axis the smallest coordinate (m) whose voxel key ``floor(x / δ)`` is ``keys``:
+    the voxels' low faces as the keys place them (``key·δ`` may be one ulp off)."""
+    faces = keys * resolution
+    for a in range(3):
+        while np.floor(faces[a] / resolution) < keys[a]:
+            faces[a] = np.nextafter(faces[a], np.inf)
+        while np.floor(np.nextafter(faces[a], -np.inf) / resolution) >= keys[a]:
+            faces[a] = np.nextafter(faces[a], -np.inf)
+    return faces
+
+
 class OccupancyMap:
     """Dense log-odds occupancy grid.
 
@@ -103,7 +115,11 @@ class OccupancyMap:
             )
         self.shape: tuple[int, int, int] = (int(shape[0]), int(shape[1]), int(shape[2]))
         self._shape_arr = shape
-        self.grid_origin: NDArray[np.float64] = np.round((center_arr - shape * res / 2) / res) * res
+        # The origin is a whole number of voxels (its key); a point's voxel index is
+        # floor(p / δ) − key, which does not depend on the centre (OctoMap's keys).
+        self._origin_key = np.round((center_arr - shape * res / 2) / res)
+        self.grid_origin: NDArray[np.float64] = _faces(self._origin_key, res)
+        self._high_corner = _faces(self._origin_key + shape, res)
         self._log_odds = np.zeros(n_voxels, dtype=np.float32)
         self._marks = np.zeros(n_voxels, dtype=np.uint8)
         self._block_shape = -(-shape // (1 << BLOCK_SHIFT))
@@ -136,17 +152,25 @@ class OccupancyMap:
     @property
     def bounds(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         """World-frame minimum and maximum corners of the grid, metres."""
-        return self.grid_origin.copy(), self.grid_origin + self._shape_arr * self.resolution
+        return self.grid_origin.copy(), self._high_corner.copy()
 
     def world_to_index(self, points: ArrayLike) -> NDArray[np.int64]:
         """(N, 3) voxel indices of world points (N, 3); out-of-grid points get -1 rows."""
         pts = np.asarray(points, dtype=np.float64).reshape(-1, 3)
-        idx = np.floor((pts - self.grid_origin) / self.resolution).astype(np.int64)
-        outside = np.any((idx < 0) | (idx >= self._shape_arr), axis=1) | ~np.all(
+        keys = self.voxel_keys(pts)
+        outside = np.any((keys < 0) | (keys >= self._shape_arr), axis=1) | ~np.all(
             np.isfinite(pts), axis=1
         )
-        idx[outside] = -1
+        idx = np.where(outside[:, None], -1.0, keys).astype(np.int64)
         return idx
+
+    def voxel_keys(self, points: ArrayLike) -> NDArray[np.float64]:
+        """(N, 3) voxel indices of world points (N, 3), unclipped (floats, so a point far
+        outside the grid does not overflow): ``floor(p / δ) − floor(origin / δ)``, the index
+        the kernels give (:func:`envs.voxel_kernels.grid_coordinate`), whatever the centre."""
+        pts = np.asarray(points, dtype=np.float64).reshape(-1, 3)
+        with np.errstate(invalid="ignore"):
+            return np.floor(pts / self.resolution) - self._origin_key
 
     def index_to_world(self, indices: ArrayLike) -> NDArray[np.float64]:
         """World-frame centres (N, 3) in metres of voxel indices (N, 3)."""
@@ -351,7 +375,7 @@ class OccupancyMap:
             )
             self._ray_buffers[(image_shape, focal)] = buffers
         reach = (buffers.near.shape[0] - 1) // 2
-        first = np.floor((origin - self.grid_origin) / self.resolution)
+        first = self.voxel_keys(origin)[0]
         if not len(points) or not np.all((first >= reach) & (first + reach < self._shape_arr)):
             # The voxel pass needs the box around the optical centre whose voxels it walks
             # inside the grid: where rays leave the grid right away, the ray walk's clipping
@@ -401,8 +425,8 @@ class OccupancyMap:
         grid_lo, grid_hi = self.bounds
         if np.any(hi < grid_lo) or np.any(lo > grid_hi):
             return None
-        box_lo = np.floor((np.maximum(lo, grid_lo) - self.grid_origin) / self.resolution)
-        box_hi = np.floor((np.minimum(hi, grid_hi) - self.grid_origin) / self.resolution)
+        box_lo = self.voxel_keys(np.maximum(lo, grid_lo))[0]
+        box_hi = self.voxel_keys(np.minimum(hi, grid_hi))[0]
         last = self._shape_arr - 1
         box_lo = np.clip(box_lo.astype(np.int64), 0, last)
         box_hi = np.clip(box_hi.astype(np.int64), 0, last)

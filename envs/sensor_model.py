@@ -108,7 +108,8 @@ class SensorModel:
         free_probability: P_free of voxels traversed before the endpoint.
         fixed_hit_probability: p_hit of the ``"fixed"`` model.
         clamp_min, clamp_max: clamping thresholds in probability (OctoMap defaults).
-        occupied_threshold: P_occ; a voxel with P ≥ P_occ counts as observed surface.
+        occupied_threshold: P_occ in [0.5, clamp_max]; a voxel with P ≥ P_occ counts as observed
+            surface (at 0.5: P > 0.5, see :attr:`occupied_threshold_log_odds`).
     """
 
     resolution: float = 0.05
@@ -149,10 +150,10 @@ class SensorModel:
             raise ValueError(
                 f"fixed_hit_probability must be in (0.5, 1), got {self.fixed_hit_probability}"
             )
-        if not 0.5 < self.occupied_threshold <= self.clamp_max:
+        if not 0.5 <= self.occupied_threshold <= self.clamp_max:
             # Above the clamp no voxel could ever count as surface.
             raise ValueError(
-                f"occupied_threshold must be in (0.5, clamp_max = {self.clamp_max}], got "
+                f"occupied_threshold must be in [0.5, clamp_max = {self.clamp_max}], got "
                 f"{self.occupied_threshold}"
             )
 
@@ -174,7 +175,11 @@ class SensorModel:
 
     @property
     def occupied_threshold_log_odds(self) -> float:
-        return logit(self.occupied_threshold)
+        """logit(P_occ); at OctoMap's default P_occ = 0.5 the smallest positive normal float32
+        instead: a voxel still at the prior (L = 0) is unknown, not surface (OctoMap keeps no
+        node for it), and every ``L ≥ threshold`` test of the grid (float32) then means L > 0.
+        (OctoMap would count a node updated back to exactly L = 0; here it stays unknown.)"""
+        return max(logit(self.occupied_threshold), float(np.finfo(np.float32).tiny))
 
     def hit_probability(self, distance: float | np.ndarray) -> float | np.ndarray:
         """Endpoint inverse-sensor probability at ``distance`` metres from the optical centre."""

@@ -2,7 +2,9 @@
 
 Grid convention: voxel ``(i, j, k)`` covers ``origin + res·[i, i+1) × [j, j+1) × [k, k+1)`` metres
 in the world frame; arrays are C-ordered with shape ``(nx, ny, nz)`` and the kernels work on their
-flat views, ``flat = (i·ny + j)·nz + k``.
+flat views, ``flat = (i·ny + j)·nz + k``. The grid origin is a whole number of voxels
+(``origin = key·res``), and a point's voxel is ``floor(p / res) − key`` (OctoMap's keys), so it
+does not depend on where the grid starts (:func:`grid_coordinate`).
 
 Insertion is the two-pass scheme of SPEC §3. Pass one marks voxels in a byte grid in parallel over
 rays: first every traversed voxel as free, then every endpoint voxel as hit, so a hit always wins
@@ -23,6 +25,23 @@ BLOCK_SHIFT = 2  # touched-block edge = 2**BLOCK_SHIFT voxels (see OccupancyMap.
 UNMARKED = np.uint8(0)
 FREE = np.uint8(1)
 HIT = np.uint8(2)
+
+
+# Largest fraction of a voxel a grid coordinate keeps: its floor is then its voxel's index
+# whatever the rounding of index + fraction (for indices below 2^22 in magnitude).
+FRACTION_BELOW_ONE = 1.0 - 2.0**-30
+
+
+@njit(cache=True, inline="always")
+def grid_coordinate(value: float, origin: float, resolution: float) -> float:
+    """Grid units of the world coordinate ``value`` (m) on an axis whose grid starts at
+    ``origin`` (m, a whole number of voxels): the voxel index ``floor(value/res) − key`` plus
+    the fraction of the voxel. Computing ``(value − origin)/res`` instead would round the
+    subtraction first, so a point on a voxel face could land in either voxel depending on
+    the grid's origin."""
+    u = value / resolution
+    key = np.floor(u)  # a float: a point far outside is beyond any int64
+    return (key - np.floor(origin / resolution + 0.5)) + min(u - key, FRACTION_BELOW_ONE)
 
 
 @njit(cache=True, inline="always")
@@ -74,12 +93,12 @@ def walk_setup(
     Advance with :func:`walk_advance`.
     """
     nx, ny, nz = shape[0], shape[1], shape[2]
-    x0 = (start[0] - grid_origin[0]) / resolution
-    y0 = (start[1] - grid_origin[1]) / resolution
-    z0 = (start[2] - grid_origin[2]) / resolution
-    x1 = (end[0] - grid_origin[0]) / resolution
-    y1 = (end[1] - grid_origin[1]) / resolution
-    z1 = (end[2] - grid_origin[2]) / resolution
+    x0 = grid_coordinate(start[0], grid_origin[0], resolution)
+    y0 = grid_coordinate(start[1], grid_origin[1], resolution)
+    z0 = grid_coordinate(start[2], grid_origin[2], resolution)
+    x1 = grid_coordinate(end[0], grid_origin[0], resolution)
+    y1 = grid_coordinate(end[1], grid_origin[1], resolution)
+    z1 = grid_coordinate(end[2], grid_origin[2], resolution)
     end_inside = 0.0 <= x1 < nx and 0.0 <= y1 < ny and 0.0 <= z1 < nz
     dx, dy, dz = x1 - x0, y1 - y0, z1 - z0
     t0, t1 = _clip_axis(x0, dx, nx, 0.0, 1.0)
@@ -224,7 +243,7 @@ def _voxel_of(point: np.ndarray, grid_origin: np.ndarray, resolution: float, sha
     """Flat index of the voxel containing ``point`` or -1 when it lies outside the grid."""
     flat = 0
     for a in range(3):
-        g = math.floor((point[a] - grid_origin[a]) / resolution)
+        g = np.floor(grid_coordinate(point[a], grid_origin[a], resolution))
         if g < 0 or g >= shape[a]:
             return -1
         flat = flat * shape[a] + int(g)

@@ -234,12 +234,24 @@ def test_wrapped_envs_pass_the_env_checkers(wrap, k_max: int) -> None:
         env.close()
 
 
-def test_model_k_max_is_the_enforced_limit() -> None:
-    # k_max above the camera count is clamped by the env; schedulers read model.k_max (e.g. to
-    # predict K_active * t_acq) and used to see the unclamped 25.
-    env = SensorSchedulingEnv(scene="ladder_scan", k_max=25, **FAST)
+def test_k_max_above_the_camera_count_is_an_error() -> None:
+    # It used to be clamped silently, leaving the config (and stored results) saying 25.
+    with pytest.raises(ValueError, match="k_max' must be at most the design's 20 cameras, got 25"):
+        SensorSchedulingEnv(scene="ladder_scan", k_max=25, **FAST)
+    env = SensorSchedulingEnv(scene="ladder_scan", k_max=20, **FAST)
     try:
         assert env.k_max == env.model.k_max == env.n_cameras == 20
+    finally:
+        env.close()
+
+
+def test_raw_env_refuses_step_before_reset() -> None:
+    env = SensorSchedulingEnv(scene="ladder_scan", **FAST)
+    try:
+        with pytest.raises(RuntimeError, match=r"call reset\(\) before step\(\)"):
+            env.step(_one_hot(0))
+        env.reset(seed=0)
+        env.step(_one_hot(0))  # fine once reset
     finally:
         env.close()
 

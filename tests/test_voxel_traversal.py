@@ -22,12 +22,18 @@ def _traverse(start: np.ndarray, end: np.ndarray) -> tuple[np.ndarray, bool]:
     return np.stack(np.unravel_index(flat, tuple(SHAPE)), axis=1), end_inside
 
 
+def _keys(points: np.ndarray) -> np.ndarray:
+    """Voxel indices by the grid's key rule, floor(p / δ) − origin key: a point's voxel does
+    not depend on where the grid starts ((p − origin) / δ would round e.g. −1e-150 up to 0)."""
+    return (np.floor(points / RESOLUTION) - np.round(GRID_ORIGIN / RESOLUTION)).astype(np.int64)
+
+
 def _sampled_voxels(start: np.ndarray, end: np.ndarray) -> set[tuple[int, int, int]]:
     t = np.linspace(0.0, 1.0, N_SAMPLES)[:, None]
     # Measured from the nearer end, so both ends (and a zero-length segment) are exact, unlike
     # start + t * (end - start), which can round past ``end`` at t = 1.
     pts = np.where(t < 0.5, start + t * (end - start), end - (1.0 - t) * (end - start))
-    idx = np.floor((pts - GRID_ORIGIN) / RESOLUTION).astype(np.int64)
+    idx = _keys(pts)
     inside = np.all((idx >= 0) & (idx < SHAPE), axis=1)
     return {tuple(v) for v in idx[inside]}
 
@@ -76,7 +82,7 @@ def _check(start: np.ndarray, end: np.ndarray) -> None:
     assert not missing, f"traversal skipped voxels the segment passes through: {missing}"
     for v in voxels:
         assert _segment_touches_voxel(start, end, v), f"voxel {v} is not on the segment"
-    end_voxel = np.floor((end - GRID_ORIGIN) / RESOLUTION).astype(np.int64)
+    end_voxel = _keys(end)
     expected_inside = bool(np.all((end_voxel >= 0) & (end_voxel < SHAPE)))
     assert end_inside == expected_inside
     if end_inside:

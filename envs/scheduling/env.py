@@ -68,6 +68,7 @@ class SensorSchedulingEnv(gym.Env):
         self._first_seen: float | None = None
         self._last_step_end = wallclock.perf_counter()
         self._active: tuple[int, ...] = ()
+        self._reset_done = False
 
     # ---------------------------------------------------------------------------- API
     def reset(
@@ -80,12 +81,17 @@ class SensorSchedulingEnv(gym.Env):
         self._history = {"map_entropy": [], "surface_count": []}
         self._first_seen = None
         self._active = ()
+        self._reset_done = True
         observation = self._observer.observe(self._activations, self._last_used)
         self._last_step_end = wallclock.perf_counter()
         return observation, self._info(planning_time=None, step_time=0.0, results=[])
 
     def step(self, action: Any) -> tuple[dict[str, Any], float, bool, bool, dict[str, Any]]:
         started = wallclock.perf_counter()
+        if not self._reset_done:
+            # Gymnasium's wrappers enforce this only through gym.make; without a reset the
+            # noise generator is unseeded and the episode unreproducible.
+            raise RuntimeError("call reset() before step()")
         if self.model.step_index >= self.config["episode_length"]:
             raise RuntimeError("the episode is over: call reset() before step()")
         selected = self.validate_action(action)

@@ -67,8 +67,13 @@ class SchedulingModel:
         self.start_base_position = self.robot.link_pose(self.robot.link_names[0])[0]
         self.grid = OccupancyMap(self.start_base_position, config["map_size"], self.sensor_model)
         self.object_voxels = self._object_voxels()
-        # The limit the environment enforces: at most every camera at once.
-        self.k_max: int = min(config["k_max"], self.n_cameras)
+        if config["k_max"] > self.n_cameras:
+            # A silent clamp would leave the recorded config saying more than ever ran.
+            raise ValueError(
+                f"config 'k_max' must be at most the design's {self.n_cameras} cameras, got "
+                f"{config['k_max']}"
+            )
+        self.k_max: int = config["k_max"]
         self.time = 0.0
         self.step_index = 0
         self._declared_planning_time: float | None = None
