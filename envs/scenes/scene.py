@@ -27,7 +27,7 @@ import hashlib
 import importlib.resources
 import json
 import os
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -151,8 +151,14 @@ class Scene:
         robot.set_configuration(c.base_position, c.base_quaternion, joints)
 
     @classmethod
-    def from_dict(cls, data: Any, where: str = "scene") -> Scene:
-        """Validated scene; errors name the field's path (``scene.trajectory.keyframes[3]...``)."""
+    def from_dict(
+        cls, data: Any, where: str = "scene", robot_joints: Sequence[str] | None = None
+    ) -> Scene:
+        """Validated scene; errors name the field's path (``scene.trajectory.keyframes[3]...``).
+
+        ``robot_joints``: the robot's joint names; a joint the scene moves that is not one of
+        them is an error naming its field (None: not checked).
+        """
         data = require_object(data, where)
         check_keys(data, SCENE_KEYS, where, required=("schema_version", "name", "geometry"))
         if data["schema_version"] != SCHEMA_VERSION:
@@ -171,6 +177,8 @@ class Scene:
             trajectory = Trajectory.from_dict(data["trajectory"], f"{where}.trajectory")
         else:
             trajectory = RobotPlacement.from_dict(data["robot"], f"{where}.robot").trajectory()
+        if robot_joints is not None:
+            _check_joints(data, trajectory.joint_names, robot_joints, where)
         primitives = parse_geometry(data["geometry"], f"{where}.geometry")
         scene = cls(name, description, primitives, trajectory, data.get("object_of_interest"))
         label = scene.object_of_interest
@@ -194,6 +202,25 @@ class Scene:
         return data
 
 
+def _check_joints(
+    data: Mapping[str, Any], names: Sequence[str], robot_joints: Sequence[str], where: str
+) -> None:
+    """Raise naming the field of the first joint in ``names`` the robot does not have."""
+    known = set(robot_joints)
+    for i, name in enumerate(names):
+        if name in known:
+            continue
+        if "trajectory" in data:
+            field = f"{where}.trajectory.joint_names[{i}]"
+        elif isinstance(data["robot"].get("posture", "stand"), str):
+            field = f"{where}.robot.posture ({data['robot'].get('posture', 'stand')!r})"
+        else:
+            field = f"{where}.robot.posture[{name!r}]"
+        raise ValueError(
+            f"{field}: the robot has no joint {name!r}; its joints: {', '.join(robot_joints)}"
+        )
+
+
 def shipped_scene_names() -> tuple[str, ...]:
     """Names of the scene files shipped in this package."""
     folder = importlib.resources.files("envs.scenes")
@@ -211,7 +238,9 @@ def scene_path(name_or_path: str | os.PathLike[str]) -> Path:
     return Path(str(importlib.resources.files("envs.scenes") / f"{name_or_path}.json"))
 
 
-def read_scene(name_or_path: str | os.PathLike[str]) -> tuple[Scene, str]:
+def read_scene(
+    name_or_path: str | os.PathLike[str], robot_joints: Sequence[str] | None = None
+) -> tuple[Scene, str]:
     """A scene (see :func:`load_scene`) and the ``sha256:<hex>`` digest of its file's content.
 
     The digest is of the file's JSON values (key order and formatting do not count, every
@@ -221,11 +250,17 @@ def read_scene(name_or_path: str | os.PathLike[str]) -> tuple[Scene, str]:
 
     def parse(data: Any) -> tuple[Scene, str]:
         text = json.dumps(data, sort_keys=True, separators=(",", ":"))
-        return Scene.from_dict(data), "sha256:" + hashlib.sha256(text.encode()).hexdigest()
+        scene = Scene.from_dict(data, robot_joints=robot_joints)
+        return scene, "sha256:" + hashlib.sha256(text.encode()).hexdigest()
 
     return read_validated(scene_path(name_or_path), parse)
 
 
-def load_scene(name_or_path: str | os.PathLike[str]) -> Scene:
-    """A shipped scene by name, or a scene file by path; errors name the file and field."""
-    return read_scene(name_or_path)[0]
+def load_scene(
+    name_or_path: str | os.PathLike[str], robot_joints: Sequence[str] | None = None
+) -> Scene:
+    """A shipped scene by name, or a scene file by path; errors name the file and field.
+
+    ``robot_joints``: the robot's joint names, to check the scene's joints against.
+    """
+    return read_scene(name_or_path, robot_joints)[0]

@@ -20,6 +20,7 @@ The true scene geometry is deliberately not exposed: schedulers know the robot a
 from __future__ import annotations
 
 import dataclasses
+import warnings
 from collections.abc import Iterator
 from contextlib import contextmanager
 from typing import Any
@@ -33,7 +34,8 @@ from envs.design import load_design
 from envs.occupancy import InsertionResult, OccupancyMap
 from envs.raycast import RayHits, RayScene
 from envs.rig import CameraRig, default_design_path
-from envs.scenes import Scene, load_scene
+from envs.scenes import Scene, load_scene, scene_path
+from envs.scenes.checks import check_scene
 from envs.sensor_model import SensorModel
 
 OBJECT_SURFACE_SAMPLES = 4000
@@ -44,7 +46,6 @@ class SchedulingModel:
 
     def __init__(self, config: dict[str, Any]) -> None:
         self.config = config
-        self.scene: Scene = load_scene(config["scene"])
         design = load_design(config["design"] or default_design_path())
         if config["image_scale"] < 1.0:
             k = design.intrinsics
@@ -56,6 +57,8 @@ class SchedulingModel:
             design = dataclasses.replace(design, intrinsics=scaled)
         self.rig = CameraRig(design)
         self.robot = self.rig.robot
+        self.scene: Scene = load_scene(config["scene"], self.robot.joint_names)
+        self._check_scene()
         self.scene.apply(self.robot, 0.0)
         static_mesh, _ = self.scene.mesh()
         self._world = RayScene(static_mesh, self.robot)
@@ -77,6 +80,28 @@ class SchedulingModel:
         self.time = 0.0
         self.step_index = 0
         self._declared_planning_time: float | None = None
+
+    def _check_scene(self) -> None:
+        """Raise the scene's physical errors, warn its warnings (:mod:`envs.scenes.checks`)."""
+        config = self.config
+        fixed = config["time_mode"] == "fixed"
+
+        def camera_centres(time: float) -> np.ndarray:
+            self.scene.apply(self.robot, time)
+            return self.rig.camera_poses()[0]
+
+        findings = check_scene(
+            self.scene,
+            camera_centres,
+            config["map_size"],
+            config["episode_length"] * config["step_time"] if fixed else None,
+        )
+        where = scene_path(config["scene"])
+        errors = [str(f) for f in findings if f.severity == "error"]
+        if errors:
+            raise ValueError(f"{where}: " + "; ".join(errors))
+        for finding in findings:
+            warnings.warn(f"{where}: {finding}", stacklevel=4)
 
     # --------------------------------------------------------------------- for schedulers
     @property
