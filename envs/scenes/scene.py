@@ -37,13 +37,13 @@ import trimesh
 from numpy.typing import NDArray
 
 from envs.json_files import read_validated
-from envs.robot import POSTURES, Robot
+from envs.robot import Robot
 from envs.scenes.geometry import Primitive, parse_geometry, scene_mesh
 from envs.scenes.trajectory import Configuration, Trajectory
 from envs.scenes.validation import (
     base_orientation,
     check_keys,
-    is_number,
+    posture_angles,
     require_object,
     vector,
 )
@@ -81,26 +81,7 @@ class RobotPlacement:
         check_keys(entry, ROBOT_KEYS, where, required=("base_position",))
         position = vector(entry, "base_position", where, 3)
         quaternion = base_orientation(entry, where)
-        posture = entry.get("posture", "stand")
-        if isinstance(posture, str):
-            if posture not in POSTURES:
-                raise ValueError(
-                    f"{where}.posture must be one of {sorted(POSTURES)} or a joint-angle map, "
-                    f"got {posture!r}"
-                )
-            angles = dict(POSTURES[posture].joint_angles)
-        elif isinstance(posture, Mapping):
-            angles = {}
-            for joint, value in posture.items():
-                # float() would raise TypeError on null and accept NaN; name the field instead.
-                if not is_number(value):
-                    raise ValueError(
-                        f"{where}.posture[{joint!r}] must be a finite number of radians, "
-                        f"got {value!r}"
-                    )
-                angles[str(joint)] = float(value)
-        else:
-            raise ValueError(f"{where}.posture must be a posture name or a joint-angle map")
+        angles = posture_angles(entry.get("posture", "stand"), f"{where}.posture")
         return cls(tuple(float(v) for v in position), tuple(float(v) for v in quaternion), angles)
 
     def trajectory(self) -> Trajectory:
@@ -224,7 +205,13 @@ def _check_joints(
 def shipped_scene_names() -> tuple[str, ...]:
     """Names of the scene files shipped in this package."""
     folder = importlib.resources.files("envs.scenes")
-    return tuple(sorted(p.name[:-5] for p in folder.iterdir() if p.name.endswith(".json")))
+    return tuple(
+        sorted(
+            p.name[:-5]
+            for p in folder.iterdir()
+            if p.name.endswith(".json") and not p.name.endswith(".schema.json")
+        )
+    )
 
 
 def scene_path(name_or_path: str | os.PathLike[str]) -> Path:

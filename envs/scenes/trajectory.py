@@ -4,6 +4,7 @@ In a scene file::
 
     "trajectory": {
       "cyclic": true,                      # wrap time around the last keyframe (a motion cycle)
+      "posture": "stand",                  # optional: angles of the joints not in joint_names
       "joint_names": ["FL_hip_roll", ...], # order of each keyframe's joint_angles
       "keyframes": [
         {"time": 0.0, "base_position": [x, y, z], "base_quaternion": [qx, qy, qz, qw],
@@ -14,11 +15,13 @@ In a scene file::
 
 Times in seconds (strictly increasing, the first 0), positions in metres (world frame), angles in
 radians; the base quaternion (x, y, z, w order, unit norm) turns the base frame into the world
-frame. A keyframe may give the legacy ``"base_yaw"`` (radians about world z) instead of
-``base_quaternion``, never both. Positions and joint angles are interpolated linearly, base
-orientations by slerp along the shorter arc (so a legacy yaw turning by more than π between two
-keyframes turns the short way). After the last keyframe a non-cyclic trajectory holds its final
-pose.
+frame. ``posture`` (a posture name of the shipped robot or a joint → angle map) holds the joints
+that ``joint_names`` does not list; without ``joint_names`` the keyframes need no
+``joint_angles`` (a base path with the legs in a fixed posture). A keyframe may give the legacy
+``"base_yaw"`` (radians about world z) instead of ``base_quaternion``, never both. Positions and
+joint angles are interpolated linearly, base orientations by slerp along the shorter arc (so a
+legacy yaw turning by more than π between two keyframes turns the short way). After the last
+keyframe a non-cyclic trajectory holds its final pose.
 """
 
 from __future__ import annotations
@@ -35,12 +38,13 @@ from envs.scenes.validation import (
     base_orientation,
     check_keys,
     number,
+    posture_angles,
     require_object,
     vector,
 )
 
 KEYFRAME_KEYS = ("time", "base_position", "base_quaternion", "base_yaw", "joint_angles")
-TRAJECTORY_KEYS = ("cyclic", "joint_names", "keyframes")
+TRAJECTORY_KEYS = ("cyclic", "posture", "joint_names", "keyframes")
 
 
 def slerp(q0: NDArray[np.float64], q1: NDArray[np.float64], w: float) -> NDArray[np.float64]:
@@ -178,10 +182,12 @@ class Trajectory:
     def from_dict(cls, entry: Any, where: str = "trajectory") -> Trajectory:
         """Validated trajectory of a scene file; errors name ``where`` and the field."""
         entry = require_object(entry, where)
-        check_keys(entry, TRAJECTORY_KEYS, where, required=("joint_names", "keyframes"))
-        names = entry["joint_names"]
+        check_keys(entry, TRAJECTORY_KEYS, where, required=("keyframes",))
+        names = entry.get("joint_names", [])
         if not isinstance(names, list) or not all(isinstance(n, str) and n for n in names):
             raise ValueError(f"{where}.joint_names must be a list of joint names")
+        held = posture_angles(entry.get("posture", {}), f"{where}.posture")
+        held = {joint: angle for joint, angle in held.items() if joint not in names}
         keyframes = entry["keyframes"]
         if not isinstance(keyframes, list) or not keyframes:
             raise ValueError(f"{where}.keyframes must be a non-empty list")
@@ -196,8 +202,9 @@ class Trajectory:
             times.append(number(frame, "time", at, "seconds"))
             positions.append(vector(frame, "base_position", at, 3))
             quaternions.append(base_orientation(frame, at))
-            angles.append(vector(frame, "joint_angles", at, len(names)))
-        return cls.from_arrays(names, times, positions, quaternions, angles, cyclic)
+            moved = vector(frame, "joint_angles", at, len(names), default=() if not names else None)
+            angles.append([*moved, *held.values()])
+        return cls.from_arrays([*names, *held], times, positions, quaternions, angles, cyclic)
 
     def to_dict(self) -> dict[str, Any]:
         """The scene-file entry of this trajectory (loads back to the same trajectory, to the

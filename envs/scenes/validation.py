@@ -12,6 +12,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from envs.robot import POSTURES
+
 UNIT_NORM_TOLERANCE = 1e-6  # |‖q‖ − 1| accepted for a base quaternion (files round to 9 digits)
 
 
@@ -98,3 +100,25 @@ def base_orientation(entry: Mapping[str, Any], where: str) -> NDArray[np.float64
         return yaw_quaternion(number(entry, "base_yaw", where, "radians"))
     quaternion = vector(entry, "base_quaternion", where, 4)
     return unit_quaternion(quaternion, f"{where}.base_quaternion")
+
+
+def posture_angles(posture: Any, where: str) -> dict[str, float]:
+    """Joint name -> angle (rad) of a posture field: a name of the shipped robot's
+    :data:`envs.robot.POSTURES` or a map of joint names to finite numbers of radians."""
+    if isinstance(posture, str):
+        if posture not in POSTURES:
+            raise ValueError(
+                f"{where} must be one of {sorted(POSTURES)} or a joint-angle map, got {posture!r}"
+            )
+        return dict(POSTURES[posture].joint_angles)
+    if not isinstance(posture, Mapping):
+        raise ValueError(f"{where} must be a posture name or a joint-angle map")
+    angles = {}
+    for joint, value in posture.items():
+        # float() would raise TypeError on null and accept NaN; name the field instead.
+        if not is_number(value):
+            raise ValueError(
+                f"{where}[{joint!r}] must be a finite number of radians, got {value!r}"
+            )
+        angles[str(joint)] = float(value)
+    return angles
