@@ -35,3 +35,7 @@ for _name, _scene in SCHEDULING_SCENES.items():
         entry_point="envs.scheduling.env:SensorSchedulingEnv",
         kwargs={"scene": _scene},
     )
+
+# Any scene file: gym.make(SCENE_FILE_ENV_ID, scene="my_scene.json") (README "Your own scene").
+SCENE_FILE_ENV_ID = "ManySensor/Scene-v0"
+register(id=SCENE_FILE_ENV_ID, entry_point="envs.scheduling.env:SensorSchedulingEnv")

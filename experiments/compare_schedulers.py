@@ -3,6 +3,7 @@
     python -m experiments.compare_schedulers                    # LadderScan, 3 seeds (main job)
     python -m experiments.compare_schedulers --scenes all --seeds 10      # the paper's protocol
     python -m experiments.compare_schedulers --quick            # a minute-scale smoke run
+    python -m experiments.compare_schedulers --scenes LadderScan my_scene.json   # your own
 
 Writes ``results/compare_schedulers/``: ``runs/*.json`` (one per episode, resumable),
 ``summary.csv``, ``curves.csv``, ``curves_step.png`` / ``curves_time.png`` (entropy reduction and
@@ -16,7 +17,6 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-import envs
 from agents import SCHEDULERS
 from envs.design import load_design
 from envs.rig import default_design_path
@@ -24,7 +24,13 @@ from experiments.backends import BACKENDS
 from experiments.cli_types import positive_int
 from experiments.harness import AgentSpec
 from experiments.results import markdown_table, results_dir, write_text
-from experiments.scheduling_common import SCENE_NAMES, Condition, run_conditions
+from experiments.scheduling_common import (
+    Condition,
+    SceneTarget,
+    add_scenes_option,
+    run_conditions,
+    scene_targets,
+)
 
 DEFAULT_AGENTS = ("ours", "round_robin", "kriegel", "random")
 DISPLAY_COLUMNS = (
@@ -38,14 +44,6 @@ DISPLAY_COLUMNS = (
     "planning [ms/step]",
 )
 QUICK = {"episode_length": 40, "seeds": 2, "env_kwargs": {"image_scale": 0.5}}
-
-
-def _scene_ids(names: Sequence[str]) -> list[str]:
-    scenes = list(envs.SCHEDULING_SCENES) if list(names) == ["all"] else list(names)
-    unknown = [s for s in scenes if s not in envs.SCHEDULING_SCENES]
-    if unknown:
-        raise ValueError(f"unknown scenes {unknown}; choose from {list(envs.SCHEDULING_SCENES)}")
-    return [f"ManySensor/{s}-v0" for s in scenes]
 
 
 def display_rows(rows: Sequence[dict[str, Any]]) -> list[dict[str, str]]:
@@ -73,7 +71,7 @@ def display_rows(rows: Sequence[dict[str, Any]]) -> list[dict[str, str]]:
 
 def run(
     agents: Sequence[AgentSpec],
-    scenes: Sequence[str],
+    scenes: Sequence[SceneTarget],
     seeds: Sequence[int],
     env_kwargs: dict[str, Any],
     out: Path,
@@ -81,7 +79,7 @@ def run(
 ) -> list[dict[str, Any]]:
     conditions = [Condition(agent) for agent in agents]
     _, rows = run_conditions(
-        conditions, _scene_ids(scenes), seeds, env_kwargs, out, backend, curves_from_start=False
+        conditions, scenes, seeds, env_kwargs, out, backend, curves_from_start=False
     )
     table = markdown_table(display_rows(rows), DISPLAY_COLUMNS)
     write_text(
@@ -98,9 +96,7 @@ def run(
 
 def main(argv: Sequence[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument(
-        "--scenes", nargs="+", default=["LadderScan"], choices=[*SCENE_NAMES, "all"]
-    )
+    add_scenes_option(parser, default=["LadderScan"], allow_all=True)
     parser.add_argument(
         "--agents", nargs="+", default=list(DEFAULT_AGENTS), choices=sorted(SCHEDULERS)
     )
@@ -112,8 +108,8 @@ def main(argv: Sequence[str] | None = None) -> None:
     parser.add_argument("--backend", choices=BACKENDS, default="local")
     parser.add_argument("--out", type=Path, default=None)
     args = parser.parse_args(argv)
-    # The env silently clamps K_max to its camera count, so a larger value would be stored (and
-    # tabulated) as a setting that never ran.
+    scenes = scene_targets(args.scenes, parser, allow_all=True)
+    # Refused here as the env refuses it, before any run is set up.
     n_cameras = load_design(default_design_path()).n_sensors
     if args.k_max > n_cameras:
         parser.error(f"--k-max must be at most the design's {n_cameras} cameras, got {args.k_max}")
@@ -128,7 +124,7 @@ def main(argv: Sequence[str] | None = None) -> None:
         seeds = min(seeds, QUICK["seeds"])
     agents = [AgentSpec(name, name) for name in args.agents]
     out = args.out or results_dir("compare_schedulers" + ("_quick" if args.quick else ""))
-    run(agents, args.scenes, range(seeds), env_kwargs, out, args.backend)
+    run(agents, scenes, range(seeds), env_kwargs, out, args.backend)
 
 
 if __name__ == "__main__":

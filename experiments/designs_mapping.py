@@ -21,11 +21,12 @@ from envs.design import load_design, save_design
 from envs.rig import default_design_path
 from experiments.harness import AgentSpec
 from experiments.scheduling_common import (
-    SCENE_NAMES,
     Condition,
+    add_scenes_option,
     parser,
     resolve,
     run_conditions,
+    scene_targets,
     write_report,
 )
 from experiments.scheduling_plots import plot_bars
@@ -80,14 +81,14 @@ def conditions(files: dict[str, Path]) -> list[Condition]:
 
 def main(argv: Sequence[str] | None = None) -> None:
     p = parser(__doc__.splitlines()[0], seeds=3, episode_length=100, quick_length=30)
-    p.add_argument("--scenes", nargs="+", default=list(SCENES), choices=SCENE_NAMES)
+    add_scenes_option(p, default=list(SCENES))
     p.add_argument("--baselines", nargs="*", default=list(BASELINES), choices=list(BASELINES))
     p.add_argument("--design-files", nargs="*", type=Path, default=[])
     args = p.parse_args(argv)
     env_kwargs, seeds, out = resolve(args, "designs_mapping")
     files = design_files(out / "designs", args.baselines, args.design_files)
-    env_ids = [f"ManySensor/{s}-v0" for s in args.scenes]
-    _, rows = run_conditions(conditions(files), env_ids, seeds, env_kwargs, out, args.backend)
+    scenes = scene_targets(args.scenes, p)
+    _, rows = run_conditions(conditions(files), scenes, seeds, env_kwargs, out, args.backend)
     plot_bars(rows, ["ig_per_step", "sc_per_step"], out / "bars.png")
     write_report(
         out,

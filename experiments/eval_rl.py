@@ -28,6 +28,7 @@ from experiments.backends import BACKENDS
 from experiments.compare_schedulers import QUICK, run
 from experiments.harness import AgentSpec
 from experiments.results import results_dir, write_text
+from experiments.scheduling_common import SCENE_HELP, SceneTarget, scene_targets
 
 DEFAULT_AGENTS = ("ours", "round_robin", "random")
 
@@ -68,11 +69,23 @@ def main(argv: Sequence[str] | None = None) -> list[dict[str, Any]]:
         help="also run each model with sampled actions (label <label>_sampled; torch seeded "
         "from the episode seed)",
     )
+    parser.add_argument(
+        "--scenes",
+        nargs="+",
+        default=None,
+        metavar="SCENE",
+        help=f"{SCENE_HELP}; default: the scene the models were trained on",
+    )
     parser.add_argument("--quick", action="store_true", help="40 steps, 2 seeds")
     parser.add_argument("--backend", choices=BACKENDS, default="local")
     parser.add_argument("--out", type=Path, default=None)
     args = parser.parse_args(argv)
     rl_agents, env_id, env_kwargs = model_agents(args.models, args.labels)
+    if args.scenes is None:
+        scenes = [SceneTarget(env_id)]
+    else:
+        scenes = scene_targets(args.scenes, parser)
+        env_kwargs.pop("scene", None)  # each target names its own
     if args.sampled:
         rl_agents += [
             AgentSpec(f"{a.label}_sampled", "rl", {**a.settings, "deterministic": False})
@@ -86,7 +99,6 @@ def main(argv: Sequence[str] | None = None) -> list[dict[str, Any]]:
         seeds = min(seeds, QUICK["seeds"])
     out = args.out or results_dir("compare_schedulers_rl" + ("_quick" if args.quick else ""))
     agents = rl_agents + [AgentSpec(name, name) for name in args.agents]
-    scene = env_id.split("/")[-1].removesuffix("-v0")
     write_text(
         out / "eval_rl.json",
         json.dumps(
@@ -94,13 +106,14 @@ def main(argv: Sequence[str] | None = None) -> list[dict[str, Any]]:
                 "models": {a.label: dict(a.settings) for a in rl_agents},
                 "agents": list(args.agents),
                 "env_id": env_id,
+                "scenes": [{"env_id": t.env_id, **t.env_kwargs} for t in scenes],
                 "env_kwargs": env_kwargs,
                 "seeds": list(range(seeds)),
             },
             indent=2,
         ),
     )
-    rows = run(agents, [scene], range(seeds), env_kwargs, out, args.backend)
+    rows = run(agents, scenes, range(seeds), env_kwargs, out, args.backend)
     runs = list(
         dict.fromkeys(
             Path(a.settings["model"])

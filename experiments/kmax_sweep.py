@@ -21,12 +21,13 @@ import numpy as np
 from experiments.cli_types import positive_float
 from experiments.harness import AgentSpec, RunResult
 from experiments.scheduling_common import (
-    SCENE_NAMES,
     Condition,
+    add_scenes_option,
     parser,
     resolve,
     run_conditions,
     runs_of,
+    scene_targets,
     write_report,
 )
 
@@ -62,16 +63,16 @@ def reduction_at(run: RunResult, time: float) -> float:
 
 def main(argv: Sequence[str] | None = None) -> None:
     p = parser(__doc__.splitlines()[0], seeds=3, episode_length=None, quick_length=None)
-    p.add_argument("--scenes", nargs="+", default=["LadderScan"], choices=SCENE_NAMES)
+    add_scenes_option(p, default=["LadderScan"])
     p.add_argument(
         "--duration", type=positive_float, default=30.0, help="simulated seconds per episode"
     )
     args = p.parse_args(argv)
     env_kwargs, seeds, out = resolve(args, "kmax_sweep")
     duration = QUICK_DURATION if args.quick else args.duration
-    env_ids = [f"ManySensor/{s}-v0" for s in args.scenes]
+    scenes = scene_targets(args.scenes, p)
     results, rows = run_conditions(
-        conditions(duration), env_ids, seeds, env_kwargs, out, args.backend
+        conditions(duration), scenes, seeds, env_kwargs, out, args.backend
     )
     columns = ["K_max", "scene", "seeds"]
     for share in CHECKPOINTS:

@@ -18,11 +18,12 @@ from agents.sampling import PRIOR_NAMES
 from experiments.cli_types import positive_int
 from experiments.harness import AgentSpec
 from experiments.scheduling_common import (
-    SCENE_NAMES,
     Condition,
+    add_scenes_option,
     parser,
     resolve,
     run_conditions,
+    scene_targets,
     write_report,
 )
 from experiments.scheduling_plots import plot_bars
@@ -56,14 +57,14 @@ def conditions(m: int) -> list[Condition]:
 
 def main(argv: Sequence[str] | None = None) -> None:
     p = parser(__doc__.splitlines()[0], seeds=5, episode_length=100, quick_length=30)
-    p.add_argument("--scenes", nargs="+", default=list(SCENES), choices=SCENE_NAMES)
+    add_scenes_option(p, default=list(SCENES))
     p.add_argument("--m", type=positive_int, default=5, help="cameras sampled per step (M)")
     p.add_argument("--time-mode", choices=("fixed", "compute"), default="fixed")
     args = p.parse_args(argv)
     env_kwargs, seeds, out = resolve(args, "priors")
     env_kwargs["time_mode"] = args.time_mode
-    env_ids = [f"ManySensor/{s}-v0" for s in args.scenes]
-    _, rows = run_conditions(conditions(args.m), env_ids, seeds, env_kwargs, out, args.backend)
+    scenes = scene_targets(args.scenes, p)
+    _, rows = run_conditions(conditions(args.m), scenes, seeds, env_kwargs, out, args.backend)
     plot_bars(rows, ["entropy_reduction_per_step", "sc_per_step"], out / "bars.png")
     write_report(
         out,

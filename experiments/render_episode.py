@@ -2,6 +2,7 @@
 
     python -m experiments.render_episode --env ManySensor/LadderScan-v0 --steps 30
         [--k-max 1] [--seed 0] [--out results/render_episode/LadderScan.gif]
+    python -m experiments.render_episode --scene my_scene.json   # results/.../<its name>.gif
 
 Cameras are chosen round-robin (K_max per step). Writes a GIF (Pillow) frame per step.
 """
@@ -20,10 +21,17 @@ import envs  # registers the environments
 from envs.atomic_files import atomic_path
 from experiments.cli_types import non_negative_int, positive_int
 from experiments.results import results_dir
+from experiments.scheduling_common import SceneTarget, scene_targets
 
 
-def record(env_id: str, steps: int, k_max: int, seed: int, out: Path) -> Path:
-    env = gym.make(env_id, render_mode="rgb_array", k_max=k_max, episode_length=steps)
+def record(scene: SceneTarget, steps: int, k_max: int, seed: int, out: Path) -> Path:
+    env = gym.make(
+        scene.env_id,
+        render_mode="rgb_array",
+        k_max=k_max,
+        episode_length=steps,
+        **scene.env_kwargs,
+    )
     try:
         env.reset(seed=seed)
         n = env.unwrapped.n_cameras
@@ -45,7 +53,9 @@ def record(env_id: str, steps: int, k_max: int, seed: int, out: Path) -> Path:
 def main(argv: Sequence[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     env_ids = [f"ManySensor/{name}-v0" for name in envs.SCHEDULING_SCENES]
-    parser.add_argument("--env", default="ManySensor/LadderScan-v0", choices=env_ids)
+    which = parser.add_mutually_exclusive_group()
+    which.add_argument("--env", default="ManySensor/LadderScan-v0", choices=env_ids)
+    which.add_argument("--scene", help="a scene file (*.json) instead of a registered env")
     parser.add_argument("--steps", type=positive_int, default=30)
     parser.add_argument("--k-max", type=positive_int, default=1)
     parser.add_argument("--seed", type=non_negative_int, default=0)
@@ -53,9 +63,16 @@ def main(argv: Sequence[str] | None = None) -> None:
     args = parser.parse_args(argv)
     if args.out is not None and args.out.suffix.lower() != ".gif":
         parser.error(f"--out: the episode is written as a GIF, so it must end in .gif: {args.out}")
-    name = args.env.split("/")[-1].split("-")[0]
+    if args.scene is None:
+        scene = SceneTarget(args.env)
+        name = args.env.split("/")[-1].split("-")[0]
+    else:
+        if not args.scene.endswith(".json"):
+            parser.error(f"--scene must be a scene file (*.json), got {args.scene!r}")
+        (scene,) = scene_targets([args.scene], parser)
+        name = scene.label  # the scene's own name
     out = args.out or results_dir("render_episode") / f"{name}.gif"
-    print(f"wrote {record(args.env, args.steps, args.k_max, args.seed, out)}")
+    print(f"wrote {record(scene, args.steps, args.k_max, args.seed, out)}")
 
 
 if __name__ == "__main__":

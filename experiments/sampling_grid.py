@@ -21,11 +21,12 @@ import numpy as np
 
 from experiments.harness import AgentSpec
 from experiments.scheduling_common import (
-    SCENE_NAMES,
     Condition,
+    add_scenes_option,
     parser,
     resolve,
     run_conditions,
+    scene_targets,
     write_report,
 )
 from experiments.scheduling_plots import plot_grid
@@ -93,13 +94,13 @@ def grid_plots(rows: Sequence[Mapping[str, Any]], out: Path) -> None:
 
 def main(argv: Sequence[str] | None = None) -> None:
     p = parser(__doc__.splitlines()[0], seeds=3, episode_length=100, quick_length=15)
-    p.add_argument("--scenes", nargs="+", default=["LadderScan"], choices=SCENE_NAMES)
+    add_scenes_option(p, default=["LadderScan"])
     p.add_argument("--time-modes", nargs="+", choices=TIME_MODES, default=list(TIME_MODES))
     args = p.parse_args(argv)
     env_kwargs, seeds, out = resolve(args, "sampling_grid")
-    env_ids = [f"ManySensor/{s}-v0" for s in args.scenes]
+    scenes = scene_targets(args.scenes, p)
     _, rows = run_conditions(
-        conditions(args.time_modes), env_ids, seeds, env_kwargs, out, args.backend
+        conditions(args.time_modes), scenes, seeds, env_kwargs, out, args.backend
     )
     grid_plots(rows, out)
     write_report(

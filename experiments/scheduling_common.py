@@ -16,6 +16,7 @@ from pathlib import Path
 from typing import Any
 
 import envs
+from envs.scenes import load_scene
 from experiments.backends import BACKENDS
 from experiments.cli_types import positive_int, unit_fraction
 from experiments.harness import AgentSpec, RunResult, RunSpec, run_all, summarise
@@ -24,8 +25,67 @@ from experiments.scheduling_plots import curve_rows, plot_curves
 
 QUICK_SEEDS = 2
 QUICK_IMAGE_SCALE = 0.5
-# Names the ``--scenes`` options accept (argparse rejects others, listing these).
+# Registered scene names the ``--scenes`` options accept, next to scene files (*.json).
 SCENE_NAMES = tuple(envs.SCHEDULING_SCENES)
+SCENE_HELP = (
+    f"registered scenes ({', '.join(SCENE_NAMES)}) and/or scene files (*.json, see README "
+    "'Your own scene'); runs are labelled by each scene file's own name"
+)
+
+
+@dataclass(frozen=True)
+class SceneTarget:
+    """What one ``--scenes`` entry runs: an environment id and its scene override (a scene
+    file through :data:`envs.SCENE_FILE_ENV_ID`, none for a registered scene)."""
+
+    env_id: str
+    env_kwargs: Mapping[str, Any] = field(default_factory=dict)
+
+    @property
+    def label(self) -> str:
+        """What tables call it (:attr:`agents.episodes.RunSpec.scene`)."""
+        return RunSpec(AgentSpec("", ""), self.env_id, 0, self.env_kwargs).scene
+
+
+def add_scenes_option(
+    p: argparse.ArgumentParser, default: Sequence[str], allow_all: bool = False
+) -> None:
+    """``--scenes NAME_OR_FILE ...`` (resolve with :func:`scene_targets`)."""
+    extra = "; 'all' for every registered scene" if allow_all else ""
+    p.add_argument(
+        "--scenes", nargs="+", default=list(default), metavar="SCENE", help=SCENE_HELP + extra
+    )
+
+
+def scene_targets(
+    values: Sequence[str], p: argparse.ArgumentParser, allow_all: bool = False
+) -> list[SceneTarget]:
+    """``--scenes`` entries (registered names, ``all`` where allowed, scene files) as targets;
+    a scene file that does not load, or an unknown name, is a usage error naming it."""
+    targets = []
+    for value in values:
+        if value == "all" and allow_all:
+            targets += [SceneTarget(f"ManySensor/{name}-v0") for name in SCENE_NAMES]
+        elif value in SCENE_NAMES:
+            targets.append(SceneTarget(f"ManySensor/{value}-v0"))
+        elif value.endswith(".json"):
+            try:
+                load_scene(value)
+            except (ValueError, FileNotFoundError) as exc:
+                p.error(f"--scenes: {exc}")
+            # Absolute, so Ray workers started elsewhere find the file.
+            targets.append(
+                SceneTarget(envs.SCENE_FILE_ENV_ID, {"scene": str(Path(value).resolve())})
+            )
+        else:
+            p.error(
+                f"--scenes: {value!r} is neither one of {SCENE_NAMES} nor a scene file (*.json)"
+            )
+    labels = [t.label for t in targets]
+    repeated = sorted({label for label in labels if labels.count(label) > 1})
+    if repeated:
+        p.error(f"--scenes: several scenes are named {repeated}: give each file its own 'name'")
+    return targets
 
 
 @dataclass(frozen=True)
@@ -84,7 +144,7 @@ def resolve(args: argparse.Namespace, name: str) -> tuple[dict[str, Any], list[i
 
 def run_conditions(
     conditions: Sequence[Condition],
-    env_ids: Sequence[str],
+    scenes: Sequence[SceneTarget],
     seeds: Sequence[int],
     env_kwargs: Mapping[str, Any],
     out: Path,
@@ -92,6 +152,8 @@ def run_conditions(
     curves_from_start: bool = True,
 ) -> tuple[list[RunResult], list[dict[str, Any]]]:
     """Run every condition × scene × seed; write runs, summary.csv, curves.csv and plots.
+
+    A condition's own env overrides win over the scene's, which win over ``env_kwargs``.
 
     Returns the results and the summary rows (:func:`~experiments.harness.summarise`) with
     each condition's ``params`` merged in. ``curves_from_start``: see
@@ -101,8 +163,8 @@ def run_conditions(
     if len(set(labels)) != len(labels):
         raise ValueError(f"condition labels must be unique, got {labels}")
     specs = [
-        RunSpec(c.agent, env_id, seed, {**env_kwargs, **c.env_kwargs})
-        for env_id in env_ids
+        RunSpec(c.agent, scene.env_id, seed, {**env_kwargs, **scene.env_kwargs, **c.env_kwargs})
+        for scene in scenes
         for c in conditions
         for seed in seeds
     ]

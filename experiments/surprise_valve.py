@@ -19,11 +19,18 @@ from collections.abc import Sequence
 import numpy as np
 
 from agents import SCHEDULERS
+from envs.scenes import load_scene
 from experiments.harness import AgentSpec, RunResult
-from experiments.scheduling_common import Condition, parser, resolve, run_conditions, write_report
+from experiments.scheduling_common import (
+    Condition,
+    parser,
+    resolve,
+    run_conditions,
+    scene_targets,
+    write_report,
+)
 from experiments.scheduling_plots import plot_bars
 
-ENV_ID = "ManySensor/SurpriseValve-v0"
 WALK = 16.0  # s, the scene's trajectory
 FIXED_STEP = 0.1  # s per step in fixed time (env default)
 ACQUISITION = 0.45  # s per acquisition in compute-aware time (env default, [P] Table 8)
@@ -39,11 +46,12 @@ COLUMNS = (
 )
 
 
-def conditions(agents: Sequence[str]) -> list[Condition]:
-    """Each agent in fixed and compute-aware time, with enough steps to finish the walk."""
+def conditions(agents: Sequence[str], walk: float = WALK) -> list[Condition]:
+    """Each agent in fixed and compute-aware time, with enough steps to finish the ``walk``
+    (the scene trajectory's duration, s)."""
     steps = {
-        "fixed": math.ceil(WALK / FIXED_STEP),
-        "compute": math.ceil(WALK / ACQUISITION),  # t_plan > 0 only shortens the steps
+        "fixed": math.ceil(walk / FIXED_STEP),
+        "compute": math.ceil(walk / ACQUISITION),  # t_plan > 0 only shortens the steps
     }
     return [
         Condition(
@@ -69,10 +77,23 @@ def main(argv: Sequence[str] | None = None) -> None:
         default=["ours", "round_robin", "lookahead"],
         choices=sorted(SCHEDULERS),
     )
+    p.add_argument(
+        "--scene",
+        default="SurpriseValve",
+        metavar="SCENE",
+        help="the registered SurpriseValve or a scene file (*.json) with an object_of_interest",
+    )
     args = p.parse_args(argv)
+    (scene,) = scene_targets([args.scene], p)
+    walk = WALK
+    if "scene" in scene.env_kwargs:
+        loaded = load_scene(scene.env_kwargs["scene"])
+        if loaded.object_of_interest is None:
+            p.error(f"--scene: {args.scene} names no object_of_interest to time")
+        walk = loaded.trajectory.duration
     env_kwargs, seeds, out = resolve(args, "surprise_valve")
     results, rows = run_conditions(
-        conditions(args.agents), [ENV_ID], seeds, env_kwargs, out, args.backend
+        conditions(args.agents, walk), [scene], seeds, env_kwargs, out, args.backend
     )
     for row in rows:
         row["first_seen_per_seed"] = _per_seed(results, row["agent"])

@@ -21,12 +21,13 @@ import numpy as np
 
 from experiments.harness import AgentSpec, RunResult
 from experiments.scheduling_common import (
-    SCENE_NAMES,
     Condition,
+    add_scenes_option,
     parser,
     resolve,
     run_conditions,
     runs_of,
+    scene_targets,
     write_report,
 )
 from experiments.scheduling_plots import plot_bars
@@ -81,15 +82,15 @@ def camera_usage(runs: Sequence[RunResult]) -> dict[str, float]:
 
 def main(argv: Sequence[str] | None = None) -> None:
     p = parser(__doc__.splitlines()[0], seeds=5, episode_length=100, quick_length=30)
-    p.add_argument("--scenes", nargs="+", default=list(SCENES), choices=SCENE_NAMES)
+    add_scenes_option(p, default=list(SCENES))
     p.add_argument("--agents", nargs="+", default=list(AGENTS), choices=list(AGENTS))
     p.add_argument("--time-mode", choices=("fixed", "compute"), default="fixed")
     args = p.parse_args(argv)
     env_kwargs, seeds, out = resolve(args, "ucb_ablation")
     env_kwargs["time_mode"] = args.time_mode
     conditions = [Condition(AGENTS[name]) for name in args.agents]
-    env_ids = [f"ManySensor/{s}-v0" for s in args.scenes]
-    results, rows = run_conditions(conditions, env_ids, seeds, env_kwargs, out, args.backend)
+    scenes = scene_targets(args.scenes, p)
+    results, rows = run_conditions(conditions, scenes, seeds, env_kwargs, out, args.backend)
     for row in rows:
         row.update(camera_usage(runs_of(results, row)))
     plot_bars(rows, ["entropy_reduction_per_step", "sc_per_step"], out / "bars.png")

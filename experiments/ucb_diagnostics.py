@@ -33,12 +33,18 @@ import numpy as np
 import envs  # noqa: F401  (registers the environments)
 from agents import make_scheduler
 from experiments.results import markdown_table, write_csv, write_text
-from experiments.scheduling_common import SCENE_NAMES, parser, resolve
+from experiments.scheduling_common import (
+    SceneTarget,
+    add_scenes_option,
+    parser,
+    resolve,
+    scene_targets,
+)
 
 
-def episode(env_id: str, seed: int, env_kwargs: dict[str, Any]) -> list[dict[str, Any]]:
+def episode(scene: SceneTarget, seed: int, env_kwargs: dict[str, Any]) -> list[dict[str, Any]]:
     """One episode of ours; one row per step with the scores and what was acquired."""
-    env = gym.make(env_id, **env_kwargs)
+    env = gym.make(scene.env_id, **{**env_kwargs, **scene.env_kwargs})
     try:
         observation, _ = env.reset(seed=seed)
         model = env.unwrapped.model
@@ -63,7 +69,7 @@ def episode(env_id: str, seed: int, env_kwargs: dict[str, Any]) -> list[dict[str
             info_rank = np.argsort(np.argsort(-np.where(known, info, -np.inf)))
             rows.append(
                 {
-                    "scene": env_id.split("/")[-1],
+                    "scene": scene.label,
                     "seed": seed,
                     "step": t,
                     "camera": chosen,
@@ -118,17 +124,13 @@ def summary(rows: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
 
 def main(argv: Sequence[str] | None = None) -> None:
     p = parser(__doc__.splitlines()[0], seeds=3, episode_length=100, quick_length=30)
-    p.add_argument("--scenes", nargs="+", default=["LadderScan"], choices=SCENE_NAMES)
+    add_scenes_option(p, default=["LadderScan"])
     args = p.parse_args(argv)
+    scenes = scene_targets(args.scenes, p)
     if args.backend != "local":
         p.error("ucb_diagnostics logs planner internals step by step and runs locally only")
     env_kwargs, seeds, out = resolve(args, "ucb_diagnostics")
-    rows = [
-        row
-        for scene in args.scenes
-        for seed in seeds
-        for row in episode(f"ManySensor/{scene}-v0", seed, env_kwargs)
-    ]
+    rows = [row for scene in scenes for seed in seeds for row in episode(scene, seed, env_kwargs)]
     write_csv(out / "steps.csv", rows, list(rows[0]))
     table = markdown_table(summary(rows))
     write_text(
