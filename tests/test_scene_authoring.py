@@ -172,3 +172,10 @@ def test_the_example_runs_through_gym_make() -> None:
         assert reward > 0
     finally:
         env.close()
+
+
+def test_the_readme_example_is_the_shipped_example() -> None:
+    readme = (Path(__file__).resolve().parent.parent / "README.md").read_text()
+    section = readme.split("## Your own scene", 1)[1]
+    block = section.split("```json\n", 1)[1].split("```", 1)[0]
+    assert json.loads(block) == json.loads(EXAMPLE.read_text())
