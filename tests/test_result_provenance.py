@@ -24,20 +24,6 @@ def _spec(steps: int, scheduler: str = "round_robin", **settings: object) -> Run
     )
 
 
-@pytest.fixture
-def episodes(monkeypatch: pytest.MonkeyPatch) -> list[str]:
-    """Keys of the episodes the harness actually runs."""
-    ran: list[str] = []
-    real = harness.run_episode
-
-    def counting(spec: RunSpec) -> harness.RunResult:
-        ran.append(spec.key)
-        return real(spec)
-
-    monkeypatch.setattr(harness, "run_episode", counting)
-    return ran
-
-
 def test_same_spec_and_code_is_reused(tmp_path: Path, episodes: list[str]) -> None:
     first = run_all([_spec(3)], tmp_path, progress=False)
     again = run_all([_spec(3)], tmp_path, progress=False)

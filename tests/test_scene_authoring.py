@@ -15,6 +15,7 @@ import pytest
 import envs  # noqa: F401  (registers the environments)
 from envs.scenes import load_scene, scene_path, shipped_scene_names
 from envs.scenes.cli import main, starter_scene
+from tests.test_scene_pose import DELETE, _set
 from tests.test_scene_pose import SCENE as POSE_SCENE
 
 FOLDER = importlib.resources.files("envs.scenes")
@@ -59,15 +60,7 @@ def _posture_only() -> dict:
 
 
 def _edit(make, path: tuple, value) -> dict:
-    data = make()
-    target = data
-    for key in path[:-1]:
-        target = target[key]
-    if value is None:
-        del target[path[-1]]
-    else:
-        target[path[-1]] = value
-    return data
+    return _set(make(), path, DELETE if value is None else value)
 
 
 KF = ("trajectory", "keyframes")

@@ -7,26 +7,11 @@ from pathlib import Path
 
 import pytest
 
-import experiments.harness as harness
 from envs.scenes import load_scene, read_scene
 from experiments.harness import AgentSpec, RunSpec, run_all, summarise
 
 FAST = {"image_scale": 0.3, "resolution": 0.1, "episode_length": 2, "map_size": 6.0}
 ENV_ID = "ManySensor/LadderScan-v0"
-
-
-@pytest.fixture
-def episodes(monkeypatch: pytest.MonkeyPatch) -> list[str]:
-    """Keys of the episodes the harness actually runs."""
-    ran: list[str] = []
-    real = harness.run_episode
-
-    def counting(spec: RunSpec) -> harness.RunResult:
-        ran.append(spec.key)
-        return real(spec)
-
-    monkeypatch.setattr(harness, "run_episode", counting)
-    return ran
 
 
 def _scene_file(folder: Path, name: str, crate_x: float = -1.2, indent: int = 1) -> Path:

@@ -11,8 +11,9 @@ from hypothesis import strategies as st
 from envs.camera import DepthCamera, DepthCameraIntrinsics, look_at
 from envs.occupancy import OccupancyMap
 from envs.raycast import RayScene
-from envs.scenes.geometry import Primitive, scene_mesh
+from envs.scenes.geometry import scene_mesh
 from envs.sensor_model import SensorModel
+from tests.test_frame_insertion import ROOM
 
 RES = 0.05
 
@@ -64,22 +65,16 @@ def test_the_ray_walk_hits_the_same_key_from_any_centre(x: float) -> None:
         assert _hit_keys(grid) == expected, centre
 
 
-# A closed 4 m room whose walls' inner faces lie on voxel faces (±2.0 m, ±1.5 m at δ = 0.05).
-ROOM = (
-    Primitive("box", (0.2, 4.4, 3.4), (2.1, 0.0, 0.0), (0.0, 0.0, 0.0), "wall"),
-    Primitive("box", (0.2, 4.4, 3.4), (-2.1, 0.0, 0.0), (0.0, 0.0, 0.0), "wall"),
-    Primitive("box", (4.4, 0.2, 3.4), (0.0, 2.1, 0.0), (0.0, 0.0, 0.0), "wall"),
-    Primitive("box", (4.4, 0.2, 3.4), (0.0, -2.1, 0.0), (0.0, 0.0, 0.0), "wall"),
-    Primitive("box", (4.4, 4.4, 0.2), (0.0, 0.0, 1.6), (0.0, 0.0, 0.0), "ceiling"),
-    Primitive("box", (4.4, 4.4, 0.2), (0.0, 0.0, -1.6), (0.0, 0.0, 0.0), "floor"),
-)
+# The test room's walls, ceiling and floor: their inner faces lie on voxel faces (±2.0 m, ±1.5 m
+# at δ = 0.05).
+WALLS = ROOM[:6]
 POSITION = np.array([0.13, 0.07, 0.02])
 NOISELESS = DepthCameraIntrinsics(axial_noise=0.0)
 
 
 @pytest.fixture(scope="module")
 def room() -> RayScene:
-    return RayScene(scene_mesh(ROOM)[0])
+    return RayScene(scene_mesh(WALLS)[0])
 
 
 @pytest.mark.parametrize(

@@ -82,6 +82,31 @@ def _inside(scene: Scene, points: NDArray[np.float64]) -> tuple[int, float] | No
     return best
 
 
+def _inside_findings(
+    scene: Scene,
+    times: NDArray[np.float64],
+    points_at: Callable[[int], NDArray[np.float64]],
+    what: str,
+) -> list[Finding]:
+    """The first sampled time at which a point of ``points_at(i)`` ((P, 3) at ``times[i]``) is
+    inside a solid, as an error; ``what`` names the points (``{}``: the deepest one's index)."""
+    for i, t in enumerate(times):
+        points = points_at(i)
+        found = _inside(scene, points)
+        if found is not None:
+            deepest = int(np.argmax(inside_depth(scene.primitives[found[0]], points)))
+            return [
+                Finding(
+                    "error",
+                    "scene.trajectory" if len(scene.trajectory.times) > 1 else "scene.robot",
+                    f"{what.format(deepest)} is {found[1]:.3g} m inside "
+                    f"{_solid(scene, found[0])} at t = {t:.3g} s (rays from inside a solid "
+                    "ignore it)",
+                )
+            ]
+    return []
+
+
 def _solid(scene: Scene, index: int) -> str:
     primitive = scene.primitives[index]
     return f"geometry[{index}] (a {primitive.kind} labelled {primitive.label!r})"
@@ -167,18 +192,7 @@ def check_scene(
         findings += _duration_findings(scene, episode_duration)
     times = sample_times(scene, episode_duration)
     bases = np.array([scene.configuration(float(t)).base_position for t in times])
-    for t, base in zip(times, bases, strict=True):
-        found = _inside(scene, base[None])
-        if found is not None:
-            findings.append(
-                Finding(
-                    "error",
-                    "scene.trajectory" if len(scene.trajectory.times) > 1 else "scene.robot",
-                    f"the robot's base is {found[1]:.3g} m inside {_solid(scene, found[0])} "
-                    f"at t = {t:.3g} s",
-                )
-            )
-            break
+    findings += _inside_findings(scene, times, lambda i: bases[i][None], "the robot's base")
     if map_size is not None:
         offsets = np.max(np.abs(bases - bases[0]), axis=1)
         outside = np.flatnonzero(offsets > map_size / 2)
@@ -194,19 +208,7 @@ def check_scene(
                 )
             )
     if camera_centres is not None:
-        for t in times:
-            centres = camera_centres(float(t))
-            found = _inside(scene, centres)
-            if found is not None:
-                depths = inside_depth(scene.primitives[found[0]], centres)
-                camera = int(np.argmax(depths))
-                findings.append(
-                    Finding(
-                        "error",
-                        "scene.trajectory" if len(scene.trajectory.times) > 1 else "scene.robot",
-                        f"camera {camera}'s optical centre is {found[1]:.3g} m inside "
-                        f"{_solid(scene, found[0])} at t = {t:.3g} s (it would see through it)",
-                    )
-                )
-                break
+        findings += _inside_findings(
+            scene, times, lambda i: camera_centres(float(times[i])), "camera {}'s optical centre"
+        )
     return findings
