@@ -34,7 +34,7 @@ from envs.frustum_voxels import (
     apply_hit,
     free_frustum_voxels,
 )
-from envs.voxel_kernels import HIT, UNMARKED, apply_update, grid_coordinate
+from envs.voxel_kernels import HIT, UNMARKED, apply_update, grid_coordinate, origin_key
 
 SETTLED = np.uint8(3)  # mark of a near voxel already updated by settle_near
 
@@ -94,12 +94,21 @@ def near_reach(length: float) -> int:
 
 
 @njit(cache=True, inline="always")
-def grid_point(point: np.ndarray, grid_origin: np.ndarray, resolution: float) -> np.ndarray:
-    """(3,) grid units of the world point ``point`` (3,) (m)."""
+def grid_point(point: np.ndarray, keys: np.ndarray, resolution: float) -> np.ndarray:
+    """(3,) grid units of the world point ``point`` (3,) (m); ``keys``: :func:`origin_keys`."""
     out = np.empty(3)
     for a in range(3):
-        out[a] = grid_coordinate(point[a], grid_origin[a], resolution)
+        out[a] = grid_coordinate(point[a], keys[a], resolution)
     return out
+
+
+@njit(cache=True, inline="always")
+def origin_keys(grid_origin: np.ndarray, resolution: float) -> np.ndarray:
+    """(3,) :func:`envs.voxel_kernels.origin_key` of each axis, computed once per frame."""
+    keys = np.empty(3)
+    for a in range(3):
+        keys[a] = origin_key(grid_origin[a], resolution)
+    return keys
 
 
 @njit(cache=True, inline="always")
@@ -148,7 +157,8 @@ def trace_frame(
     tile = 1 << TILE_SHIFT
     n_tile_rows = tiles.shape[0]
     first_bad = np.full(n_tile_rows, n, np.int64)
-    start = grid_point(origin, grid_origin, resolution)
+    keys = origin_keys(grid_origin, resolution)
+    start = grid_point(origin, keys, resolution)
     first = _voxel_of(start)
     reach = (near.shape[0] - 1) // 2
     # Each tile row of the image is one task: its points are contiguous and its tiles its own.
@@ -176,7 +186,7 @@ def trace_frame(
             low_y, high_y = min(low_y, points[r, 1]), max(high_y, points[r, 1])
             low_z, high_z = min(low_z, points[r, 2]), max(high_z, points[r, 2])
             for a in range(3):
-                end = grid_coordinate(points[r, a], grid_origin[a], resolution)
+                end = grid_coordinate(points[r, a], keys[a], resolution)
                 d = end - start[a]
                 segments[p, a] = d
                 length2 += d * d
@@ -364,7 +374,7 @@ def insert_frame(
         with ``bad_row >= 0`` (see :func:`trace_frame`) the map is left as it was.
     """
     _, marks, _, _, shape, grid_origin, resolution = grid
-    start = grid_point(origin, grid_origin, resolution)
+    start = grid_point(origin, origin_keys(grid_origin, resolution), resolution)
     bad_row = trace_frame(
         grid, points, pixels, origin, rotation, focal, image_shape, near_length, buffers
     )

@@ -32,6 +32,7 @@ from envs.voxel_kernels import (
     grid_coordinate,
     hit_log_odds,
     ordered_sum,
+    origin_key,
 )
 
 PIXEL_TOLERANCE = 1e-3  # pixels: how far a frame's point may project from its own pixel centre
@@ -127,9 +128,10 @@ def _segment_box(bounds, start, grid_origin, resolution, shape):  # noqa: ANN001
     for a in range(3):
         low = start[a]
         high = start[a]
+        key = origin_key(grid_origin[a], resolution)
         for row in range(bounds.shape[0]):
-            low = min(low, grid_coordinate(bounds[row, 0, a], grid_origin[a], resolution))
-            high = max(high, grid_coordinate(bounds[row, 1, a], grid_origin[a], resolution))
+            low = min(low, grid_coordinate(bounds[row, 0, a], key, resolution))
+            high = max(high, grid_coordinate(bounds[row, 1, a], key, resolution))
         # Clamped as floats: a point far outside the grid is beyond any int64.
         box_min[a] = int(min(max(np.floor(low), 0.0), shape[a] - 1.0))
         box_max[a] = int(min(max(np.floor(high), 0.0), shape[a] - 1.0))

@@ -33,15 +33,21 @@ FRACTION_BELOW_ONE = 1.0 - 2.0**-30
 
 
 @njit(cache=True, inline="always")
-def grid_coordinate(value: float, origin: float, resolution: float) -> float:
-    """Grid units of the world coordinate ``value`` (m) on an axis whose grid starts at
-    ``origin`` (m, a whole number of voxels): the voxel index ``floor(value/res) − key`` plus
-    the fraction of the voxel. Computing ``(value − origin)/res`` instead would round the
-    subtraction first, so a point on a voxel face could land in either voxel depending on
-    the grid's origin."""
+def origin_key(origin: float, resolution: float) -> float:
+    """The whole number of voxels (a float) of a grid origin coordinate ``origin`` (m)."""
+    return np.floor(origin / resolution + 0.5)
+
+
+@njit(cache=True, inline="always")
+def grid_coordinate(value: float, key: float, resolution: float) -> float:
+    """Grid units of the world coordinate ``value`` (m) on an axis whose grid starts at voxel
+    ``key`` (:func:`origin_key`): the voxel index ``floor(value/res) − key`` plus the fraction
+    of the voxel. Computing ``(value − origin)/res`` instead would round the subtraction
+    first, so a point on a voxel face could land in either voxel depending on the grid's
+    origin."""
     u = value / resolution
-    key = np.floor(u)  # a float: a point far outside is beyond any int64
-    return (key - np.floor(origin / resolution + 0.5)) + min(u - key, FRACTION_BELOW_ONE)
+    k = np.floor(u)  # a float: a point far outside is beyond any int64
+    return (k - key) + min(u - k, FRACTION_BELOW_ONE)
 
 
 @njit(cache=True, inline="always")
@@ -93,12 +99,15 @@ def walk_setup(
     Advance with :func:`walk_advance`.
     """
     nx, ny, nz = shape[0], shape[1], shape[2]
-    x0 = grid_coordinate(start[0], grid_origin[0], resolution)
-    y0 = grid_coordinate(start[1], grid_origin[1], resolution)
-    z0 = grid_coordinate(start[2], grid_origin[2], resolution)
-    x1 = grid_coordinate(end[0], grid_origin[0], resolution)
-    y1 = grid_coordinate(end[1], grid_origin[1], resolution)
-    z1 = grid_coordinate(end[2], grid_origin[2], resolution)
+    kx = origin_key(grid_origin[0], resolution)
+    ky = origin_key(grid_origin[1], resolution)
+    kz = origin_key(grid_origin[2], resolution)
+    x0 = grid_coordinate(start[0], kx, resolution)
+    y0 = grid_coordinate(start[1], ky, resolution)
+    z0 = grid_coordinate(start[2], kz, resolution)
+    x1 = grid_coordinate(end[0], kx, resolution)
+    y1 = grid_coordinate(end[1], ky, resolution)
+    z1 = grid_coordinate(end[2], kz, resolution)
     end_inside = 0.0 <= x1 < nx and 0.0 <= y1 < ny and 0.0 <= z1 < nz
     dx, dy, dz = x1 - x0, y1 - y0, z1 - z0
     t0, t1 = _clip_axis(x0, dx, nx, 0.0, 1.0)
@@ -243,7 +252,7 @@ def _voxel_of(point: np.ndarray, grid_origin: np.ndarray, resolution: float, sha
     """Flat index of the voxel containing ``point`` or -1 when it lies outside the grid."""
     flat = 0
     for a in range(3):
-        g = np.floor(grid_coordinate(point[a], grid_origin[a], resolution))
+        g = np.floor(grid_coordinate(point[a], origin_key(grid_origin[a], resolution), resolution))
         if g < 0 or g >= shape[a]:
             return -1
         flat = flat * shape[a] + int(g)
