@@ -162,7 +162,11 @@ def _show(args: argparse.Namespace) -> int:
     matplotlib.use("Agg")
     from matplotlib.figure import Figure
 
-    scene = load_scene(args.file)
+    try:
+        scene = load_scene(args.file)
+    except (ValueError, FileNotFoundError) as exc:
+        print(f"error: {exc}")
+        return 1
     figure = Figure(figsize=(12, 6), layout="constrained")
     top, side = figure.subplots(1, 2)
     _draw(top, scene, drop=2)
@@ -179,7 +183,10 @@ def _show(args: argparse.Namespace) -> int:
 
 def parser() -> argparse.ArgumentParser:
     config = default_config()
-    p = argparse.ArgumentParser(prog="python -m envs.scenes", description=__doc__.split("\n")[0])
+    p = argparse.ArgumentParser(
+        prog="python -m envs.scenes",
+        description="Write a starter scene, check a scene file, draw it.",
+    )
     commands = p.add_subparsers(dest="command", required=True)
     new = commands.add_parser("new", help="write a small valid starter scene")
     new.add_argument("name", help="the scene's name (labels its results)")
