@@ -41,3 +41,7 @@ register(
     id="ManySensor/Procedural-v0",
     entry_point="envs.scheduling.procedural:ProceduralSchedulingEnv",
 )
+
+# Any scene file: gym.make(SCENE_FILE_ENV_ID, scene="my_scene.json") (README "Your own scene").
+SCENE_FILE_ENV_ID = "ManySensor/Scene-v0"
+register(id=SCENE_FILE_ENV_ID, entry_point="envs.scheduling.env:SensorSchedulingEnv")

@@ -7,7 +7,7 @@
 Every scene is a held-out ``test`` scene of :mod:`envs.scenes.procedural` (scene ``i`` of a
 family for i = 0 … ``--scenes`` − 1), written to ``<out>/scenes/`` and run as a scene file
 through the resumable harness (runs are keyed by the scene's name and recorded by its content
-digest; the environment id only carries the file). Writes ``results/scene_benchmark[_quick]/``:
+digest; ``ManySensor/Scene-v0`` runs the file). Writes ``results/scene_benchmark[_quick]/``:
 
 - ``summary.csv`` / ``summary.md``: per agent and family the mean entropy reduction per step
   (bits, over scenes × seeds) with its 95 % confidence interval (Student t over the runs), the
@@ -32,6 +32,7 @@ from typing import Any
 import numpy as np
 from scipy import stats
 
+import envs
 from agents import SCHEDULERS
 from envs.scenes.procedural import FAMILIES, scene_file
 from experiments.backends import BACKENDS
@@ -44,8 +45,7 @@ DEFAULT_AGENTS = ("round_robin", "random", "ours", "kriegel", "greedy_oracle")
 REFERENCE, ORACLE = "round_robin", "greedy_oracle"
 LEARNED = ("rl",)
 HEADROOM_AGENTS = ("round_robin", "random", "ours")
-# Any registered scheduling env: a scene file given as ``scene`` replaces its own scene.
-CARRIER_ENV = "ManySensor/LadderScan-v0"
+CARRIER_ENV = envs.SCENE_FILE_ENV_ID  # the environment of any scene file
 QUICK = {"scenes": 2, "seeds": 1, "episode_length": 40, "resolution": 0.1, "image_scale": 0.25}
 
 

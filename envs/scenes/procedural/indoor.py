@@ -25,7 +25,7 @@ from envs.scenes.procedural.paths import PathWalk, support_height
 from envs.scenes.trajectory import Trajectory
 
 CRAWL_REACH = 0.81  # m from the base to the front feet in the crawl posture
-WAVE_CYCLES = 2
+WAVE_CYCLES = 4  # 6 s of leg wave: the walk and wave outlast a default episode (10 s)
 
 
 def _then_wave(walk: Trajectory, x: float) -> Trajectory:
@@ -123,17 +123,19 @@ def corridor(rng: np.random.Generator, difficulty: float) -> Draft:
     """A corridor with 90° turns (alternating sides); fire extinguishers stand by its walls.
 
     Difficulty: turns 1 → 3, width 3.0 → 2.6 m (the crawling robot turns in place, sweeping
-    a circle of about 2.4 m), wall height 1.0 → 2.2 m, segments 2.2 → 1.6 m, extinguishers 2 → 1.
+    a circle of about 2.4 m), wall height 1.0 → 2.2 m, path length 4.2 → 5.0 m shared by the
+    segments, extinguishers 2 → 1.
     Object of interest: the extinguishers.
     """
     turns = draw_count(rng, difficulty, 1, 3)
     width = draw(rng, difficulty, 3.0, 2.6)
     height = draw(rng, difficulty, 1.0, 2.2)
+    # The length is shared by the segments, so more turns do not make a longer walk.
+    segment = draw(rng, difficulty, 4.2, 5.0) / (turns + 1)
     sign = rng.choice((-1.0, 1.0))
     heading, point, path = 0.0, np.zeros(2), [np.zeros(2)]
     for i in range(turns + 1):
-        length = draw(rng, difficulty, 2.2, 1.6)
-        point = point + length * np.array([np.cos(heading), np.sin(heading)])
+        point = point + segment * np.array([np.cos(heading), np.sin(heading)])
         path.append(point)
         heading += sign * np.pi / 2 * (-1) ** i
     path_arr = np.array(path)
@@ -146,15 +148,17 @@ def corridor(rng: np.random.Generator, difficulty: float) -> Draft:
     parts = [ground(origin - 0.2, origin + np.array(free.shape) * 0.2 + 0.2)]
     parts += walls_around(free, origin, height, "wall")
     for _ in range(draw_count(rng, difficulty, 2, 1)):
-        segment = rng.integers(0, len(path_arr) - 1)
-        a, b = path_arr[segment], path_arr[segment + 1]
-        s = rng.uniform(0.35, 0.65)
+        # By the first or the last segment, away from the corners the robot turns in.
+        first = bool(rng.integers(0, 2))
+        index = 0 if first else len(path_arr) - 2
+        a, b = path_arr[index], path_arr[index + 1]
+        s = rng.uniform(0.05, 0.4) if first else rng.uniform(0.6, 0.95)
         normal = np.array([-(b - a)[1], (b - a)[0]]) / np.linalg.norm(b - a)
         side = rng.choice((-1.0, 1.0))
         xy = a + s * (b - a) + side * (width / 2 - 0.12) * normal
         parts.append(Primitive("cylinder", (0.08, 0.5), (*xy, 0.25), (0, 0, 0), "extinguisher"))
-    walk = PathWalk(tuple(map(tuple, path_arr)), posture="crawl", speed=0.3, turn_rate=0.8)
-    parameters = {"turns": turns, "width": width, "wall_height": height}
+    walk = PathWalk(tuple(map(tuple, path_arr)), posture="crawl", speed=0.35, turn_rate=1.0)
+    parameters = {"turns": turns, "width": width, "wall_height": height, "segment": segment}
     return Draft(tuple(parts), walk.trajectory(), "extinguisher", parameters)
 
 
