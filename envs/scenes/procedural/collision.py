@@ -41,30 +41,53 @@ class Collision:
     depth: float
 
 
+@dataclass(frozen=True)
+class Solids:
+    """Solids as arrays: rotations (S, 3, 3) solid → world, centres (S, 3), half extents
+    (S, 3) (a cylinder's: radius, 0, half height), cylinder mask (S,)."""
+
+    rotations: NDArray[np.float64]
+    centres: NDArray[np.float64]
+    half: NDArray[np.float64]
+    cylinder: NDArray[np.bool_]
+
+    @classmethod
+    def of(cls, primitives: Sequence[Primitive]) -> Solids:
+        half = np.array(
+            [
+                0.5 * np.asarray(p.dimensions)
+                if p.kind == "box"
+                else (p.dimensions[0], 0.0, 0.5 * p.dimensions[1])
+                for p in primitives
+            ]
+        ).reshape(-1, 3)
+        return cls(
+            Rotation.from_euler("xyz", [p.rpy for p in primitives]).as_matrix().reshape(-1, 3, 3),
+            np.array([p.position for p in primitives], dtype=np.float64).reshape(-1, 3),
+            half,
+            np.array([p.kind == "cylinder" for p in primitives], dtype=bool),
+        )
+
+    def distances(self, which: NDArray[np.int64], points: NDArray[np.float64]):
+        """(S', N) signed distance (m; negative inside) from world points (N, 3) to the
+        solids ``which`` (S',)."""
+        rotations, centres, half = self.rotations[which], self.centres[which], self.half[which]
+        cylinder = self.cylinder[which]
+        local = np.einsum("sji,snj->sni", rotations, points[None] - centres[:, None])
+        excess = np.abs(local) - half[:, None]
+        if cylinder.any():
+            radial = np.hypot(local[cylinder, :, 0], local[cylinder, :, 1])
+            excess[cylinder, :, 0] = radial - half[cylinder, None, 0]
+            excess[cylinder, :, 1] = -np.inf  # a cylinder has one radial and one axial excess
+        outside = np.linalg.norm(np.maximum(excess, 0.0), axis=2)
+        return outside + np.minimum(excess.max(axis=2), 0.0)
+
+
 def signed_distances(
     primitives: Sequence[Primitive], points: NDArray[np.float64]
 ) -> NDArray[np.float64]:
     """(S, N) signed distance (m; negative inside) from world points (N, 3) to each solid."""
-    if not primitives:
-        return np.empty((0, len(points)))
-    rotations = Rotation.from_euler("xyz", [p.rpy for p in primitives]).as_matrix()
-    centres = np.array([p.position for p in primitives])
-    local = np.einsum("sji,snj->sni", rotations, points[None] - centres[:, None])
-    half = np.zeros((len(primitives), 3))
-    cylinder = np.array([p.kind == "cylinder" for p in primitives])
-    for i, p in enumerate(primitives):
-        half[i] = (
-            0.5 * np.asarray(p.dimensions)
-            if p.kind == "box"
-            else (p.dimensions[0], 0.0, 0.5 * p.dimensions[1])
-        )
-    excess = np.abs(local) - half[:, None]
-    if cylinder.any():
-        radial = np.hypot(local[cylinder, :, 0], local[cylinder, :, 1]) - half[cylinder, None, 0]
-        excess[cylinder, :, 0] = radial
-        excess[cylinder, :, 1] = -np.inf  # a cylinder has one radial and one axial excess
-    outside = np.linalg.norm(np.maximum(excess, 0.0), axis=2)
-    return outside + np.minimum(excess.max(axis=2), 0.0)
+    return Solids.of(primitives).distances(np.arange(len(primitives)), points)
 
 
 def world_bounds(primitive: Primitive) -> NDArray[np.float64]:
@@ -138,12 +161,12 @@ class CollisionChecker:
     ) -> Collision | None:
         """The first collision at any of ``times`` (s), or None if the robot stays clear."""
         bounds = np.array([world_bounds(p) for p in primitives])  # (S, 2, 3)
-        centres = np.array([p.position for p in primitives])
+        solids = Solids.of(primitives)
         order = self._joint_order(trajectory)
         for t in times:
             c = trajectory.at(float(t))
             self.robot.set_configuration(c.base_position, c.base_quaternion, c.joint_angles[order])
-            found = self._collision_now(primitives, bounds, centres, float(t))
+            found = self._collision_now(primitives, bounds, solids, float(t))
             if found is not None:
                 return found
         return None
@@ -152,39 +175,47 @@ class CollisionChecker:
         self,
         primitives: Sequence[Primitive],
         bounds: NDArray[np.float64],
-        centres: NDArray[np.float64],
+        solids: Solids,
         time: float,
     ) -> Collision | None:
         poses = self.robot.link_poses()
         positions = np.stack([poses[n][0] for n in self._names])
         rotations = np.stack([poses[n][1] for n in self._names])
         boxes = self._boxes
-        # Solid centres inside a link's box (in the link frame): a solid wholly inside a link.
-        in_links = np.einsum("lji,lsj->lsi", rotations, centres[None] - positions[:, None])
-        inside = np.all((in_links >= boxes[:, None, 0]) & (in_links <= boxes[:, None, 1]), axis=2)
-        if inside.any():
-            link, i = (int(v) for v in np.argwhere(inside)[0])
-            return Collision(time, self._names[link], i, primitives[i].label, float("nan"))
-        # Broad phase: world boxes of the links (L, 3) against those of the solids (S, 2, 3).
+        # Broad phase: world boxes of the links (L, 3) against those of the solids (S, 2, 3),
+        # first against the whole robot's box.
         middle = np.einsum("lij,lj->li", rotations, boxes.mean(axis=1)) + positions
         extent = np.einsum("lij,lj->li", np.abs(rotations), 0.5 * (boxes[:, 1] - boxes[:, 0]))
         margin = self.tolerance
+        low, high = middle - extent - margin, middle + extent + margin
+        around = np.flatnonzero(
+            np.all((bounds[:, 1] >= low.min(axis=0)) & (bounds[:, 0] <= high.max(axis=0)), axis=1)
+        )
+        if not len(around):
+            return None
+        # Solid centres inside a link's box (in the link frame): a solid wholly inside a link.
+        centres = solids.centres[around]
+        in_links = np.einsum("lji,lsj->lsi", rotations, centres[None] - positions[:, None])
+        inside = np.all((in_links >= boxes[:, None, 0]) & (in_links <= boxes[:, None, 1]), axis=2)
+        if inside.any():
+            link, j = (int(v) for v in np.argwhere(inside)[0])
+            i = int(around[j])
+            return Collision(time, self._names[link], i, primitives[i].label, float("nan"))
         near = np.all(
-            (bounds[None, :, 1] >= (middle - extent - margin)[:, None])
-            & (bounds[None, :, 0] <= (middle + extent + margin)[:, None]),
+            (bounds[None, around, 1] >= low[:, None]) & (bounds[None, around, 0] <= high[:, None]),
             axis=2,
-        )  # (L, S)
-        solids, links = np.flatnonzero(near.any(axis=0)), np.flatnonzero(near.any(axis=1))
-        if not len(solids):
+        )  # (L, S')
+        which, links = around[near.any(axis=0)], np.flatnonzero(near.any(axis=1))
+        if not len(which):
             return None
         # Every sample of a link near some solid against every solid near some link: one
         # vectorised pass (a penetration found outside the broad phase's pairs is still one).
         points = np.vstack([self._link_points[k] @ rotations[k].T + positions[k] for k in links])
-        distance = signed_distances([primitives[i] for i in solids], points)  # (S', P')
+        distance = solids.distances(which, points)  # (S'', P')
         s, p = np.unravel_index(int(np.argmin(distance)), distance.shape)
         if -distance[s, p] > margin:
             sizes = np.cumsum([len(self._link_points[k]) for k in links])
             link = self._names[links[int(np.searchsorted(sizes, p, side="right"))]]
-            i = int(solids[s])
+            i = int(which[s])
             return Collision(time, link, i, primitives[i].label, float(-distance[s, p]))
         return None
