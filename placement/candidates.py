@@ -18,7 +18,7 @@ from numpy.typing import NDArray
 
 from envs.camera import DepthCameraIntrinsics
 from envs.raycast import RayScene
-from envs.robot import POSTURES, Robot
+from envs.robot import Robot
 from placement.config import FACES, CandidateConfig, ManualCandidate
 
 PROJECTION_MARGIN = 0.05  # m outside the bounding box where projection rays start
@@ -69,17 +69,15 @@ def face_frame(normal: NDArray[np.float64]) -> NDArray[np.float64]:
 
 
 def apply_reference(robot: Robot, posture: str) -> None:
-    """Put ``robot`` at a reference posture with its base at the origin, level.
+    """Put ``robot`` at a posture of its description with its base frame at the world's.
 
-    ``"zero"`` is all joints at zero on any robot; other names come from ``envs.robot.POSTURES``
-    (the shipped robot's named postures).
+    A robot loaded from a bare URDF has only ``"zero"`` (all joints at zero).
     """
-    if posture == "zero":
-        robot.set_configuration((0, 0, 0), (0, 0, 0, 1), np.zeros(len(robot.joint_names)))
-    elif posture in POSTURES:
-        robot.set_configuration((0, 0, 0), (0, 0, 0, 1), POSTURES[posture].joint_angles)
+    if robot.description is None and posture == "zero":
+        angles: dict[str, float] | NDArray = np.zeros(len(robot.joint_names))
     else:
-        raise ValueError(f"reference_posture must be 'zero' or one of {sorted(POSTURES)}")
+        angles = robot.posture(posture)
+    robot.set_configuration((0, 0, 0), (0, 0, 0, 1), angles)
 
 
 def _face_axis(face: str) -> tuple[int, float]:

@@ -3,6 +3,14 @@
 A configuration is JSON (see ``placement/default_config.json``, the shipped robot's designer
 choices). :func:`load_config` validates every field and names the bad one. Angles are in degrees
 in the file and radians in the dataclasses; lengths are metres.
+
+The robot is an input: the ``robot`` field (a robot description file, relative to the config
+file) or ``load_config(..., robot=...)`` (the command line's ``--robot``, which wins); neither
+means the shipped robot. Fields the config leaves out come from the description: symmetry
+planes, reference posture, end-effectors (each limb's end-effector link and contact point),
+excluded links, candidate spacing, the contact tolerance (``self_hit_tolerance``) and the
+symmetry tolerance; optimisation tasks default to one ``posture:NAME`` task per posture for a
+robot other than the shipped one.
 """
 
 from __future__ import annotations
@@ -14,8 +22,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from envs.assets.warec_like import POSTURES
 from envs.json_files import read_validated
+from envs.robots.description import RobotDescription, load_description, shipped_description
+from envs.robots.fields import is_number as _is_number
+from envs.robots.urdf_tree import read_urdf_tree
 
 FACES = ("+x", "-x", "+y", "-y", "+z", "-z")
 PLANES = ("x", "y", "z")
@@ -67,20 +77,26 @@ class PlacementConfig:
     """Everything the placement pipeline needs besides the robot and the tasks.
 
     Attributes:
+        robot: absolute path of the robot description file; ``None`` is the shipped robot.
         candidates: candidate generation settings.
         angle_bounds: (roll, pitch, yaw) bounds (rad) relative to the face orientation; a bound
             of zero width fixes that angle (it is then not an optimisation variable).
-        symmetry_planes: base-frame planes (``"x"`` is the plane x = 0) the design mirrors in.
-        reference_posture: name of a symmetric posture in ``envs.robot.POSTURES``.
+        symmetry_planes: planes of the canonical frame (x forward, y left, z up; ``"x"`` is the
+            plane x = 0) the design mirrors in.
+        reference_posture: name of a symmetric posture of the robot's description.
         end_effectors: task-point definitions.
         sphere_points, sphere_radius, sphere_seed: the spherical coverage sample.
         alpha: penalty weight of task coverage in objective (2).
         self_hit_tolerance: hits on an end-effector's own link this close (m) to its task point
-            do not occlude it.
+            do not occlude it; ``None`` = from the end-effectors' collision geometry (see
+            :func:`placement.pipeline.resolve_tolerances`).
+        symmetry_tolerance: mirror images of candidates match within this distance (m);
+            ``None`` = scaled to the robot (see :mod:`placement.symmetry`).
         move_tolerance: an end-effector moved between configurations if its point moved more (m).
         optimisation_tasks, evaluation_tasks: task names (files under ``placement/tasks``).
     """
 
+    robot: str | None = None
     candidates: CandidateConfig = field(default_factory=CandidateConfig)
     angle_bounds: tuple[tuple[float, float], ...] = (
         (0.0, 0.0),
@@ -94,7 +110,8 @@ class PlacementConfig:
     sphere_radius: float = 10.0
     sphere_seed: int = 0
     alpha: float = 1.0e4
-    self_hit_tolerance: float = 0.03
+    self_hit_tolerance: float | None = 0.03
+    symmetry_tolerance: float | None = 1e-4
     move_tolerance: float = 0.01
     optimisation_tasks: tuple[str, ...] = ("wheeled", "manipulation", "crawl", "ladder")
     evaluation_tasks: tuple[str, ...] = ()
@@ -128,12 +145,7 @@ def _strings(value: Any, where: str) -> tuple[str, ...]:
     return tuple(value)
 
 
-def _is_number(value: Any) -> bool:
-    """A finite JSON number; ``true``/``false`` are not numbers (bool subclasses int)."""
-    return isinstance(value, int | float) and not isinstance(value, bool) and math.isfinite(value)
-
-
-def _candidates(data: Any) -> CandidateConfig:
+def _candidates(data: Any, robot: RobotDescription, links: tuple[str, ...]) -> CandidateConfig:
     where = "candidates"
     if not isinstance(data, Mapping):
         raise ValueError(f"{where} must be an object")
@@ -159,15 +171,17 @@ def _candidates(data: Any) -> CandidateConfig:
         if math.hypot(*normal) < 1e-9:
             raise ValueError(f"{at}.normal must be non-zero")
         position = _vector(entry.get("position"), 3, f"{at}.position")
-        manual.append(ManualCandidate(_require(entry, "link", str, at), position, normal))
-    spacing = data.get("spacing")
+        manual.append(ManualCandidate(_link(entry, at, links), position, normal))
+    spacing = data.get("spacing", robot.candidate_spacing)
     if spacing is not None and not (_is_number(spacing) and spacing > 0):
         raise ValueError(f"{where}.spacing must be a positive number (m) or null, got {spacing!r}")
     clearance = data.get("clearance", 0.005)
     if not (_is_number(clearance) and 0 <= clearance < 0.1):
         raise ValueError(f"{where}.clearance must be a number in [0, 0.1) m, got {clearance!r}")
     return CandidateConfig(
-        excluded_links=_strings(data.get("excluded_links", []), f"{where}.excluded_links"),
+        excluded_links=_strings(
+            data.get("excluded_links", list(robot.excluded_links)), f"{where}.excluded_links"
+        ),
         excluded_faces=tuple(faces),
         manual=tuple(manual),
         spacing=None if spacing is None else float(spacing),
@@ -175,10 +189,36 @@ def _candidates(data: Any) -> CandidateConfig:
     )
 
 
-def config_from_dict(data: Any) -> PlacementConfig:
-    """Validated :class:`PlacementConfig` from parsed JSON; errors name the bad field."""
+def _link(entry: Mapping[str, Any], where: str, links: tuple[str, ...]) -> str:
+    """``entry["link"]``, a link of the robot's URDF; the error names the field and the links."""
+    link = _require(entry, "link", str, where)
+    if link not in links:
+        raise ValueError(f"{where}.link: unknown link {link!r}; the robot's links: {list(links)}")
+    return link
+
+
+def robot_description(path: str | None) -> RobotDescription:
+    """The description at ``path`` (a config's :attr:`PlacementConfig.robot`), else shipped."""
+    return shipped_description() if path is None else load_description(path)
+
+
+def config_from_dict(
+    data: Any, folder: Path | None = None, robot: str | os.PathLike[str] | None = None
+) -> PlacementConfig:
+    """Validated :class:`PlacementConfig` from parsed JSON; errors name the bad field.
+
+    ``folder`` resolves a relative ``robot`` field (default: the working directory); ``robot``
+    (a description file) replaces the field.
+    """
     if not isinstance(data, Mapping):
         raise ValueError("a placement config must be a JSON object")
+    if robot is None and "robot" in data:
+        if not isinstance(data["robot"], str) or not data["robot"]:
+            raise ValueError(f"robot must be a robot description file, got {data['robot']!r}")
+        robot = (folder or Path.cwd()) / data["robot"]
+    robot_path = None if robot is None else str(Path(robot).resolve())
+    description = robot_description(robot_path)
+    links = read_urdf_tree(description.urdf).links
     # The file gives bounds in degrees as angle_bounds_deg; the radian field is not a file field
     # (accepting it would drop it silently, or take degrees for radians).
     known = (set(PlacementConfig.__dataclass_fields__) - {"angle_bounds"}) | {"angle_bounds_deg"}
@@ -201,15 +241,26 @@ def config_from_dict(data: Any) -> PlacementConfig:
         if not -180 <= low <= high <= 180:
             raise ValueError(f"angle_bounds_deg.{name} must satisfy -180 <= low <= high <= 180")
         bounds.append((math.radians(low), math.radians(high)))
-    planes = _strings(data.get("symmetry_planes", ["x", "y"]), "symmetry_planes")
+    planes = _strings(
+        data.get("symmetry_planes", list(description.symmetry_planes)), "symmetry_planes"
+    )
     for plane in planes:
         if plane not in PLANES:
             raise ValueError(f"symmetry_planes entries must be one of {PLANES}, got {plane!r}")
-    posture = data.get("reference_posture", "zero")
-    if not isinstance(posture, str) or posture not in POSTURES:
-        raise ValueError(f"reference_posture must be one of {sorted(POSTURES)}, got {posture!r}")
+    posture = data.get("reference_posture", description.reference_posture)
+    if not isinstance(posture, str) or posture not in description.postures:
+        raise ValueError(
+            f"reference_posture must be one of {sorted(description.postures)} (the postures of "
+            f"{description.name}), got {posture!r}"
+        )
     effectors = []
-    entries = data.get("end_effectors", [])
+    entries = data.get(
+        "end_effectors",
+        [
+            {"name": limb.name, "link": limb.end_effector, "point": list(limb.contact_point)}
+            for limb in description.limbs
+        ],
+    )
     if not isinstance(entries, list):
         raise ValueError(f"end_effectors must be a list of objects, got {entries!r}")
     for i, entry in enumerate(entries):
@@ -224,32 +275,43 @@ def config_from_dict(data: Any) -> PlacementConfig:
         effectors.append(
             EndEffector(
                 name,
-                _require(entry, "link", str, at),
+                _link(entry, at, links),
                 _vector(entry.get("point"), 3, f"{at}.point"),
             )
         )
-    numbers = {}
+    numbers: dict[str, Any] = {
+        "self_hit_tolerance": description.contact_tolerance,
+        "symmetry_tolerance": description.symmetry_tolerance,
+    }
     for key, kind, low in (
         ("sphere_points", int, 1),
         ("sphere_radius", (int, float), 1e-9),
         ("sphere_seed", int, 0),
         ("alpha", (int, float), 1.0),
         ("self_hit_tolerance", (int, float), 0.0),
+        ("symmetry_tolerance", (int, float), 1e-9),
         ("move_tolerance", (int, float), 1e-9),
     ):
         if key in data:
             value = _require(data, key, kind, "config")
+            if not _is_number(value):
+                raise ValueError(f"config.{key} must be a finite number, got {value!r}")
             if not value >= low:
                 raise ValueError(f"config.{key} must be >= {low}, got {value!r}")
             numbers[key] = value
+    shipped_tasks = list(PlacementConfig.optimisation_tasks)
+    default_tasks = (
+        shipped_tasks if robot_path is None else [f"posture:{p}" for p in description.postures]
+    )
     return PlacementConfig(
-        candidates=_candidates(data.get("candidates", {})),
+        robot=robot_path,
+        candidates=_candidates(data.get("candidates", {}), description, links),
         angle_bounds=tuple(bounds),
         symmetry_planes=planes,
         reference_posture=posture,
         end_effectors=tuple(effectors),
         optimisation_tasks=_strings(
-            data.get("optimisation_tasks", list(PlacementConfig.optimisation_tasks)),
+            data.get("optimisation_tasks", default_tasks),
             "optimisation_tasks",
         ),
         evaluation_tasks=_strings(data.get("evaluation_tasks", []), "evaluation_tasks"),
@@ -257,6 +319,16 @@ def config_from_dict(data: Any) -> PlacementConfig:
     )
 
 
-def load_config(path: str | os.PathLike[str] | None = None) -> PlacementConfig:
-    """Read and validate a placement config (default: the shipped robot's)."""
-    return read_validated(path if path is not None else DEFAULT_CONFIG_PATH, config_from_dict)
+def load_config(
+    path: str | os.PathLike[str] | None = None, robot: str | os.PathLike[str] | None = None
+) -> PlacementConfig:
+    """Read and validate a placement config for a robot.
+
+    ``path`` defaults to the shipped config when no ``robot`` is given and to an empty config
+    (everything from the description) when one is; ``robot`` (a description file) replaces the
+    config's ``robot`` field.
+    """
+    if path is None and robot is not None:
+        return config_from_dict({}, robot=robot)
+    source = Path(path if path is not None else DEFAULT_CONFIG_PATH)
+    return read_validated(source, lambda data: config_from_dict(data, source.parent, robot))
