@@ -156,7 +156,7 @@ def draft_description(urdf: str | Path, output: Path | None = None) -> Draft:
         notes.append(f"up_axis {up_axis}: opposite to the mean foot position {np.round(-up, 3)}")
         forward_axis = _forward(limbs, np.array(roots), up_axis, notes)
         canonical = _canonical(up_axis, forward_axis)
-        for limb, root in zip(limbs, roots, strict=True):
+        for limb in limbs:
             limb.contact_point = _lowest_point(robot, meshes[limb.end_effector], limb, canonical)
         _name_limbs(limbs, np.array(roots) @ canonical.T, notes)
         vertices = robot.collision_vertices() @ canonical.T
