@@ -5,12 +5,15 @@ grid of points (spacing from the config, or the sensor body's largest centre-to-
 each point is projected onto the link's collision geometry by a ray cast against the face normal
 at the reference posture, and kept only if that ray first hits the link itself. Designer-added
 mounts (the feet) are projected the same way. Each candidate faces out of its face: its base
-optical frame has z along the outward face normal.
+optical frame has z along the outward face normal. Candidates whose optical centre lies inside
+a link, or within the clearance of another link, are dropped and counted
+(:func:`candidate_search`, :mod:`placement.clearance`).
 """
 
 from __future__ import annotations
 
 import fnmatch
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -19,6 +22,7 @@ from numpy.typing import NDArray
 from envs.camera import DepthCameraIntrinsics
 from envs.raycast import RayScene
 from envs.robot import Robot
+from placement.clearance import Blocked, blocked
 from placement.config import FACES, CandidateConfig, ManualCandidate
 
 PROJECTION_MARGIN = 0.05  # m outside the bounding box where projection rays start
@@ -110,7 +114,26 @@ def generate_candidates(
     intrinsics: DepthCameraIntrinsics | None = None,
     reference_posture: str = "zero",
 ) -> list[Candidate]:
-    """All candidate mounts on ``robot`` (order: link order, face order, grid order, manual).
+    """The kept candidates of :func:`candidate_search`; warns if any were dropped."""
+    kept, dropped = candidate_search(robot, config, intrinsics, reference_posture)
+    if dropped:
+        warnings.warn(
+            f"{len(dropped)} candidates dropped: inside or within {config.clearance} m of "
+            f"another link at the reference posture (first: {dropped[0][0].name} near "
+            f"{dropped[0][1].link})",
+            stacklevel=2,
+        )
+    return kept
+
+
+def candidate_search(
+    robot: Robot,
+    config: CandidateConfig,
+    intrinsics: DepthCameraIntrinsics | None = None,
+    reference_posture: str = "zero",
+) -> tuple[list[Candidate], list[tuple[Candidate, Blocked]]]:
+    """Candidate mounts on ``robot`` (order: link order, face order, grid order, manual), and
+    those dropped as blocked by a link (with what blocked them).
 
     The robot is left at the reference posture. Raises ``ValueError`` (listing the links) for an
     exclusion pattern that matches no link (a typo would silently keep sensors where the
@@ -141,7 +164,11 @@ def generate_candidates(
     for link, face, points, normal in requests:
         candidates += _project(robot, scene, link, face, points, normal, config.clearance)
     for i, manual in enumerate(config.manual):
-        robot.link_index(manual.link)  # clear error for unknown links
+        if manual.link not in robot.link_names:
+            raise ValueError(
+                f"candidates.manual[{i}].link: unknown link {manual.link!r}; links: "
+                f"{list(robot.link_names)}"
+            )
         projected = _project(robot, scene, *_manual_request(manual), config.clearance)
         if not projected:
             raise ValueError(
@@ -151,7 +178,12 @@ def generate_candidates(
                 f"surface or fix the normal. Links: {list(robot.link_names)}"
             )
         candidates += projected
-    return candidates
+    found = blocked(
+        robot, [c.link for c in candidates], [c.position for c in candidates], config.clearance
+    )
+    drop = {b.index: b for b in found}
+    kept = [c for k, c in enumerate(candidates) if k not in drop]
+    return kept, [(candidates[k], b) for k, b in drop.items()]
 
 
 def _check_patterns(robot: Robot, config: CandidateConfig) -> None:

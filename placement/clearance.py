@@ -15,11 +15,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit, prange
 from numpy.typing import NDArray
 
 from envs.robot import Robot
-
-PAIRS = 500_000  # point-triangle pairs per vectorised block (~12 MB per temporary array)
 
 
 @dataclass(frozen=True)
@@ -32,69 +31,86 @@ class Blocked:
     inside: bool
 
 
-def _step(n_points: int) -> int:
-    """Triangles per block for ``n_points`` points."""
-    return max(1, PAIRS // max(1, n_points))
-
-
-def point_triangle_distance(
-    points: NDArray[np.float64], triangles: NDArray[np.float64]
-) -> NDArray[np.float64]:
-    """Distances (P, F) from points (P, 3) to triangles (F, 3, 3); inf for degenerate ones.
-
-    Closest-point regions after Ericson, *Real-Time Collision Detection* §5.1.5.
-    """
-    p = points[:, None, :]
-    a, b, c = (triangles[None, :, i, :] for i in range(3))
-    ab, ac = b - a, c - a
-    ap, bp, cp = p - a, p - b, p - c
-
-    def dot(u: NDArray, v: NDArray) -> NDArray:
-        return np.einsum("...i,...i->...", u, v)
-
-    d1, d2 = dot(ab, ap), dot(ac, ap)
-    d3, d4 = dot(ab, bp), dot(ac, bp)
-    d5, d6 = dot(ab, cp), dot(ac, cp)
-    va, vb, vc = d3 * d6 - d5 * d4, d5 * d2 - d1 * d6, d1 * d4 - d3 * d2
-    with np.errstate(divide="ignore", invalid="ignore"):
-        denominator = va + vb + vc
-        closest = a + ab * (vb / denominator)[..., None] + ac * (vc / denominator)[..., None]
-        # Later assignments take priority, so the regions go in reverse order of Ericson's tests.
+@njit(cache=True)
+def _triangle_distance(p: NDArray, t: NDArray) -> float:
+    """Distance from point p (3,) to triangle t (3, 3), after Ericson, *Real-Time Collision
+    Detection* 5.1.5; scalar arithmetic only (no temporary arrays in the inner loop)."""
+    abx, aby, abz = t[1, 0] - t[0, 0], t[1, 1] - t[0, 1], t[1, 2] - t[0, 2]
+    acx, acy, acz = t[2, 0] - t[0, 0], t[2, 1] - t[0, 1], t[2, 2] - t[0, 2]
+    apx, apy, apz = p[0] - t[0, 0], p[1] - t[0, 1], p[2] - t[0, 2]
+    d1 = abx * apx + aby * apy + abz * apz
+    d2 = acx * apx + acy * apy + acz * apz
+    if d1 <= 0.0 and d2 <= 0.0:
+        return np.sqrt(apx * apx + apy * apy + apz * apz)
+    bpx, bpy, bpz = p[0] - t[1, 0], p[1] - t[1, 1], p[2] - t[1, 2]
+    d3 = abx * bpx + aby * bpy + abz * bpz
+    d4 = acx * bpx + acy * bpy + acz * bpz
+    if d3 >= 0.0 and d4 <= d3:
+        return np.sqrt(bpx * bpx + bpy * bpy + bpz * bpz)
+    cpx, cpy, cpz = p[0] - t[2, 0], p[1] - t[2, 1], p[2] - t[2, 2]
+    d5 = abx * cpx + aby * cpy + abz * cpz
+    d6 = acx * cpx + acy * cpy + acz * cpz
+    if d6 >= 0.0 and d5 <= d6:
+        return np.sqrt(cpx * cpx + cpy * cpy + cpz * cpz)
+    vc = d1 * d4 - d3 * d2
+    vb = d5 * d2 - d1 * d6
+    va = d3 * d6 - d5 * d4
+    # Closest point a + v ab + w ac, (v, w) by region.
+    if vc <= 0.0 and d1 >= 0.0 and d3 <= 0.0:
+        v, w = d1 / (d1 - d3), 0.0
+    elif vb <= 0.0 and d2 >= 0.0 and d6 <= 0.0:
+        v, w = 0.0, d2 / (d2 - d6)
+    elif va <= 0.0 and d4 - d3 >= 0.0 and d5 - d6 >= 0.0:
         w = (d4 - d3) / ((d4 - d3) + (d5 - d6))
-        on_bc = (va <= 0) & (d4 - d3 >= 0) & (d5 - d6 >= 0)
-        closest = np.where(on_bc[..., None], b + (c - b) * w[..., None], closest)
-        on_ac = (vb <= 0) & (d2 >= 0) & (d6 <= 0)
-        closest = np.where(on_ac[..., None], a + ac * (d2 / (d2 - d6))[..., None], closest)
-        closest = np.where(((d6 >= 0) & (d5 <= d6))[..., None], c, closest)
-        on_ab = (vc <= 0) & (d1 >= 0) & (d3 <= 0)
-        closest = np.where(on_ab[..., None], a + ab * (d1 / (d1 - d3))[..., None], closest)
-        closest = np.where(((d3 >= 0) & (d4 <= d3))[..., None], b, closest)
-        closest = np.where(((d1 <= 0) & (d2 <= 0))[..., None], a, closest)
-    distance = np.linalg.norm(p - closest, axis=-1)
-    return np.where(np.isfinite(distance), distance, np.inf)
+        v = 1.0 - w
+    else:
+        total = va + vb + vc
+        if total == 0.0:  # degenerate triangle: its edges belong to its neighbours too
+            return np.inf
+        v, w = vb / total, vc / total
+    qx = apx - v * abx - w * acx
+    qy = apy - v * aby - w * acy
+    qz = apz - v * abz - w * acz
+    return np.sqrt(qx * qx + qy * qy + qz * qz)
 
 
-def winding_number(points: NDArray[np.float64], triangles: NDArray[np.float64]) -> NDArray:
-    """Generalised winding numbers (P,) of points (P, 3) w.r.t. triangles (F, 3, 3).
+@njit(cache=True)
+def _solid_angle(p: NDArray, t: NDArray) -> float:
+    """Signed solid angle of triangle t (3, 3) seen from p (3,) (van Oosterom, Strackee 1983)."""
+    x0, x1, x2 = t[0, 0] - p[0], t[0, 1] - p[1], t[0, 2] - p[2]
+    y0, y1, y2 = t[1, 0] - p[0], t[1, 1] - p[1], t[1, 2] - p[2]
+    z0, z1, z2 = t[2, 0] - p[0], t[2, 1] - p[1], t[2, 2] - p[2]
+    lx = np.sqrt(x0 * x0 + x1 * x1 + x2 * x2)
+    ly = np.sqrt(y0 * y0 + y1 * y1 + y2 * y2)
+    lz = np.sqrt(z0 * z0 + z1 * z1 + z2 * z2)
+    triple = x0 * (y1 * z2 - y2 * z1) + x1 * (y2 * z0 - y0 * z2) + x2 * (y0 * z1 - y1 * z0)
+    denominator = (
+        lx * ly * lz
+        + (x0 * y0 + x1 * y1 + x2 * y2) * lz
+        + (x0 * z0 + x1 * z1 + x2 * z2) * ly
+        + (y0 * z0 + y1 * z1 + y2 * z2) * lx
+    )
+    return 2.0 * np.arctan2(triple, denominator)
 
-    About +-1 inside a closed mesh (sign by orientation), 0 outside, in between for open ones
-    (Jacobson et al. 2013; solid angles by van Oosterom and Strackee).
-    """
-    total = np.zeros(len(points))
-    step = _step(len(points))
-    for start in range(0, len(triangles), step):
-        corners = triangles[None, start : start + step] - points[:, None, None, :]
-        a, b, c = corners[..., 0, :], corners[..., 1, :], corners[..., 2, :]
-        la, lb, lc = (np.linalg.norm(v, axis=-1) for v in (a, b, c))
-        numerator = np.einsum("...i,...i->...", a, np.cross(b, c))
-        denominator = (
-            la * lb * lc
-            + np.einsum("...i,...i->...", a, b) * lc
-            + np.einsum("...i,...i->...", a, c) * lb
-            + np.einsum("...i,...i->...", b, c) * la
-        )
-        total += 2.0 * np.arctan2(numerator, denominator).sum(axis=1)
-    return total / (4.0 * np.pi)
+
+@njit(parallel=True, cache=True)
+def distance_and_winding(
+    points: NDArray[np.float64], triangles: NDArray[np.float64]
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Distances (P,) from points (P, 3) to the nearest of triangles (F, 3, 3) and the points'
+    generalised winding numbers (P,): about +-1 inside a closed mesh (sign by orientation), 0
+    outside, in between near holes of an open one (Jacobson et al. 2013)."""
+    count = points.shape[0]
+    distance = np.full(count, np.inf)
+    winding = np.zeros(count)
+    for i in prange(count):
+        best, total = np.inf, 0.0
+        for f in range(triangles.shape[0]):
+            best = min(best, _triangle_distance(points[i], triangles[f]))
+            total += _solid_angle(points[i], triangles[f])
+        distance[i] = best
+        winding[i] = total / (4.0 * np.pi)
+    return distance, winding
 
 
 def blocked(
@@ -117,13 +133,9 @@ def blocked(
         near = np.flatnonzero(np.all((local >= low - clearance) & (local <= high + clearance), 1))
         if len(near) == 0:
             continue
-        triangles = np.asarray(mesh.triangles, dtype=np.float64)
-        inside = np.abs(winding_number(local[near], triangles)) > 0.5
-        distance = np.full(len(near), np.inf)
-        step = _step(len(near))
-        for start in range(0, len(triangles), step):
-            block = point_triangle_distance(local[near], triangles[start : start + step])
-            distance = np.minimum(distance, block.min(axis=1))
+        triangles = np.ascontiguousarray(mesh.triangles, dtype=np.float64)
+        distance, winding = distance_and_winding(np.ascontiguousarray(local[near]), triangles)
+        inside = np.abs(winding) > 0.5
         for k, is_inside, d in zip(near, inside, distance, strict=True):
             too_close = is_inside or (name != links[k] and d < clearance)
             if too_close and (k not in found or d < found[k].distance):

@@ -25,7 +25,7 @@ from numpy.typing import NDArray
 from envs.camera import DepthCameraIntrinsics
 from envs.raycast import RayScene
 from envs.robot import Robot
-from placement.config import PlacementConfig
+from placement.config import EndEffector, PlacementConfig
 from placement.fov import fov_kernel, pack_rows
 from placement.symmetry import sensor_rotation
 from placement.tasks import Task, check_task, effector_points, moving_effectors
@@ -106,6 +106,7 @@ class CoverageModel:
         sphere_rows: list[Rows] = []
         task_rows: list[Rows] = []
         weights, config_task, point_task = [], [], []
+        point_source: list[tuple[int, int]] = []  # (configuration in its task, end-effector)
         scene = RayScene(None, robot)
         ee_links = np.array([robot.link_index(e.link) for e in config.end_effectors], dtype=int)
         for number, task in enumerate(tasks):
@@ -131,9 +132,11 @@ class CoverageModel:
                     )
                 )
                 point_task += [number] * len(movers)
+                point_source += [(t, int(m)) for m in movers]
                 weights.append(1.0 / (len(tasks) * len(task.configurations)))
                 config_task.append(number)
         self.n_task_points = len(point_task)
+        self.point_source = point_source
         self.config_weights = np.array(weights)
         self.config_task = np.array(config_task)
         self.point_task = np.array(point_task, dtype=np.int64)
@@ -146,6 +149,20 @@ class CoverageModel:
     @property
     def n_configurations(self) -> int:
         return len(self.config_weights)
+
+    def unseeable_task_points(self, effectors: Sequence[EndEffector]) -> list[tuple[int, int, str]]:
+        """Task points no mount sees at any allowed rotation: (task index, configuration
+        index within the task, end-effector name), each a constraint no design can meet.
+
+        These are the points the conservative pre-filter left in no (configuration, mount) row:
+        occluded for every mount, or outside every mount's reachable field of view.
+        """
+        possible = set(np.unique(self._task[2]).tolist())
+        return [
+            (int(self.point_task[i]), t, effectors[e].name)
+            for i, (t, e) in enumerate(self.point_source)
+            if i not in possible
+        ]
 
     def evaluate(self, active: NDArray[np.bool_], theta: NDArray[np.float64]) -> CoverageResult:
         """Coverage of N designs: ``active`` (N, K) flags, ``theta`` (N, K, 3) angles (rad)."""

@@ -9,11 +9,20 @@ angles, so it follows from the planes and the candidates' face frames, not from 
 
 A design on the reduced variables expands as ``u[j] = u'[group[j]]`` and
 ``theta[j] = theta'[group[j]] * f_mult[j]``.
+
+Planes are given in the canonical frame (x forward, y left, z up) and mapped into the robot's
+base frame with its description's axes. Mirror images match within a tolerance: the robot
+description's ``symmetry_tolerance``, or by default :data:`TOLERANCE_SCALE` times the robot's
+bounding-box diagonal at the reference posture (CAD meshes of mirrored links differ by
+millimetres); the nearest candidate within it is the image. :class:`PlaneReport` says, per
+plane, how many candidates found their image and how far off it was; a plane that matches
+nothing warns (its symmetry constraint would silently do nothing).
 """
 
 from __future__ import annotations
 
 import itertools
+import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -24,7 +33,9 @@ from envs.robot import Robot
 from placement.candidates import Candidate, apply_reference
 from placement.config import PLANES
 
-MATCH_TOLERANCE = 1e-4  # m and unit-vector components
+MATCH_TOLERANCE = 1e-4  # m: the shipped robot's (exact primitives), in its description
+TOLERANCE_SCALE = 0.01  # default tolerance per metre of robot size (bounding-box diagonal)
+NORMAL_TOLERANCE = 0.035  # unit-vector distance between mirrored normals (~2 degrees)
 SIGN_PATTERNS = np.array(list(itertools.product((1, -1), repeat=3)), dtype=np.float64)
 
 
@@ -61,6 +72,31 @@ def mirror_matrix(plane: str) -> NDArray[np.float64]:
 
 
 @dataclass(frozen=True)
+class PlaneReport:
+    """How candidates mirror in one plane.
+
+    Attributes:
+        plane: canonical plane (``"x"``: x = 0).
+        matched: candidates whose mirror image in this plane alone is a candidate.
+        candidates: all candidates.
+        max_error: largest distance (m) between a matched image and its candidate (0 if none).
+        tolerance: the matching tolerance (m).
+    """
+
+    plane: str
+    matched: int
+    candidates: int
+    max_error: float
+    tolerance: float
+
+    def line(self) -> str:
+        return (
+            f"plane {self.plane}: {self.matched}/{self.candidates} candidates matched "
+            f"(max error {1000 * self.max_error:.2f} mm, tolerance {1000 * self.tolerance:.2f} mm)"
+        )
+
+
+@dataclass(frozen=True)
 class SymmetryMap:
     """Parent map over K candidates.
 
@@ -76,6 +112,7 @@ class SymmetryMap:
     f_mult: NDArray[np.float64]
     parents: NDArray[np.int64]
     group: NDArray[np.int64]
+    report: tuple[PlaneReport, ...] = ()
 
     @property
     def n_parents(self) -> int:
@@ -125,22 +162,50 @@ def _signs(
     return None
 
 
+def base_mirrors(robot: Robot, planes: Sequence[str]) -> list[NDArray[np.float64]]:
+    """(3, 3) reflections in the robot's base frame of the canonical ``planes``."""
+    to_canonical = np.eye(3) if robot.description is None else robot.description.base_to_canonical()
+    return [to_canonical.T @ mirror_matrix(p) @ to_canonical for p in planes]
+
+
+def default_tolerance(robot: Robot) -> float:
+    """:data:`TOLERANCE_SCALE` times the bounding-box diagonal (m) of the robot as posed."""
+    vertices = robot.collision_vertices()
+    return TOLERANCE_SCALE * float(np.linalg.norm(np.ptp(vertices, axis=0)))
+
+
+def _matches(
+    positions: NDArray, normals: NDArray, k: int, g: NDArray, tolerance: float
+) -> tuple[NDArray[np.int64], NDArray[np.float64]]:
+    """Candidates matching the image of candidate ``k`` under ``g``, nearest first."""
+    distance = np.linalg.norm(positions - g @ positions[k], axis=1)
+    normal_ok = np.linalg.norm(normals - g @ normals[k], axis=1) < max(tolerance, NORMAL_TOLERANCE)
+    match = np.flatnonzero((distance < tolerance) & normal_ok)
+    order = np.argsort(distance[match], kind="stable")
+    return match[order], distance[match[order]]
+
+
 def build_symmetry(
     robot: Robot,
     candidates: Sequence[Candidate],
     planes: Sequence[str],
     reference_posture: str = "zero",
+    tolerance: float | None = MATCH_TOLERANCE,
 ) -> SymmetryMap:
-    """Parent map and f_mult for ``candidates`` under the mirror ``planes`` (base frame).
+    """Parent map and f_mult for ``candidates`` under the mirror ``planes`` (canonical frame).
 
-    The robot is left at the reference posture (base at the origin). Raises ``ValueError`` if a
-    mirror image exists but no sign pattern makes its orientation a mirror image.
+    ``tolerance`` (m) matches mirror images; ``None`` uses :func:`default_tolerance`. The robot
+    is left at the reference posture (base at the origin). Warns for a plane that matches no
+    candidate; raises ``ValueError`` if a mirror image exists but no sign pattern makes its
+    orientation a mirror image.
     """
-    mirrors = [mirror_matrix(p) for p in planes]
+    mirrors = base_mirrors(robot, planes)
     group = [np.eye(3)]
     for m in mirrors:
         group += [m @ g for g in group]
     positions, _, frames = _base_frame_poses(robot, candidates, reference_posture)
+    if tolerance is None:
+        tolerance = default_tolerance(robot)
     normals = np.einsum("kij,kj->ki", frames, np.tile([0.0, 0.0, 1.0], (len(candidates), 1)))
     rng = np.random.default_rng(0)  # only probes the sign patterns; any angles would do
     n = len(candidates)
@@ -151,14 +216,8 @@ def build_symmetry(
             continue
         parent[k] = k
         for g in group[1:]:
-            target = g @ positions[k]
-            target_normal = g @ normals[k]
-            distance = np.linalg.norm(positions - target, axis=1)
-            match = np.flatnonzero(
-                (distance < MATCH_TOLERANCE)
-                & (np.linalg.norm(normals - target_normal, axis=1) < MATCH_TOLERANCE)
-                & (parent < 0)
-            )
+            match, _ = _matches(positions, normals, k, g, tolerance)
+            match = match[parent[match] < 0]
             if len(match) == 0:
                 continue
             j = int(match[0])
@@ -172,4 +231,28 @@ def build_symmetry(
             f_mult[j] = signs
     parents = np.flatnonzero(parent == np.arange(n))
     lookup = {int(p): i for i, p in enumerate(parents)}
-    return SymmetryMap(parent, f_mult, parents, np.array([lookup[int(p)] for p in parent]))
+    report = tuple(
+        _plane_report(plane, m, positions, normals, tolerance)
+        for plane, m in zip(planes, mirrors, strict=True)
+    )
+    for plane in report:
+        if plane.matched == 0 and n:
+            warnings.warn(
+                f"symmetry {plane.line()}: no candidate has a mirror image in this plane, so "
+                "its constraint does nothing; check the description's symmetry_planes, axes and "
+                "symmetry_tolerance",
+                stacklevel=2,
+            )
+    group_index = np.array([lookup[int(p)] for p in parent], dtype=np.int64)
+    return SymmetryMap(parent, f_mult, parents, group_index, report)
+
+
+def _plane_report(
+    plane: str, mirror: NDArray, positions: NDArray, normals: NDArray, tolerance: float
+) -> PlaneReport:
+    errors = []
+    for k in range(len(positions)):
+        _, distance = _matches(positions, normals, k, mirror, tolerance)
+        if len(distance):
+            errors.append(distance[0])
+    return PlaneReport(plane, len(errors), len(positions), max(errors, default=0.0), tolerance)

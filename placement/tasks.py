@@ -11,6 +11,11 @@ A task file is JSON (schema version 1)::
 ``cycle`` says the task repeats: the configuration after the last is the first moved by
 ``cycle_shift`` (world frame, m). Task points (SPEC §4): at configuration t, the point of every
 end-effector in contact that lifts off or moves (by more than a tolerance) at t + 1.
+
+``robot`` is the robot description's name (the URDF's ``<robot name>`` for a bare URDF) and is
+checked against the loaded robot, as are the joint names. Any described robot also has one
+task per posture, named ``posture:NAME`` (:func:`posture_task`): standing still in it, every
+end-effector in contact, so it has no task points (spherical coverage only).
 """
 
 from __future__ import annotations
@@ -26,11 +31,25 @@ import numpy as np
 from numpy.typing import NDArray
 
 from envs.robot import Robot
+from envs.robots.posing import standing_pose
 from experiments.results import write_text
 from placement.config import EndEffector
 
 SCHEMA_VERSION = 1
 TASK_DIR = Path(__file__).with_name("tasks")
+POSTURE_PREFIX = "posture:"
+TASK_FIELDS = (
+    "schema_version",
+    "name",
+    "robot",
+    "joint_names",
+    "end_effectors",
+    "cycle",
+    "cycle_shift",
+    "metadata",
+    "configurations",
+)
+CONFIGURATION_FIELDS = ("base_position", "base_quaternion", "joint_angles", "contacts")
 
 
 @dataclass(frozen=True)
@@ -94,6 +113,9 @@ def task_from_dict(data: Any) -> Task:
     """Validated task from parsed JSON; errors name the bad field."""
     if not isinstance(data, Mapping):
         raise ValueError("a task must be a JSON object")
+    unknown = sorted(set(data) - set(TASK_FIELDS))
+    if unknown:
+        raise ValueError(f"{unknown[0]}: unknown key; allowed: {list(TASK_FIELDS)}")
     if data.get("schema_version") != SCHEMA_VERSION:
         raise ValueError(
             f"schema_version must be {SCHEMA_VERSION}, got {data.get('schema_version')!r}"
@@ -118,6 +140,9 @@ def task_from_dict(data: Any) -> Task:
         where = f"configurations[{i}]"
         if not isinstance(entry, Mapping):
             raise ValueError(f"{where} must be an object")
+        unknown = sorted(set(entry) - set(CONFIGURATION_FIELDS))
+        if unknown:
+            raise ValueError(f"{where}.{unknown[0]}: unknown key; allowed: {CONFIGURATION_FIELDS}")
         quaternion = _floats(entry, "base_quaternion", 4, where)
         if abs(np.linalg.norm(quaternion) - 1) > 1e-6:
             raise ValueError(f"{where}.base_quaternion must have unit norm")
@@ -177,18 +202,71 @@ def save_task(task: Task, path: str | os.PathLike[str]) -> Path:
     return write_text(path, json.dumps(task.to_dict()) + "\n")
 
 
+def robot_name(robot: Robot) -> str:
+    """What task and design files call ``robot``: its description's name, else the URDF's."""
+    return robot.description.name if robot.description is not None else robot.name
+
+
+def _joint_mismatch(names: tuple[str, ...], robot: Robot) -> str:
+    """Which joint makes ``names`` differ from ``robot.joint_names`` (first one found)."""
+    known = set(robot.joint_names)
+    for i, name in enumerate(names):
+        if name not in known:
+            return f"joint_names[{i}] {name!r} is not a joint of the robot"
+    missing = [j for j in robot.joint_names if j not in set(names)]
+    if missing:
+        return f"joint_names lacks the robot's joint {missing[0]!r}"
+    for i, (name, expected) in enumerate(zip(names, robot.joint_names, strict=False)):
+        if name != expected:
+            return f"joint_names[{i}] is {name!r} where the robot has {expected!r} (order differs)"
+    return f"joint_names has {len(names)} entries, the robot {len(robot.joint_names)}"
+
+
 def check_task(task: Task, robot: Robot, effectors: Sequence[EndEffector]) -> None:
     """Raise ``ValueError`` unless ``task`` fits ``robot`` and the configured end-effectors."""
+    if task.robot != robot_name(robot):
+        raise ValueError(
+            f"task {task.name!r} is for robot {task.robot!r}, not the loaded {robot_name(robot)!r}"
+        )
     if task.joint_names != robot.joint_names:
-        raise ValueError(f"task {task.name!r}: joint_names differ from the robot's joints")
+        raise ValueError(f"task {task.name!r}: {_joint_mismatch(task.joint_names, robot)}")
     wanted = tuple(e.name for e in effectors)
     if task.end_effectors != wanted:
         raise ValueError(
             f"task {task.name!r}: end_effectors {list(task.end_effectors)} differ from the "
             f"configured {list(wanted)}"
         )
-    for e in effectors:
-        robot.link_index(e.link)
+    for i, e in enumerate(effectors):
+        if e.link not in robot.link_names:
+            raise ValueError(
+                f"end_effectors[{i}].link: unknown link {e.link!r}; links: {list(robot.link_names)}"
+            )
+
+
+def posture_task(robot: Robot, posture: str, effectors: Sequence[EndEffector]) -> Task:
+    """``posture:NAME``: one configuration standing in the posture, all end-effectors down."""
+    position, quaternion, angles = standing_pose(robot, posture)
+    configuration = Configuration(
+        tuple(float(v) for v in position),
+        tuple(float(v) for v in quaternion),
+        tuple(float(angles[j]) for j in robot.joint_names),
+        (True,) * len(effectors),
+    )
+    return Task(
+        name=POSTURE_PREFIX + posture,
+        robot=robot_name(robot),
+        joint_names=robot.joint_names,
+        end_effectors=tuple(e.name for e in effectors),
+        configurations=(configuration,),
+        metadata={"source": "placement.tasks.posture_task"},
+    )
+
+
+def resolve_task(name: str, robot: Robot, effectors: Sequence[EndEffector]) -> Task:
+    """A ``posture:NAME`` task of ``robot``, or :func:`load_task` of a name or file."""
+    if name.startswith(POSTURE_PREFIX):
+        return posture_task(robot, name[len(POSTURE_PREFIX) :], effectors)
+    return load_task(name)
 
 
 def effector_points(

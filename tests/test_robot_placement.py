@@ -1,0 +1,64 @@
+"""Placement on robots other than the shipped one: symmetry report, blocked candidates, tasks."""
+
+from __future__ import annotations
+
+import warnings
+
+import pytest
+
+from envs.robot import Robot
+from placement.candidates import candidate_search
+from placement.config import load_config
+from placement.symmetry import build_symmetry
+from tests.toy_robots import two_legged
+
+
+def symmetry_of(path, tolerance):
+    config = load_config(robot=path)
+    with Robot(path) as robot:
+        candidates, _ = candidate_search(robot, config.candidates, None, config.reference_posture)
+        return candidates, build_symmetry(
+            robot, candidates, config.symmetry_planes, config.reference_posture, tolerance
+        )
+
+
+def test_symmetry_report_on_a_mirrored_mesh_with_a_1mm_asymmetry(tmp_path) -> None:
+    path = two_legged(tmp_path, asymmetry=0.001)
+    candidates, strict = symmetry_of(path, 1e-4)
+    legs = sum(c.link.endswith("_leg") for c in candidates)
+    (plane,) = strict.report
+    assert plane.plane == "y" and plane.candidates == len(candidates)
+    assert plane.matched == len(candidates) - legs  # only the trunk mirrors within 0.1 mm
+    _, scaled = symmetry_of(path, None)  # default: scaled to the robot's size
+    (plane,) = scaled.report
+    assert plane.matched == len(candidates)
+    assert plane.max_error == pytest.approx(0.001, abs=1e-5)
+    assert 0.001 < plane.tolerance < 0.05
+    assert scaled.n_parents == (len(candidates) + _self_mirrored(candidates)) // 2
+
+
+def _self_mirrored(candidates) -> int:
+    """Candidates on the plane y = 0 (trunk +-x and +-z face centres), their own images."""
+    return sum(c.link == "trunk" and abs(c.position[1]) < 1e-9 for c in candidates)
+
+
+def test_a_plane_that_matches_nothing_warns(tmp_path) -> None:
+    path = two_legged(tmp_path, trunk_x=0.023, symmetry_planes=["x", "y"])
+    with pytest.warns(UserWarning, match="plane x: 0/.*its constraint does nothing"):
+        symmetry_of(path, None)
+
+
+def test_candidates_inside_another_link_are_dropped_and_counted(tmp_path) -> None:
+    path = two_legged(tmp_path, leg_inside=0.04)  # the legs' tops 4 cm inside the trunk
+    config = load_config(robot=path)
+    with Robot(path) as robot:
+        kept, dropped = candidate_search(robot, config.candidates, None, "zero")
+    assert dropped, "the legs' upper faces lie inside the trunk"
+    assert all(c.link.endswith("_leg") and b.link == "trunk" for c, b in dropped)
+    assert all(b.inside or b.distance < config.candidates.clearance for _, b in dropped)
+    assert not any(c.link.endswith("_leg") and c.face == "+z" for c in kept)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        clean = load_config(robot=two_legged(tmp_path))
+        with Robot(clean.robot) as robot:
+            assert candidate_search(robot, clean.candidates, None, "zero")[1] == []
