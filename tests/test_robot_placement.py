@@ -49,14 +49,15 @@ def test_a_plane_that_matches_nothing_warns(tmp_path) -> None:
 
 
 def test_candidates_inside_another_link_are_dropped_and_counted(tmp_path) -> None:
-    path = two_legged(tmp_path, leg_inside=0.04)  # the legs' tops 4 cm inside the trunk
+    path = two_legged(tmp_path, leg_inside=0.13, hip_y=0.1)  # legs through the trunk
     config = load_config(robot=path)
     with Robot(path) as robot:
         kept, dropped = candidate_search(robot, config.candidates, None, "zero")
     assert dropped, "the legs' upper faces lie inside the trunk"
     assert all(c.link.endswith("_leg") and b.link == "trunk" for c, b in dropped)
     assert all(b.inside or b.distance < config.candidates.clearance for _, b in dropped)
-    assert not any(c.link.endswith("_leg") and c.face == "+z" for c in kept)
+    positions = {(c.link, c.face, tuple(c.position)) for c, _ in dropped}
+    assert not any((c.link, c.face, tuple(c.position)) in positions for c in kept)
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         clean = load_config(robot=two_legged(tmp_path))

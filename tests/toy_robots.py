@@ -31,16 +31,17 @@ def two_legged(
     asymmetry: float = 0.0,
     trunk_x: float = 0.0,
     leg_inside: float = 0.0,
+    hip_y: float = 0.2,
     **fields,
 ) -> Path:
     """A trunk (0.4 x 0.3 x 0.1 m box at x = ``trunk_x``) with a left and a right leg box
-    (0.1 x 0.05 x 0.3 m) hanging from y = +-0.2 (the right one ``asymmetry`` m further out);
+    (0.1 x 0.05 x 0.3 m) hanging from y = +-``hip_y`` (the right one ``asymmetry`` m further out);
     ``leg_inside`` raises the legs' top that far into the trunk. Writes ``robot.urdf`` and
     ``robot.yaml`` (extra description ``fields`` override) and returns the description path."""
     top = -0.05 + leg_inside
     links = [_box_link("trunk", (0.4, 0.3, 0.1), (trunk_x, 0.0, 0.0))]
     joints = []
-    for side, y in (("L", 0.2), ("R", -0.2 - asymmetry)):
+    for side, y in (("L", hip_y), ("R", -hip_y - asymmetry)):
         links.append(_box_link(f"{side}_leg", (0.1, 0.05, 0.3), (0.0, 0.0, -0.15)))
         joints.append(_joint(f"{side}_hip", "trunk", f"{side}_leg", (0.1, y, top)))
     urdf = folder / "robot.urdf"
