@@ -17,7 +17,7 @@ import numpy as np
 from envs.atomic_files import write_bytes_atomic
 from experiments.provenance import PLACEMENT_CODE, code_version
 from experiments.results import write_csv, write_text
-from placement.config import PlacementConfig, load_config
+from placement.config import PlacementConfig, load_config, robot_description
 from placement.optimize import RunResult, RunSettings, run_nsga2
 from placement.pipeline import Pipeline, build
 from placement.select import pareto_indices
@@ -30,15 +30,20 @@ CHECKPOINT = "checkpoint.pkl"  # a run folder's NSGA-II checkpoint (see run_nsga
 
 @dataclass(frozen=True)
 class RunSpec:
-    """Inputs of a run: config file (None: shipped), tasks (None: optimisation tasks), symmetry."""
+    """Inputs of a run: config file (None: shipped), tasks (None: optimisation tasks), symmetry,
+    robot description file (None: the config's robot; given, it replaces the config's)."""
 
     settings: RunSettings
     config_path: str | None = None
     tasks: tuple[str, ...] | None = None
     symmetric: bool = True
+    robot: str | None = None
+
+    def config(self) -> PlacementConfig:
+        return load_config(self.config_path, self.robot)
 
     def pipeline(self) -> Pipeline:
-        return build(load_config(self.config_path), self.tasks, self.symmetric)
+        return build(self.config(), self.tasks, self.symmetric)
 
     def inputs(self, config: PlacementConfig) -> dict[str, Any]:
         """What the run's problem is built from, for its checkpoint: ``config``, the content
@@ -46,6 +51,7 @@ class RunSpec:
         symmetry and the code version of :data:`PLACEMENT_CODE`."""
         return {
             "config": asdict(config),
+            "robot_digest": robot_description(config.robot).digest(),
             "tasks": list(self.tasks) if self.tasks else None,
             "symmetric": self.symmetric,
             "code_version": code_version(PLACEMENT_CODE),
@@ -99,9 +105,19 @@ def store(
         "config_path": spec.config_path,
         "tasks": list(spec.tasks) if spec.tasks else None,
         "symmetric": spec.symmetric,
+        "robot_arg": spec.robot,
+        "robot": robot_record(pipeline),
         "code_version": code_version(PLACEMENT_CODE),
         "n_candidates": len(pipeline.candidates),
         "n_parents": pipeline.symmetry.n_parents,
+        "dropped_candidates": [
+            {"candidate": c.name, "link": b.link, "distance": b.distance, "inside": b.inside}
+            for c, b in pipeline.blocked
+        ],
+        "symmetry_report": [asdict(plane) for plane in pipeline.symmetry.report],
+        "unseeable_task_points": [
+            {"task": t, "configuration": k, "end_effector": e} for t, k, e in pipeline.unseeable
+        ],
         "n_var": pipeline.problem.n_var,
         "generations": result.generations,
         "wall_seconds": result.seconds,
@@ -110,6 +126,17 @@ def store(
         "cpu_count": os.cpu_count(),
     }
     write_text(out / "run.json", json.dumps(info, indent=2) + "\n")
+
+
+def robot_record(pipeline: Pipeline) -> dict[str, Any]:
+    """The robot a run used: description file (None: shipped), name, URDF and digest."""
+    description = pipeline.robot.require_description()
+    return {
+        "description": pipeline.config.robot,
+        "name": description.name,
+        "urdf": str(description.urdf),
+        "digest": description.digest(),
+    }
 
 
 def load_run(
@@ -126,6 +153,7 @@ def load_run(
         config_path=info["config_path"],
         tasks=tuple(info["tasks"]) if info["tasks"] else None,
         symmetric=info["symmetric"],
+        robot=info.get("robot_arg"),
     )
     with np.load(out / "population.npz") as data:
         populations = {key: data[key] for key in data.files}
