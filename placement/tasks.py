@@ -30,9 +30,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from envs.result_files import write_text
 from envs.robot import Robot
 from envs.robots.posing import standing_pose
-from experiments.results import write_text
 from placement.config import EndEffector
 
 SCHEMA_VERSION = 1
