@@ -14,29 +14,14 @@ import numpy as np
 from numpy.typing import NDArray
 
 from envs.camera import DepthCamera, DepthFrame, camera_pose_on_link
-from envs.design import Design, load_design
+from envs.design import Design, design_robot, load_design
 from envs.raycast import RayScene
-from envs.robot import Robot, default_urdf_path
-
-SHIPPED_ROBOTS = {"warec_like": default_urdf_path}
+from envs.robot import Robot
 
 
 def default_design_path() -> Path:
     """The design the scheduling environment uses unless told otherwise."""
     return Path(str(importlib.resources.files("envs.assets") / "default_design.json"))
-
-
-def robot_urdf(design: Design) -> Path:
-    """URDF of a design's robot: a shipped robot's name or a path to a URDF file."""
-    if design.robot in SHIPPED_ROBOTS:
-        return SHIPPED_ROBOTS[design.robot]()
-    path = Path(design.robot)
-    if path.suffix != ".urdf" or not path.is_file():
-        raise ValueError(
-            f"robot must name a shipped robot {sorted(SHIPPED_ROBOTS)} or an existing .urdf "
-            f"file, got {design.robot!r}"
-        )
-    return path
 
 
 class CameraRig:
@@ -45,7 +30,8 @@ class CameraRig:
     Args:
         design: the design, or a path to a design file (default: :func:`default_design_path`).
         robot: the robot to mount on; by default a new one is loaded from the design's robot
-            and closed with the rig.
+            (:func:`envs.design.design_robot`: its description, digest checked) and closed with
+            the rig. A robot given must be the design's (same name and links).
     """
 
     def __init__(
@@ -55,7 +41,10 @@ class CameraRig:
             design = load_design(design if design is not None else default_design_path())
         self.design = design
         self._owns_robot = robot is None
-        self.robot = robot if robot is not None else Robot(robot_urdf(design))
+        self.robot = robot if robot is not None else Robot(design_robot(design))
+        given = robot.description.name if robot is not None and robot.description else None
+        if given is not None and given != design.robot and not design.robot.endswith(".urdf"):
+            raise ValueError(f"design {design.name!r} is for robot {design.robot!r}, not {given!r}")
         design.check_links(self.robot.link_names)
         self.camera = DepthCamera(design.intrinsics)
         self._mount_positions = np.array([s.position for s in design.sensors])

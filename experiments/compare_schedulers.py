@@ -3,6 +3,7 @@
     python -m experiments.compare_schedulers                    # LadderScan, 3 seeds (main job)
     python -m experiments.compare_schedulers --scenes all --seeds 10      # the paper's protocol
     python -m experiments.compare_schedulers --quick            # a minute-scale smoke run
+    python -m experiments.compare_schedulers --design my_design.json   # another design/robot
 
 Writes ``results/compare_schedulers/``: ``runs/*.json`` (one per episode, resumable),
 ``summary.csv``, ``curves.csv``, ``curves_step.png`` / ``curves_time.png`` (entropy reduction and
@@ -21,7 +22,7 @@ from agents import SCHEDULERS
 from envs.design import load_design
 from envs.rig import default_design_path
 from experiments.backends import BACKENDS
-from experiments.cli_types import positive_int
+from experiments.cli_types import existing_file, positive_int
 from experiments.harness import AgentSpec
 from experiments.results import markdown_table, results_dir, write_text
 from experiments.scheduling_common import SCENE_NAMES, Condition, run_conditions
@@ -110,11 +111,12 @@ def main(argv: Sequence[str] | None = None) -> None:
     parser.add_argument("--time-mode", choices=("fixed", "compute"), default="fixed")
     parser.add_argument("--quick", action="store_true", help="40 steps, 2 seeds, half pixels")
     parser.add_argument("--backend", choices=BACKENDS, default="local")
+    parser.add_argument("--design", type=existing_file, help="design file (default: shipped)")
     parser.add_argument("--out", type=Path, default=None)
     args = parser.parse_args(argv)
     # The env silently clamps K_max to its camera count, so a larger value would be stored (and
     # tabulated) as a setting that never ran.
-    n_cameras = load_design(default_design_path()).n_sensors
+    n_cameras = load_design(args.design or default_design_path()).n_sensors
     if args.k_max > n_cameras:
         parser.error(f"--k-max must be at most the design's {n_cameras} cameras, got {args.k_max}")
     env_kwargs: dict[str, Any] = {
@@ -122,6 +124,8 @@ def main(argv: Sequence[str] | None = None) -> None:
         "k_max": args.k_max,
         "time_mode": args.time_mode,
     }
+    if args.design is not None:
+        env_kwargs["design"] = str(args.design.resolve())
     seeds = args.seeds
     if args.quick:
         env_kwargs |= {"episode_length": QUICK["episode_length"], **QUICK["env_kwargs"]}

@@ -1,7 +1,7 @@
 """Save a short animation of a scheduling episode (occupied voxels, robot, active frusta).
 
     python -m experiments.render_episode --env ManySensor/LadderScan-v0 --steps 30
-        [--k-max 1] [--seed 0] [--out results/render_episode/LadderScan.gif]
+        [--k-max 1] [--seed 0] [--design DESIGN.json] [--out results/render_episode/LadderScan.gif]
 
 Cameras are chosen round-robin (K_max per step). Writes a GIF (Pillow) frame per step.
 """
@@ -18,12 +18,16 @@ from PIL import Image
 
 import envs  # registers the environments
 from envs.atomic_files import atomic_path
-from experiments.cli_types import non_negative_int, positive_int
+from experiments.cli_types import existing_file, non_negative_int, positive_int
 from experiments.results import results_dir
 
 
-def record(env_id: str, steps: int, k_max: int, seed: int, out: Path) -> Path:
-    env = gym.make(env_id, render_mode="rgb_array", k_max=k_max, episode_length=steps)
+def record(
+    env_id: str, steps: int, k_max: int, seed: int, out: Path, design: Path | None = None
+) -> Path:
+    """Render ``steps`` round-robin steps of ``env_id`` (``design``: default the shipped one)."""
+    extra = {} if design is None else {"design": str(design.resolve())}
+    env = gym.make(env_id, render_mode="rgb_array", k_max=k_max, episode_length=steps, **extra)
     try:
         env.reset(seed=seed)
         n = env.unwrapped.n_cameras
@@ -49,13 +53,14 @@ def main(argv: Sequence[str] | None = None) -> None:
     parser.add_argument("--steps", type=positive_int, default=30)
     parser.add_argument("--k-max", type=positive_int, default=1)
     parser.add_argument("--seed", type=non_negative_int, default=0)
+    parser.add_argument("--design", type=existing_file, help="design file (default: shipped)")
     parser.add_argument("--out", type=Path, default=None)
     args = parser.parse_args(argv)
     if args.out is not None and args.out.suffix.lower() != ".gif":
         parser.error(f"--out: the episode is written as a GIF, so it must end in .gif: {args.out}")
     name = args.env.split("/")[-1].split("-")[0]
     out = args.out or results_dir("render_episode") / f"{name}.gif"
-    print(f"wrote {record(args.env, args.steps, args.k_max, args.seed, out)}")
+    print(f"wrote {record(args.env, args.steps, args.k_max, args.seed, out, args.design)}")
 
 
 if __name__ == "__main__":

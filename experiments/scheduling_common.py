@@ -17,7 +17,7 @@ from typing import Any
 
 import envs
 from experiments.backends import BACKENDS
-from experiments.cli_types import positive_int, unit_fraction
+from experiments.cli_types import existing_file, positive_int, unit_fraction
 from experiments.harness import AgentSpec, RunResult, RunSpec, run_all, summarise
 from experiments.results import markdown_table, results_dir, write_csv, write_text
 from experiments.scheduling_plots import curve_rows, plot_curves
@@ -62,6 +62,7 @@ def parser(
         help=f"{steps}{QUICK_SEEDS} seeds, image scale {QUICK_IMAGE_SCALE}",
     )
     p.add_argument("--backend", choices=BACKENDS, default="local")
+    p.add_argument("--design", type=existing_file, help="design file (default: shipped)")
     p.add_argument("--out", type=Path, default=None, help="default results/<name>[_quick]")
     p.set_defaults(quick_length=quick_length)
     return p
@@ -70,6 +71,8 @@ def parser(
 def resolve(args: argparse.Namespace, name: str) -> tuple[dict[str, Any], list[int], Path]:
     """Base env overrides, seeds and output folder of a parsed command line."""
     env_kwargs: dict[str, Any] = {"image_scale": args.image_scale}
+    if getattr(args, "design", None) is not None:
+        env_kwargs["design"] = str(args.design.resolve())
     if "episode_length" in args:
         env_kwargs["episode_length"] = args.episode_length
     seeds = args.seeds

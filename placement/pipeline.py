@@ -157,9 +157,12 @@ def design_from_solution(
                 quaternion=tuple(float(v) for v in matrix_to_quaternion(rotation)),
             )
         )
+    description = pipeline.robot.require_description()
     return Design(
         name=name,
-        robot=pipeline.robot.name,
+        robot=description.name,
+        robot_description=pipeline.config.robot,
+        robot_digest=description.digest(),
         sensors=tuple(sensors),
         intrinsics=pipeline.model.intrinsics,
         metadata=metadata,
