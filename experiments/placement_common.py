@@ -5,6 +5,8 @@ at paper scale (population 300, 1,500 generations), ``--seed`` and ``--out`` (de
 ``results/<experiment>[_quick]/``), and stores each NSGA-II run under
 ``<out>/runs/<run>-pop<P>-gen<G>-seed<S>/``: a finished run with the same inputs is reused, an
 interrupted one is resumed from its checkpoint, and runs of other settings never share a folder.
+Each takes ``--robot`` (a robot description file; default the shipped robot): its runs, tasks and
+evaluations are then of that robot (the baseline designs exist for the shipped robot only).
 """
 
 from __future__ import annotations
@@ -19,17 +21,17 @@ import numpy as np
 from envs.design import Design
 from envs.robot import Robot
 from experiments.backends import BACKENDS
-from experiments.cli_types import non_negative_int, positive_int
+from experiments.cli_types import existing_file, non_negative_int, positive_int
 from experiments.provenance import PLACEMENT_CODE, code_version
 from experiments.results import results_dir
 from placement.baselines import BASELINES, baseline_design, evaluate_designs
 from placement.config import PlacementConfig, load_config
 from placement.coverage import CoverageResult
 from placement.optimize import RunSettings
-from placement.pipeline import design_from_solution
+from placement.pipeline import design_from_solution, resolve_tolerances
 from placement.runs import CHECKPOINT, RunSpec, execute, load_run
 from placement.select import pareto_indices
-from placement.tasks import load_task
+from placement.tasks import resolve_task
 
 QUICK = {"pop_size": 60, "generations": 150}
 PAPER = {"pop_size": 300, "generations": 1500}
@@ -44,6 +46,9 @@ def parser(
     out.add_argument("--quick", action="store_true", help="population 60, 150 generations")
     out.add_argument("--seed", type=non_negative_int, default=1)
     out.add_argument("--out", type=Path, default=None, help="default results/<name>[_quick]")
+    out.add_argument(
+        "--robot", type=existing_file, default=None, help="robot description (default: shipped)"
+    )
     if sensors:
         out.add_argument(
             "--sensors", type=positive_int, default=20, help="sensor count of the chosen design"
@@ -60,6 +65,11 @@ def output_dir(out: Path | None, name: str, quick: bool = False) -> Path:
         return results_dir(name + ("_quick" if quick else ""))
     out.mkdir(parents=True, exist_ok=True)
     return out
+
+
+def robot_arg(args: argparse.Namespace) -> str | None:
+    """``--robot`` as an absolute path (what :class:`RunSpec` and run.json record), or None."""
+    return None if args.robot is None else str(Path(args.robot).resolve())
 
 
 def settings(args: argparse.Namespace) -> RunSettings:
@@ -119,14 +129,20 @@ def chosen_design(spec: RunSpec, populations: dict, count: int) -> tuple[Design,
 def evaluate(
     designs: Sequence[Design], task_names: Sequence[str], config: PlacementConfig | None = None
 ) -> list[CoverageResult]:
-    """Coverage of ``designs`` on the named tasks (shipped robot, shipped config)."""
+    """Coverage of ``designs`` on the named tasks on the config's robot (default: shipped)."""
     config = config or load_config()
-    tasks = [load_task(name) for name in task_names]
-    with Robot() as robot:
+    with Robot(config.robot) as robot:
+        config = resolve_tolerances(config, robot)
+        tasks = [resolve_task(name, robot, config.end_effectors) for name in task_names]
         return evaluate_designs(robot, designs, tasks, config)
 
 
-def baselines() -> list[Design]:
+def baselines(config: PlacementConfig | None = None) -> list[Design]:
+    """The baseline designs; none for a robot other than the shipped one (they are placed on
+    its trunk), which is said on standard output."""
+    if config is not None and config.robot is not None:
+        print("baselines: defined for the shipped robot only; none on this robot")
+        return []
     return [baseline_design(name) for name in BASELINES]
 
 

@@ -1,11 +1,12 @@
 """[P] Tables 2-3: coverage of the chosen design against the baselines, optimised and new tasks.
 
-``python -m experiments.placement_coverage [--design PATH] [--out DIR]`` writes
+``python -m experiments.placement_coverage [--design PATH] [--robot R.yaml] [--out DIR]`` writes
 ``results/placement_coverage/``: ``table2_sphere.csv``, ``table2_task.csv``, ``table3_sphere.csv``
 and ``summary.md``. The chosen design defaults to the shipped one
 (``envs/assets/default_design.json``, made by the paper-scale run); ``--design`` takes another
-design file. Per-task values average a task's configurations; "All" is the expectation over
-tasks (spherical) or the pooled task points (task coverage); "n/a" marks tasks without points.
+design file (``--robot`` with it for a design of another robot; no baselines then). Per-task
+values average a task's configurations; "All" is the expectation over tasks (spherical) or the
+pooled task points (task coverage); "n/a" marks tasks without points.
 """
 
 from __future__ import annotations
@@ -17,7 +18,8 @@ import numpy as np
 
 from envs.design import load_design
 from envs.rig import default_design_path
-from envs.robot import POSTURES, Robot
+from envs.robot import Robot
+from envs.robots.posing import standing_pose
 from experiments.cli_types import existing_file
 from experiments.placement_common import baselines, coverage_table, evaluate, output_dir
 from experiments.results import markdown_table, save_figure, write_csv, write_text
@@ -28,12 +30,13 @@ from placement.plotting import sensors_figure, world_poses
 def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--design", type=existing_file, default=default_design_path())
+    parser.add_argument("--robot", type=existing_file, help="robot description (default: shipped)")
     parser.add_argument("--out", type=Path, default=None, help="default results/<name>")
     args = parser.parse_args(argv)
     out = output_dir(args.out, "placement_coverage")
-    config = load_config()
+    config = load_config(None, args.robot)
     chosen = load_design(args.design)
-    designs = [chosen, *baselines()]
+    designs = [chosen, *baselines(config)]
     names = [f"ours (f_n={chosen.n_sensors})"] + [
         f"{d.name} (f_n={d.n_sensors})" for d in designs[1:]
     ]
@@ -43,6 +46,8 @@ def main(argv: list[str] | None = None) -> None:
         ("table2", config.optimisation_tasks, ("sphere", "task")),
         ("table3", config.evaluation_tasks, ("sphere",)),
     ):
+        if not tasks:
+            continue
         results = evaluate(designs, tasks, config)
         for kind in kinds:
             rows = coverage_table(names, results, tasks, kind)
@@ -51,9 +56,9 @@ def main(argv: list[str] | None = None) -> None:
             title = "optimised" if label == "table2" else "new (evaluation)"
             text.append(f"\n## {label}: {kind} coverage (%) on {title} tasks\n")
             text.append(markdown_table(rows, columns))
-    with Robot() as robot:
-        stand = POSTURES["stand"]
-        robot.set_configuration((0, 0, stand.base_height), (0, 0, 0, 1), stand.joint_angles)
+    with Robot(config.robot) as robot:
+        postures = robot.require_description().postures
+        standing_pose(robot, "stand" if "stand" in postures else config.reference_posture)
         positions, directions = world_poses(
             robot,
             [s.link for s in chosen.sensors],

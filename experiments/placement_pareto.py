@@ -16,11 +16,11 @@ from experiments.placement_common import (
     evaluate,
     output_dir,
     parser,
+    robot_arg,
     run_folder,
     settings,
 )
 from experiments.results import markdown_table, save_figure, write_csv, write_text
-from placement.config import load_config
 from placement.plotting import front_figure
 from placement.runs import RunSpec
 
@@ -28,7 +28,7 @@ from placement.runs import RunSpec
 def main(argv: list[str] | None = None) -> None:
     args = parser(__doc__.splitlines()[0]).parse_args(argv)
     out = output_dir(args.out, "placement_pareto", args.quick)
-    spec = RunSpec(settings(args))
+    spec = RunSpec(settings(args), robot=robot_arg(args))
     info, populations = ensure_run(run_folder(out, "symmetric", spec.settings), spec)
     pipeline = spec.pipeline()
     try:
@@ -38,8 +38,9 @@ def main(argv: list[str] | None = None) -> None:
         pipeline.close()
     front = _best_per_count(final[final[:, 2] == 1.0])
     any_front = _best_per_count(final)
-    designs = baselines()
-    results = evaluate(designs, load_config().optimisation_tasks)
+    config = spec.config()
+    designs = baselines(config)
+    results = evaluate(designs, config.optimisation_tasks, config) if designs else []
     rows = []
     for design, result in zip(designs, results, strict=True):
         n, sphere = design.n_sensors, float(result.sphere[0])
@@ -55,7 +56,8 @@ def main(argv: list[str] | None = None) -> None:
                 "ours_task100_at_least_as_high": bool(feasible >= sphere),
             }
         )
-    write_csv(out / "baselines.csv", rows, list(rows[0]))
+    if rows:
+        write_csv(out / "baselines.csv", rows, list(rows[0]))
     write_csv(
         out / "front.csv",
         [{"n_sensors": int(n), "sphere_%": round(100 * s, 3)} for n, s in front],
@@ -89,7 +91,7 @@ def main(argv: list[str] | None = None) -> None:
             ["n_sensors", "sphere_%"],
         ),
         "\nBaselines (all tasks' expectation) against our front at the same or fewer sensors:\n",
-        markdown_table(rows),
+        markdown_table(rows) if rows else "(none: the baselines exist for the shipped robot only)",
     ]
     write_text(out / "summary.md", "\n".join(text))
     print("\n".join(text))

@@ -23,6 +23,7 @@ from experiments.placement_common import (
     evaluate,
     output_dir,
     parser,
+    robot_arg,
     run_folder,
     settings,
 )
@@ -43,7 +44,8 @@ def _run(task: RunTask) -> dict[str, np.ndarray]:
 def main(argv: list[str] | None = None) -> None:
     args = parser(__doc__.splitlines()[0], sensors=True, backend=True).parse_args(argv)
     out = output_dir(args.out, "placement_sensitivity", args.quick).resolve()
-    tasks = load_config().optimisation_tasks
+    config = load_config(None, robot_arg(args))
+    tasks = config.optimisation_tasks
     tables = {
         "table4": {"all tasks": tasks} | {f"only {t}": (t,) for t in tasks},
         "table5": {"all tasks": tasks}
@@ -54,7 +56,9 @@ def main(argv: list[str] | None = None) -> None:
         for subset in subsets.values():
             # All tasks is the default run (tasks=None), the same spec as placement_pareto's.
             every = tuple(subset) == tuple(tasks)
-            spec = RunSpec(settings(args), tasks=None if every else tuple(subset))
+            spec = RunSpec(
+                settings(args), tasks=None if every else tuple(subset), robot=robot_arg(args)
+            )
             label = "all" if every else "_".join(subset)
             runs[tuple(subset)] = (spec, run_folder(out, label, spec.settings))
     populations = dict(map_tasks(_run, list(runs.values()), args.backend))
@@ -71,7 +75,7 @@ def main(argv: list[str] | None = None) -> None:
             design, count = chosen_design(task[0], populations[task], args.sensors)
             names.append(f"{title} (f_n={count})")
             designs.append(design)
-        results = evaluate(designs, tasks)
+        results = evaluate(designs, tasks, config)
         for name, result in zip(names, results, strict=True):
             overall[name] = (float(result.sphere[0]), float(result.task[0]))
         for kind in ("sphere", "task"):

@@ -11,7 +11,14 @@ from __future__ import annotations
 
 import numpy as np
 
-from experiments.placement_common import ensure_run, output_dir, parser, run_folder, settings
+from experiments.placement_common import (
+    ensure_run,
+    output_dir,
+    parser,
+    robot_arg,
+    run_folder,
+    settings,
+)
 from experiments.results import markdown_table, save_figure, write_csv, write_text
 from placement.plotting import populations_figure
 from placement.runs import RunSpec
@@ -26,7 +33,7 @@ def main(argv: list[str] | None = None) -> None:
     scatter: dict[str, tuple[np.ndarray, np.ndarray]] = {}
     # The two runs go one after the other: the table compares their wall times.
     for condition, symmetric in (("ours", True), ("ours no symmetry", False)):
-        spec = RunSpec(settings(args), symmetric=symmetric)
+        spec = RunSpec(settings(args), symmetric=symmetric, robot=robot_arg(args))
         folder = run_folder(out, "symmetric" if symmetric else "no_symmetry", spec.settings)
         info, populations = ensure_run(folder, spec)
         pipeline = spec.pipeline()

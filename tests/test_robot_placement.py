@@ -63,3 +63,41 @@ def test_candidates_inside_another_link_are_dropped_and_counted(tmp_path) -> Non
         clean = load_config(robot=two_legged(tmp_path))
         with Robot(clean.robot) as robot:
             assert candidate_search(robot, clean.candidates, None, "zero")[1] == []
+
+
+# Objectives of 16 seeded random individuals on the shipped problem, computed with the code
+# before robot descriptions existed (main at 3aa86dd): the shipped problem must be unchanged.
+STORED_F = [[22.0, -2222.7804847222], [34.0, -4445.2307194444], [22.0, -0.667875],
+            [20.0, -2222.7384847222], [20.0, -1111.7512986111], [34.0, -2223.0337097222],
+            [16.0, -0.5413625], [32.0, -8889.5589888889], [32.0, -4445.2094194444],
+            [20.0, -0.636675], [28.0, -4445.1467694444], [28.0, -5556.2711805556],
+            [26.0, -0.785675], [26.0, -0.71575], [8.0, -0.35025], [40.0, -0.7656125]]  # fmt: skip
+
+
+def test_shipped_problem_and_table2_are_unchanged() -> None:
+    import numpy as np
+
+    from envs.design import load_design
+    from envs.rig import default_design_path
+    from experiments.placement_common import evaluate
+    from placement.pipeline import build
+
+    pipeline = build(load_config())
+    try:
+        assert (len(pipeline.candidates), pipeline.symmetry.n_parents) == (48, 13)
+        assert pipeline.blocked == [] and pipeline.unseeable == []
+        problem = pipeline.problem
+        x = np.random.default_rng(7).uniform(problem.xl, problem.xu, (16, problem.n_var))
+        out: dict = {}
+        problem._evaluate(x, out)
+        np.testing.assert_allclose(out["F"], STORED_F, rtol=0, atol=1e-9)
+    finally:
+        pipeline.close()
+    # placement/RESULTS.md Table 2, "ours (20)": spherical per task and All, task coverage 100 %.
+    config = load_config()
+    (result,) = evaluate([load_design(default_design_path())], config.optimisation_tasks, config)
+    np.testing.assert_allclose(
+        np.round(100 * result.sphere_per_task[0], 2), [87.75, 84.22, 87.87, 88.35]
+    )
+    assert round(100 * float(result.sphere[0]), 2) == 87.05
+    assert float(result.task[0]) == 1.0
