@@ -8,7 +8,9 @@
 
 ``--robot robot.yaml`` (a robot description, see :mod:`envs.robots`) places sensors on another
 robot; without ``--config`` everything then comes from the description.
-- ``select``: pick the design with ``--sensors`` (default 20) from a run's front, write it.
+- ``select``: pick the design with ``--sensors`` (default 20) from a run's front (with
+  ``--at-most``: the one with the most sensors up to that count), write it; the design file
+  refers to the run's robot description by a relative path and its digest.
 """
 
 from __future__ import annotations
@@ -80,7 +82,7 @@ def _select(args: argparse.Namespace) -> None:
     spec, info, populations = load_run(args.run)
     pipeline = spec.pipeline()
     try:
-        index = pick_by_count(populations["f"], args.sensors)
+        index = pick_by_count(populations["f"], args.sensors, at_most=args.at_most)
         x = populations["x"][index]
         counts, coverage = pipeline.problem.coverage(x[None])
         metadata = {
@@ -156,6 +158,9 @@ def parser() -> argparse.ArgumentParser:
     select = sub.add_parser("select", help="write the design with a given sensor count")
     select.add_argument("--run", type=Path, default=Path("results/placement_run"))
     select.add_argument("--sensors", type=positive_int, default=20)
+    select.add_argument(
+        "--at-most", action="store_true", help="the front design with the most sensors <= --sensors"
+    )
     select.add_argument("--output", type=Path, default=Path("results/placement_run/design.json"))
     select.set_defaults(handler=_select)
     return top

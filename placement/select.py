@@ -16,13 +16,17 @@ def pareto_indices(f: NDArray[np.float64]) -> NDArray[np.int64]:
     return front[np.argsort(f[front, 0], kind="stable")]
 
 
-def pick_by_count(f: NDArray[np.float64], count: int) -> int:
-    """Index of the front member with exactly ``count`` sensors (``f[:, 0]``).
+def pick_by_count(f: NDArray[np.float64], count: int, at_most: bool = False) -> int:
+    """Index of the front member with exactly ``count`` sensors (``f[:, 0]``), or with
+    ``at_most`` the one with the most sensors up to ``count`` (at least one sensor).
 
-    ``ValueError`` lists the counts the front offers if ``count`` is not among them.
+    ``ValueError`` lists the counts the front offers if none fits.
     """
     front = pareto_indices(f)
     counts = f[front, 0].astype(int)
+    if at_most:
+        fits = counts[(counts <= count) & (counts > 0)]
+        count = int(fits.max()) if len(fits) else count
     matches = front[counts == count]
     if len(matches) == 0:
         raise ValueError(
