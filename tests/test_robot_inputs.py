@@ -185,3 +185,30 @@ def test_describe_drafts_a_loadable_description(tmp_path, urdf, up, forward, pla
             assert contact[2] < 0.002
             hip = robot.link_pose(tree.joint(limb.joints[0]).child)[0]
             assert (hip[0] > 0) == (limb.name[0] == "F") and (hip[1] > 0) == (limb.name[1] == "L")
+
+
+def test_pick_by_count_at_most_takes_the_largest_fitting_count() -> None:
+    from placement.select import pick_by_count
+
+    f = np.array([[0, 0.0], [3, -0.3], [5, -0.5], [9, -0.8]])
+    assert pick_by_count(f, 7, at_most=True) == 2
+    assert pick_by_count(f, 5) == 2
+    with pytest.raises(ValueError, match=r"available: \[0, 3, 5, 9\]"):
+        pick_by_count(f, 7)
+
+
+def test_stand_command_puts_a_y_up_robot_on_its_feet(tmp_path, capsys) -> None:
+    from envs.robots.__main__ import main as robots_main
+
+    path = tmp_path / "laikago.yaml"
+    robots_main(["describe", "pybullet_data:laikago/laikago_toes.urdf", "--output", str(path)])
+    capsys.readouterr()
+    robots_main(["stand", str(path)])
+    entry = json.loads(capsys.readouterr().out)
+    description = load_description(path)
+    with Robot(description) as robot:
+        robot.set_configuration(entry["base_position"], entry["base_quaternion"], entry["posture"])
+        assert robot.collision_vertices()[:, 2].min() == pytest.approx(0.0, abs=1e-6)
+        for limb in description.limbs:  # every foot on the ground (the 1 cm)
+            origin, rotation = robot.link_pose(limb.end_effector)
+            assert abs((origin + rotation @ np.array(limb.contact_point))[2]) < 0.01
