@@ -101,3 +101,29 @@ def test_shipped_problem_and_table2_are_unchanged() -> None:
     )
     assert round(100 * float(result.sphere[0]), 2) == 87.05
     assert float(result.task[0]) == 1.0
+
+
+def test_task_points_no_candidate_can_see_are_reported(tmp_path) -> None:
+    from dataclasses import replace
+
+    from placement.pipeline import build
+    from placement.tasks import posture_task, save_task
+
+    path = two_legged(tmp_path)
+    config = load_config(robot=path)
+    # The point sits at the middle of each leg box: inside it, 2.5 cm from any of its faces.
+    effectors = tuple(replace(e, point=(0.0, 0.0, -0.15)) for e in config.end_effectors)
+    with Robot(path) as robot:
+        stand = posture_task(robot, "zero", effectors)
+    lifted = replace(stand.configurations[0], contacts=(False, True))
+    task = replace(stand, name="lift_left", configurations=(stand.configurations[0], lifted))
+    task_file = save_task(task, tmp_path / "lift_left.json")
+    strict = replace(config, end_effectors=effectors, self_hit_tolerance=0.01)
+    with pytest.warns(UserWarning, match="1 of 1 task points can be seen by no candidate"):
+        pipeline = build(strict, tasks=[str(task_file)])
+    assert pipeline.unseeable == [("lift_left", 0, "L")]
+    pipeline.close()
+    derived = replace(strict, self_hit_tolerance=None)  # from the leg's size: the point shows
+    pipeline = build(derived, tasks=[str(task_file)])
+    assert pipeline.unseeable == [] and pipeline.config.self_hit_tolerance > 0.3
+    pipeline.close()
