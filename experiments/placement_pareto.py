@@ -36,7 +36,8 @@ def main(argv: list[str] | None = None) -> None:
         final = _count_coverage(pipeline, populations["x"])
     finally:
         pipeline.close()
-    front = _best_per_count(final[final[:, 2] == 1.0])
+    # NaN task coverage (tasks without task points) meets the task constraint vacuously.
+    front = _best_per_count(final[~(final[:, 2] < 1.0)])
     any_front = _best_per_count(final)
     config = spec.config()
     designs = baselines(config)
@@ -110,9 +111,10 @@ def _best_at_most(front: np.ndarray, count: int) -> float:
 
 
 def _count_coverage(pipeline, x: np.ndarray) -> np.ndarray:
-    """(N, 3): sensor count, sphere coverage and task coverage of variables (N, n_var)."""
+    """(N, 3): sensor count, sphere coverage and task coverage (NaN: no task points) of
+    variables (N, n_var)."""
     counts, result = pipeline.problem.coverage(x)
-    return np.column_stack([counts, result.sphere, np.nan_to_num(result.task)])
+    return np.column_stack([counts, result.sphere, result.task])
 
 
 if __name__ == "__main__":
