@@ -74,7 +74,9 @@ class RunSpec:
 def design_digest(path: str | Path) -> str:
     """``sha256:<hex>`` of the design file's contents as loaded (key order and formatting do
     not count); a malformed file raises :func:`envs.design.load_design`'s error."""
-    text = json.dumps(load_design(path).to_dict(), sort_keys=True)
+    # The robot description's path as the file gives it (relative to it), not as resolved here.
+    folder = Path(path).resolve().parent
+    text = json.dumps(load_design(path).to_dict(folder), sort_keys=True)
     return "sha256:" + hashlib.sha256(text.encode()).hexdigest()
 
 

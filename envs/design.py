@@ -214,13 +214,14 @@ class Design:
         )
 
     def to_dict(self, folder: Path | None = None) -> dict[str, Any]:
-        """File content; ``robot_description`` relative to ``folder`` (the file's folder)."""
+        """File content; ``robot_description`` relative to ``folder`` (the file's folder), or
+        absolute without one."""
         robot: dict[str, Any] = {"robot": self.robot}
         if self.robot_description is not None:
-            where = (folder or Path.cwd()).resolve()
-            robot["robot_description"] = Path(
-                os.path.relpath(self.robot_description, where)
-            ).as_posix()
+            relative = self.robot_description
+            if folder is not None:
+                relative = os.path.relpath(self.robot_description, Path(folder).resolve())
+            robot["robot_description"] = Path(relative).as_posix()
         if self.robot_digest is not None:
             robot["robot_digest"] = self.robot_digest
         return {
