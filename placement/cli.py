@@ -103,7 +103,7 @@ def _select(args: argparse.Namespace) -> None:
         path = save_design(design, args.output)
         print(
             f"sensors={design.n_sensors} sphere={coverage.sphere[0]:.4f} "
-            f"task={coverage.task[0]:.4f} -> {path}"
+            f"task={'n/a' if np.isnan(coverage.task[0]) else f'{coverage.task[0]:.4f}'} -> {path}"
         )
     finally:
         pipeline.close()
