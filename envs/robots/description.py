@@ -38,6 +38,7 @@ from types import MappingProxyType
 from typing import Any
 
 import numpy as np
+import pybullet_data  # installed with pybullet: its robots are loaded in place, never copied
 import yaml
 from numpy.typing import NDArray
 
@@ -167,8 +168,6 @@ def resolve_urdf(spec: str, folder: Path) -> Path:
     """A description's ``urdf`` field as an absolute path; ``ValueError`` if there is no file."""
     for prefix in PYBULLET_DATA_PREFIXES:
         if spec.startswith(prefix):
-            import pybullet_data  # only when asked for: the package is optional data
-
             path = Path(pybullet_data.getDataPath()) / spec[len(prefix) :]
             break
     else:
