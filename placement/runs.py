@@ -119,6 +119,7 @@ def store(
             {"task": t, "configuration": k, "end_effector": e} for t, k, e in pipeline.unseeable
         ],
         "n_var": pipeline.problem.n_var,
+        "n_task_points": pipeline.model.n_task_points,
         "generations": result.generations,
         "wall_seconds": result.seconds,
         "load_average_before": list(load_before),
