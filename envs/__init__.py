@@ -38,4 +38,9 @@ for _name, _scene in SCHEDULING_SCENES.items():
 
 # Any scene file: gym.make(SCENE_FILE_ENV_ID, scene="my_scene.json") (README "Your own scene").
 SCENE_FILE_ENV_ID = "ManySensor/Scene-v0"
-register(id=SCENE_FILE_ENV_ID, entry_point="envs.scheduling.env:SensorSchedulingEnv")
+# No default scene: without scene= the config refuses to build rather than fall back to one.
+register(
+    id=SCENE_FILE_ENV_ID,
+    entry_point="envs.scheduling.env:SensorSchedulingEnv",
+    kwargs={"scene": None},
+)

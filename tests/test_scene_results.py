@@ -72,3 +72,12 @@ def test_two_different_files_with_one_name_are_refused_saying_why(tmp_path: Path
     a, b = _scene_file(tmp_path, "same"), _scene_file(tmp_path / "b", "same", crate_x=2.0)
     with pytest.raises(ValueError, match=r"differ in env_kwargs\.scene.*distinct 'name's"):
         run_all([_spec(a), _spec(b)], tmp_path / "out", progress=False)
+
+
+def test_the_scene_file_env_needs_a_scene() -> None:
+    import gymnasium as gym
+
+    import envs
+
+    with pytest.raises(ValueError, match="config 'scene' must be a shipped scene name"):
+        gym.make(envs.SCENE_FILE_ENV_ID)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import os
 from collections.abc import Mapping
 from typing import Any
 
@@ -61,6 +62,12 @@ def resolve_config(overrides: Mapping[str, Any] | None = None) -> dict[str, Any]
             raise ValueError(f"unknown config key {key!r}; valid keys: {sorted(config)}")
         config[key] = value
     c = config
+    _require(
+        isinstance(c["scene"], str | os.PathLike) and str(c["scene"]) != "",
+        "scene",
+        "a shipped scene name or the path of a scene file",
+        c["scene"],
+    )
     for key in ("k_max", "episode_length"):
         _require(_is_count(c[key]), key, "an integer >= 1", c[key])
     for key in ("resolution", "map_size", "step_time", "acquisition_time"):
