@@ -150,20 +150,37 @@ class LimbIK:
             if converged or iteration == s.max_iterations:
                 break
             for chain, jac, error in steps:
-                inverse = jac.T @ np.linalg.inv(jac @ jac.T + damping)
-                dq = inverse @ error
-                if jac.shape[1] > 3:  # redundant: spend the null space on staying near rest
-                    null = np.eye(jac.shape[1]) - inverse @ jac
-                    dq += null @ (s.rest_gain * (rest[chain.columns] - q[chain.columns]))
+                joints = q[chain.columns]
+                dq = self._step(jac, error, rest[chain.columns] - joints, damping)
+                # Joints pinned at a limit that the step pushes further out leave the solve, so
+                # the others take up the motion instead of stalling against the clamp.
+                pinned = ((joints <= chain.lower) & (dq < 0)) | ((joints >= chain.upper) & (dq > 0))
+                if np.any(pinned):
+                    dq = self._step(jac * ~pinned, error, rest[chain.columns] - joints, damping)
+                    dq[pinned] = 0.0
                 largest = np.max(np.abs(dq))
                 if largest > s.max_step:
                     dq *= s.max_step / largest
-                q[chain.columns] = np.clip(q[chain.columns] + dq, chain.lower, chain.upper)
+                q[chain.columns] = np.clip(joints + dq, chain.lower, chain.upper)
             self.robot.set_configuration(joint_angles=q)
         result = IKResult(q, dict(errors), s.tolerance)
         if strict and not result.reached:
             raise IKError(self.describe_failure(result, goal))
         return result
+
+    def _step(
+        self,
+        jac: NDArray[np.float64],
+        error: NDArray[np.float64],
+        to_rest: NDArray[np.float64],
+        damping: NDArray[np.float64],
+    ) -> NDArray[np.float64]:
+        """Damped least-squares step (n,); redundant chains move towards rest in the null space."""
+        inverse = jac.T @ np.linalg.inv(jac @ jac.T + damping)
+        dq = inverse @ error
+        if jac.shape[1] > 3:
+            dq += (np.eye(jac.shape[1]) - inverse @ jac) @ (self.settings.rest_gain * to_rest)
+        return dq
 
     def describe_failure(self, result: IKResult, goal: Mapping[str, NDArray[np.float64]]) -> str:
         missed = [

@@ -15,6 +15,8 @@ import numpy as np
 import trimesh
 from numpy.typing import ArrayLike, NDArray
 
+from envs.raycast import RayScene
+
 
 class Terrain(Protocol):
     def height(self, xy: ArrayLike) -> NDArray[np.float64]:
@@ -67,25 +69,24 @@ def stairs(start: float, rise: float, run: float, steps: int) -> HeightFunction:
 class MeshTerrain:
     """Ground from a triangle mesh: the highest surface below ``ceiling`` at each (x, y).
 
-    Rays are cast straight down from ``ceiling`` (default: just above the mesh), so overhangs
-    above the ceiling (beams the robot walks under) are not ground. A point with no surface
-    below raises ``ValueError`` naming it. Rays start outside every shape above the ceiling;
-    a ray starting inside a shape would not see it.
+    Rays are cast straight down from ``ceiling`` (default: 1 m above the mesh) with
+    :class:`envs.raycast.RayScene`; the first surface hit is the ground, so overhangs above the
+    ceiling (beams the robot walks under) are not. A ray starting inside a shape would not see
+    that shape: keep the ceiling above the ground's solids. A point with no surface below raises
+    ``ValueError`` naming it.
     """
 
     def __init__(self, mesh: trimesh.Trimesh, ceiling: float | None = None) -> None:
-        self.mesh = mesh
         top = float(mesh.bounds[1, 2]) + 1.0
         self.ceiling = top if ceiling is None else float(ceiling)
-        self._rays = trimesh.ray.ray_triangle.RayMeshIntersector(mesh)
+        self._rays = RayScene(mesh, threads=1)
 
     def height(self, xy: ArrayLike) -> NDArray[np.float64]:
         points = _points(xy)
         origins = np.column_stack([points, np.full(len(points), self.ceiling)])
         directions = np.tile((0.0, 0.0, -1.0), (len(points), 1))
-        locations, rays, _ = self._rays.intersects_location(origins, directions, multiple_hits=True)
-        z = np.full(len(points), -np.inf)
-        np.maximum.at(z, rays, locations[:, 2])
+        hits = self._rays.first_hit(origins, directions, target="scene")
+        z = self.ceiling - hits.distance
         if not np.all(np.isfinite(z)):
             missing = points[~np.isfinite(z)][0]
             raise ValueError(f"no ground below ({missing[0]:.3f}, {missing[1]:.3f}) in the mesh")

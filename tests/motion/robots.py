@@ -83,3 +83,23 @@ def _laikago() -> Spec:
 
 
 SPECS = {"aliengo": _aliengo, "mini_cheetah": _mini_cheetah, "laikago": _laikago}
+
+
+def _shipped() -> Spec:
+    from envs.assets.warec_like import JOINTS, LIMBS, POSTURES, SOLE_OFFSET, limb_signs
+    from envs.robot import default_urdf_path
+
+    limbs = tuple(
+        Limb(
+            limb,
+            tuple(f"{limb}_{j}" for j in JOINTS),
+            f"{limb}_foot",
+            (limb_signs(limb)[0] * SOLE_OFFSET, 0.0, 0.0),
+        )
+        for limb in LIMBS
+    )
+    posture = dict(POSTURES["stand"].joint_angles)
+    return Spec("warec_like", str(default_urdf_path()), limbs, posture=posture)
+
+
+SPECS["warec_like"] = _shipped
