@@ -59,8 +59,8 @@ class MotionModel:
         An already loaded :class:`Robot` of ``description.urdf``; loaded here if ``None``
         (then :meth:`close` releases it).
     posture:
-        Name of the posture the stance derives from; the description's reference posture if
-        ``None``.
+        Name of the posture the stance derives from; if ``None``, ``stand`` where the
+        description has one, else its reference posture.
     ik:
         Solver settings.
     """
@@ -75,7 +75,9 @@ class MotionModel:
         self.description = description
         self._owns_robot = robot is None
         self.robot = Robot(description.urdf) if robot is None else robot
-        name = description.reference_posture if posture is None else posture
+        if posture is None:
+            posture = "stand" if "stand" in description.postures else description.reference_posture
+        name = posture
         if name not in description.postures:
             raise ValueError(
                 f"posture {name!r} is not in the description; postures: "

@@ -1,72 +1,72 @@
-"""Limb specs of test robots: pybullet_data's quadrupeds (loaded from the installed package)."""
+"""Robot descriptions of test robots: pybullet_data's quadrupeds (URDFs from the installed
+package, never copied) and the shipped robot."""
 
 from __future__ import annotations
 
-import os
-from dataclasses import dataclass, field
+from pathlib import Path
 
-import numpy as np
-import pybullet_data
+from envs.robots.description import (
+    RobotDescription,
+    description_from_dict,
+    shipped_description,
+)
 
-DATA = pybullet_data.getDataPath()
-
-
-@dataclass(frozen=True)
-class Limb:
-    name: str
-    joints: tuple[str, ...]
-    end_effector: str
-    contact_point: tuple[float, float, float] = (0.0, 0.0, 0.0)
+LEGS = ("FR", "FL", "RR", "RL")
 
 
-@dataclass(frozen=True)
-class Spec:
-    """Minimal robot description: URDF, base frame, limbs and a posture."""
-
-    name: str
-    urdf: str
-    limbs: tuple[Limb, ...]
-    canonical: np.ndarray = field(default_factory=lambda: np.eye(3))
-    posture: dict[str, float] | None = None  # all limb joints zero if None
-    reference_posture: str = "reference"
-
-    @property
-    def postures(self) -> dict[str, dict[str, float]]:
-        if self.posture is not None:
-            return {"reference": dict(self.posture)}
-        return {"reference": {j: 0.0 for limb in self.limbs for j in limb.joints}}
-
-    def base_to_canonical(self) -> np.ndarray:
-        return self.canonical
+def _description(name, urdf, limbs, postures, **extra) -> RobotDescription:
+    data = {
+        "name": name,
+        "urdf": f"pybullet_data:{urdf}",
+        "limbs": [
+            {"name": leg, "joints": list(joints), "end_effector": foot, "contact_point": point}
+            for leg, joints, foot, point in limbs
+        ],
+        "postures": postures,
+        "reference_posture": "reference",
+        **extra,
+    }
+    return description_from_dict(data, Path("."))
 
 
-def _aliengo() -> Spec:
-    limbs = tuple(
-        Limb(leg, (f"{leg}_hip_joint", f"{leg}_upper_joint", f"{leg}_lower_joint"), f"{leg}_toe")
-        for leg in ("FR", "FL", "RR", "RL")
-    )
-    posture = {}
-    for leg in ("FR", "FL", "RR", "RL"):
-        posture |= {f"{leg}_hip_joint": 0.0, f"{leg}_upper_joint": 0.7, f"{leg}_lower_joint": -1.4}
-    return Spec("aliengo", os.path.join(DATA, "aliengo/aliengo.urdf"), limbs, posture=posture)
+def _zero(limbs) -> dict[str, float]:
+    return {joint: 0.0 for _, joints, _, _ in limbs for joint in joints}
 
 
-def _mini_cheetah() -> Spec:
+def aliengo() -> RobotDescription:
+    limbs = [
+        (
+            leg,
+            (f"{leg}_hip_joint", f"{leg}_upper_joint", f"{leg}_lower_joint"),
+            f"{leg}_toe",
+            [0, 0, -0.0265],
+        )
+        for leg in LEGS
+    ]
+    stand = {j: {"hip": 0.0, "upper": 0.7, "lower": -1.4}[j.split("_")[1]] for j in _zero(limbs)}
+    # The zero posture (straight legs) breaks aliengo's knee limit [-2.775, -0.646].
+    return _description("aliengo", "aliengo/aliengo.urdf", limbs, {"reference": stand})
+
+
+def mini_cheetah() -> RobotDescription:
     tags = {"FR": "fr", "FL": "fl", "RR": "hr", "RL": "hl"}
-    limbs = tuple(
-        Limb(
+    limbs = [
+        (
             leg,
             (f"torso_to_abduct_{t}_j", f"abduct_{t}_to_thigh_{t}_j", f"thigh_{t}_to_knee_{t}_j"),
             f"toe_{t}",
+            [0, 0, 0],  # the toe sphere's centre: the model finds the 15 mm to its bottom
         )
         for leg, t in tags.items()
+    ]
+    return _description(
+        "mini_cheetah", "mini_cheetah/mini_cheetah.urdf", limbs, {"reference": _zero(limbs)}
     )
-    return Spec("mini_cheetah", os.path.join(DATA, "mini_cheetah/mini_cheetah.urdf"), limbs)
 
 
-def _laikago() -> Spec:
-    limbs = tuple(
-        Limb(
+def laikago() -> RobotDescription:
+    limbs = [
+        (
             leg,
             (
                 f"{leg}_hip_motor_2_chassis_joint",
@@ -74,32 +74,24 @@ def _laikago() -> Spec:
                 f"{leg}_lower_leg_2_upper_leg_joint",
             ),
             f"toe{leg}",
+            [0.0, -0.0297, 0.0],
         )
-        for leg in ("FR", "FL", "RR", "RL")
+        for leg in LEGS
+    ]
+    # The URDF base frame is z forward, x left, y up.
+    return _description(
+        "laikago",
+        "laikago/laikago_toes.urdf",
+        limbs,
+        {"reference": _zero(limbs)},
+        up_axis="+y",
+        forward_axis="+z",
     )
-    # Base frame: z forward, x left, y up.
-    canonical = np.array([[0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])
-    return Spec("laikago", os.path.join(DATA, "laikago/laikago_toes.urdf"), limbs, canonical)
 
 
-SPECS = {"aliengo": _aliengo, "mini_cheetah": _mini_cheetah, "laikago": _laikago}
-
-
-def _shipped() -> Spec:
-    from envs.assets.warec_like import JOINTS, LIMBS, POSTURES, SOLE_OFFSET, limb_signs
-    from envs.robot import default_urdf_path
-
-    limbs = tuple(
-        Limb(
-            limb,
-            tuple(f"{limb}_{j}" for j in JOINTS),
-            f"{limb}_foot",
-            (limb_signs(limb)[0] * SOLE_OFFSET, 0.0, 0.0),
-        )
-        for limb in LIMBS
-    )
-    posture = dict(POSTURES["stand"].joint_angles)
-    return Spec("warec_like", str(default_urdf_path()), limbs, posture=posture)
-
-
-SPECS["warec_like"] = _shipped
+SPECS = {
+    "aliengo": aliengo,
+    "mini_cheetah": mini_cheetah,
+    "laikago": laikago,
+    "warec_like": shipped_description,
+}
