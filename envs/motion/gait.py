@@ -30,7 +30,7 @@ from dataclasses import dataclass, fields
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 from scipy.spatial.transform import Rotation
 
 from envs.motion.ik import IKError
@@ -162,8 +162,8 @@ def phase_offsets(model: MotionModel, gait: str) -> dict[str, float]:
     return {limb: k / len(order) for k, limb in enumerate(order)}
 
 
-class _Plan:
-    """Body and foothold schedule of one generated motion."""
+class GaitPlan:
+    """Body and foothold schedule of one walk (see the module docstring)."""
 
     def __init__(self, model: MotionModel, path: Path, terrain: Terrain, spec: GaitSpec) -> None:
         self.model, self.path, self.terrain, self.spec = model, path, terrain, spec
@@ -174,6 +174,10 @@ class _Plan:
         self.final: dict[str, NDArray[np.float64]] = {}  # where each foot ends
         for limb, offset in phase_offsets(model, spec.gait).items():
             self.swings[limb], self.final[limb] = self._swings(limb, offset)
+
+    def swing_events(self) -> list[tuple[float, float, str]]:
+        """(lift time, landing time, limb) of every swing, in time order (s)."""
+        return sorted((w.lift, w.land, limb) for limb, ws in self.swings.items() for w in ws)
 
     def body(self, t: float) -> tuple[NDArray[np.float64], float]:
         """Base (x, y) and heading at time ``t``."""
@@ -237,11 +241,22 @@ class _Plan:
         return np.array([xy[0], xy[1], z]), rotation
 
 
-def generate(model: MotionModel, path: Path, terrain: Terrain, spec: GaitSpec) -> Motion:
-    """Walk ``path`` over ``terrain`` with ``spec``; ``IKError`` naming the time and limb when
-    a foothold is out of reach (joint limits enforced)."""
-    plan = _Plan(model, path, terrain, spec)
-    times = np.arange(0.0, plan.duration + 1e-9, spec.sample_time)
+def generate(
+    model: MotionModel,
+    path: Path,
+    terrain: Terrain,
+    spec: GaitSpec,
+    times: ArrayLike | None = None,
+) -> Motion:
+    """Walk ``path`` over ``terrain`` with ``spec``, sampled every ``spec.sample_time`` from 0
+    to the end (or at ``times`` (N,), s, non-decreasing); ``IKError`` naming the time and limb
+    when a foothold is out of reach (joint limits enforced)."""
+    plan = GaitPlan(model, path, terrain, spec)
+    if times is None:
+        times = np.arange(0.0, plan.duration + 1e-9, spec.sample_time)
+    times = np.asarray(times, dtype=np.float64)
+    if times.ndim != 1 or np.any(np.diff(times) < 0) or not np.all(np.isfinite(times)):
+        raise ValueError("times must be a non-decreasing 1-D array of finite seconds")
     limbs = model.limbs
     n = len(times)
     positions, quaternions = np.empty((n, 3)), np.empty((n, 4))

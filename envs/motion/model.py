@@ -25,10 +25,10 @@ from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 from scipy.spatial.transform import Rotation
 
-from envs.motion.ik import IKError, IKSettings, LimbIK
+from envs.motion.ik import IKError, IKResult, IKSettings, LimbIK
 from envs.robot import Robot
 
 STANCE_FRACTION = 0.85  # default stance height / posture height
@@ -99,6 +99,29 @@ class MotionModel:
     def base_quaternion(self, world_from_canonical: NDArray[np.float64]) -> NDArray[np.float64]:
         """(4,) (x, y, z, w) of the URDF base for a canonical body orientation."""
         return Rotation.from_matrix(self.base_rotation(world_from_canonical)).as_quat()
+
+    def pose(
+        self,
+        base_position: ArrayLike,
+        world_from_canonical: NDArray[np.float64],
+        feet: Mapping[str, ArrayLike],
+        seed: ArrayLike | None = None,
+        normals: Mapping[str, ArrayLike] | None = None,
+    ) -> IKResult:
+        """Joint angles placing each named limb's foot on its surface point (3,), world.
+
+        The contact point goes ``ground_offset`` off the surface along its normal (world up,
+        or ``normals[limb]``); limbs not named keep their ``seed`` angles (the stance seed if
+        ``None``). Raises :class:`IKError` when a point is out of reach.
+        """
+        targets = {}
+        for limb, point in feet.items():
+            normal = np.array((0.0, 0.0, 1.0) if normals is None else normals.get(limb, (0, 0, 1)))
+            normal = normal / np.linalg.norm(normal)
+            targets[limb] = np.asarray(point, dtype=np.float64) + self.ground_offset[limb] * normal
+        quaternion = self.base_quaternion(world_from_canonical)
+        start = self.stance_seed if seed is None else seed
+        return self.ik.solve(base_position, quaternion, targets, start)
 
     def foot_lowest(self, limb: str) -> float:
         """World z of the lowest point of ``limb``'s end-effector mesh at the current pose."""
