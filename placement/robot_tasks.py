@@ -260,7 +260,8 @@ def build_robot_tasks(
                 configurations=tuple(configurations),
                 cycle=cycle,
                 cycle_shift=(shift, 0.0, 0.0),
-                metadata={"generator": generator, "robot_description": str(description.source)},
+                metadata={"generator": generator}
+                | ({} if description.source is None else {"robot": str(description.source)}),
             )
         )
     return tasks

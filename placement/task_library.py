@@ -1,4 +1,10 @@
-"""The shipped tasks, generated with :mod:`placement.motion` (run this module to rewrite them).
+"""Task files: the shipped robot's, or any described robot's (run this module to write them).
+
+Without ``--robot`` this rewrites the shipped tasks with the shipped robot's analytic generator
+(:mod:`placement.motion`); the stored files and the placement results computed from them stay
+exactly as they are, which regenerating them by numerical IK would not (it picks other joint
+angles for the 7-joint limbs). With ``--robot robot.yaml`` the tasks come from
+:mod:`placement.robot_tasks` (IK and the gait generator of :mod:`envs.motion`) for that robot.
 
 Optimisation tasks ([P] Fig. 2): ``wheeled`` (1 configuration), ``manipulation`` (2),
 ``crawl`` (2, a cycle in which the diagonal pairs step in turn), ``ladder`` (5). Evaluation tasks:
@@ -8,21 +14,27 @@ Optimisation tasks ([P] Fig. 2): ``wheeled`` (1 configuration), ``manipulation``
 soles and pitches with the terrain.
 
     python -m placement.task_library      # writes placement/tasks/*.json
+    python -m placement.task_library --robot aliengo.yaml --out tasks/aliengo [--tasks crawl]
 """
 
 from __future__ import annotations
 
+import argparse
 import math
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterator, Sequence
+from pathlib import Path
 
 import numpy as np
 from numpy.typing import NDArray
 from scipy.spatial.transform import Rotation
 
 from envs.assets.warec_like import LIMBS
+from envs.motion.model import MotionModel
 from envs.robot import POSTURES, Robot
+from envs.robots.description import load_description
 from placement.motion import Stance, sole_offsets, solve_stance, swing_point
-from placement.tasks import Task, save_task, task_path
+from placement.robot_tasks import build_robot_tasks
+from placement.tasks import TASK_DIR, Task, save_task
 
 WALK_ORDER = ("RL", "FL", "RR", "FR")
 ALL_CONTACT = dict.fromkeys(LIMBS, True)
@@ -234,11 +246,35 @@ def build_tasks(robot: Robot) -> list[Task]:
     return tasks
 
 
-def main() -> None:
-    with Robot() as robot:
-        for task in build_tasks(robot):
-            path = save_task(task, task_path(task.name))
-            print(f"{task.name}: {len(task.configurations)} configurations -> {path}")
+def main(argv: Sequence[str] | None = None) -> None:
+    parser = argparse.ArgumentParser(prog="python -m placement.task_library", description=__doc__)
+    parser.add_argument("--robot", type=Path, help="robot description file (YAML or JSON)")
+    parser.add_argument("--out", type=Path, help="folder for the task files (with --robot)")
+    parser.add_argument("--tasks", nargs="+", help="task names (with --robot; default all)")
+    args = parser.parse_args(argv)
+    if args.robot is None:
+        if args.out is not None or args.tasks is not None:
+            parser.error("--out and --tasks need --robot (the shipped tasks go to placement/tasks)")
+        with Robot() as robot:
+            tasks, folder = build_tasks(robot), TASK_DIR
+    else:
+        if args.out is None:
+            parser.error("--robot needs --out: the shipped tasks in placement/tasks stay as stored")
+        try:
+            model = MotionModel(load_description(args.robot))
+        except (ValueError, FileNotFoundError) as exc:
+            parser.error(str(exc))
+        command = f"python -m placement.task_library --robot {args.robot}"
+        try:
+            tasks = build_robot_tasks(model, args.tasks, generator=command)
+        except ValueError as exc:
+            parser.error(str(exc))
+        finally:
+            model.close()
+        folder = args.out
+    for task in tasks:
+        path = save_task(task, folder / f"{task.name}.json")
+        print(f"{task.name}: {len(task.configurations)} configurations -> {path}")
 
 
 if __name__ == "__main__":

@@ -215,7 +215,7 @@ class GaitPlan:
         """(foot ground point (3,), support point (3,), in stance) of ``limb`` at ``t``."""
         swings = self.swings[limb]
         for swing in swings:
-            if t < swing.lift:
+            if t <= swing.lift:  # lift-off instant: still down
                 return swing.start, swing.start, True
             if t < swing.land:
                 u = (t - swing.lift) / (swing.land - swing.lift)
@@ -272,12 +272,9 @@ def generate(
         xy, _ = plan.body(t)
         positions[i], rotation = plan.base_pose(np.array([s[1] for s in states]), yaws[i], xy)
         quaternions[i] = model.base_quaternion(rotation)
-        targets = {
-            limb: feet[i, k] + np.array([0.0, 0.0, model.ground_offset[limb]])
-            for k, limb in enumerate(limbs)
-        }
+        points = dict(zip(limbs, feet[i], strict=True))
         try:
-            result = model.ik.solve(positions[i], quaternions[i], targets, seed)
+            result = model.pose(positions[i], rotation, points, seed)
         except IKError as exc:
             raise IKError(f"t = {t:.2f} s: {exc}") from None
         angles[i] = seed = result.joint_angles

@@ -33,6 +33,8 @@ from envs.robot import Robot
 
 STANCE_FRACTION = 0.85  # default stance height / posture height
 KNEE_SEED = 0.6  # rad, bend tried on a straight leg's middle joint
+FOOT_ITERATIONS = 4  # IK solves per pose correcting for the foot mesh's lowest point
+FOOT_GAP = 5e-4  # m, accepted gap between a foot's lowest point and its surface
 
 
 def posture_vector(robot: Robot, posture: Mapping[str, float], where: str) -> NDArray[np.float64]:
@@ -108,20 +110,39 @@ class MotionModel:
         seed: ArrayLike | None = None,
         normals: Mapping[str, ArrayLike] | None = None,
     ) -> IKResult:
-        """Joint angles placing each named limb's foot on its surface point (3,), world.
+        """Joint angles touching each named limb's foot to its surface point (3,), world.
 
-        The contact point goes ``ground_offset`` off the surface along its normal (world up,
-        or ``normals[limb]``); limbs not named keep their ``seed`` angles (the stance seed if
-        ``None``). Raises :class:`IKError` when a point is out of reach.
+        The foot's lowest point along the surface normal (world up, or ``normals[limb]``) ends
+        on the point: the contact point is aimed ``ground_offset`` off the surface, then the
+        aim is corrected by the measured gap of the foot's collision mesh (a turned foot's
+        lowest point is not the posture's) until it is under ``FOOT_GAP``. Limbs not named
+        keep their ``seed`` angles (the stance seed if ``None``). Raises :class:`IKError` when
+        a point is out of reach.
         """
-        targets = {}
+        up = np.array([0.0, 0.0, 1.0])
+        surface = {}
         for limb, point in feet.items():
-            normal = np.array((0.0, 0.0, 1.0) if normals is None else normals.get(limb, (0, 0, 1)))
-            normal = normal / np.linalg.norm(normal)
-            targets[limb] = np.asarray(point, dtype=np.float64) + self.ground_offset[limb] * normal
+            normal = up if normals is None else np.asarray(normals.get(limb, up), dtype=float)
+            surface[limb] = (np.asarray(point, dtype=np.float64), normal / np.linalg.norm(normal))
+        targets = {k: p + self.ground_offset[k] * n for k, (p, n) in surface.items()}
         quaternion = self.base_quaternion(world_from_canonical)
-        start = self.stance_seed if seed is None else seed
-        return self.ik.solve(base_position, quaternion, targets, start)
+        q = self.stance_seed if seed is None else seed
+        for _ in range(FOOT_ITERATIONS):
+            result = self.ik.solve(base_position, quaternion, targets, q)
+            q = result.joint_angles
+            gaps = {k: self.foot_gap(k, p, n) for k, (p, n) in surface.items()}
+            if all(abs(g) <= FOOT_GAP for g in gaps.values()):
+                break
+            targets = {k: targets[k] - gaps[k] * surface[k][1] for k in targets}
+        return result
+
+    def foot_gap(self, limb: str, point: NDArray[np.float64], normal: NDArray[np.float64]) -> float:
+        """Signed distance (m) of ``limb``'s foot mesh from the plane through ``point`` with
+        unit ``normal``, at the current pose: > 0 above it, < 0 into it."""
+        origin, rotation = self.robot.link_pose(self.ik.chains[limb].end_effector)
+        return float(
+            np.min(self._foot_meshes[limb] @ (rotation.T @ normal)) + normal @ (origin - point)
+        )
 
     def foot_lowest(self, limb: str) -> float:
         """World z of the lowest point of ``limb``'s end-effector mesh at the current pose."""
