@@ -12,9 +12,11 @@ A scene file holds::
       "object_of_interest": "valve"
     }
 
-A scene gives either ``robot`` (a static placement; ``posture`` names one of the shipped robot's
-:data:`envs.robot.POSTURES` or maps joint names to angles in radians) or ``trajectory`` (the
-robot's motion over the episode). The robot's orientation is ``base_quaternion`` (x, y, z, w; unit
+A scene gives one of ``robot`` (a static placement; ``posture`` names one of the shipped robot's
+:data:`envs.robot.POSTURES` or maps joint names to angles in radians), ``trajectory`` (the
+robot's motion over the episode as keyframes) and ``motion`` (a gait along waypoints, or a
+stance, generated at load time for the robot the scene is loaded for: see
+:mod:`envs.scenes.scene_motion`). The robot's orientation is ``base_quaternion`` (x, y, z, w; unit
 norm) or the legacy ``base_yaw`` (radians about world z), exactly one of them. Unknown keys are
 errors naming their path. ``object_of_interest`` optionally names a geometry label whose
 first observation is reported. Shipped scenes live next to this module and are found by name;
@@ -38,7 +40,9 @@ from numpy.typing import NDArray
 
 from envs.json_files import read_validated
 from envs.robot import POSTURES, Robot
+from envs.robots.description import shipped_description
 from envs.scenes.geometry import Primitive, parse_geometry, scene_mesh
+from envs.scenes.scene_motion import SceneMotion
 from envs.scenes.trajectory import Configuration, Trajectory
 from envs.scenes.validation import (
     base_orientation,
@@ -56,6 +60,7 @@ SCENE_KEYS = (
     "geometry",
     "robot",
     "trajectory",
+    "motion",
     "object_of_interest",
 )
 ROBOT_KEYS = ("base_position", "base_quaternion", "base_yaw", "posture")
@@ -151,8 +156,12 @@ class Scene:
         robot.set_configuration(c.base_position, c.base_quaternion, joints)
 
     @classmethod
-    def from_dict(cls, data: Any, where: str = "scene") -> Scene:
-        """Validated scene; errors name the field's path (``scene.trajectory.keyframes[3]...``)."""
+    def from_dict(cls, data: Any, where: str = "scene", robot: Any = None) -> Scene:
+        """Validated scene; errors name the field's path (``scene.trajectory.keyframes[3]...``).
+
+        A ``motion`` field is generated for ``robot`` (a robot description; the shipped
+        robot's if ``None``): see :mod:`envs.scenes.scene_motion`.
+        """
         data = require_object(data, where)
         check_keys(data, SCENE_KEYS, where, required=("schema_version", "name", "geometry"))
         if data["schema_version"] != SCHEMA_VERSION:
@@ -165,13 +174,24 @@ class Scene:
         description = data.get("description", "")
         if not isinstance(description, str):
             raise ValueError(f"{where}.description must be a string, got {description!r}")
-        if ("robot" in data) == ("trajectory" in data):
-            raise ValueError(f"{where} needs exactly one of the fields 'robot' and 'trajectory'")
+        given = [key for key in ("robot", "trajectory", "motion") if key in data]
+        if len(given) != 1:
+            raise ValueError(
+                f"{where} needs exactly one of the fields 'robot', 'trajectory' and 'motion', "
+                f"got {given or 'none'}"
+            )
+        primitives = parse_geometry(data["geometry"], f"{where}.geometry")
         if "trajectory" in data:
             trajectory = Trajectory.from_dict(data["trajectory"], f"{where}.trajectory")
+        elif "motion" in data:
+            motion = SceneMotion.from_dict(data["motion"], f"{where}.motion")
+            description = shipped_description() if robot is None else robot
+            try:
+                trajectory = motion.trajectory(description, primitives)
+            except ValueError as exc:  # out of reach, no ground: name the field and robot
+                raise ValueError(f"{where}.motion for {description.name}: {exc}") from None
         else:
             trajectory = RobotPlacement.from_dict(data["robot"], f"{where}.robot").trajectory()
-        primitives = parse_geometry(data["geometry"], f"{where}.geometry")
         scene = cls(name, description, primitives, trajectory, data.get("object_of_interest"))
         label = scene.object_of_interest
         if label is not None and label not in scene.labels():
@@ -211,7 +231,7 @@ def scene_path(name_or_path: str | os.PathLike[str]) -> Path:
     return Path(str(importlib.resources.files("envs.scenes") / f"{name_or_path}.json"))
 
 
-def read_scene(name_or_path: str | os.PathLike[str]) -> tuple[Scene, str]:
+def read_scene(name_or_path: str | os.PathLike[str], robot: Any = None) -> tuple[Scene, str]:
     """A scene (see :func:`load_scene`) and the ``sha256:<hex>`` digest of its file's content.
 
     The digest is of the file's JSON values (key order and formatting do not count, every
@@ -221,11 +241,16 @@ def read_scene(name_or_path: str | os.PathLike[str]) -> tuple[Scene, str]:
 
     def parse(data: Any) -> tuple[Scene, str]:
         text = json.dumps(data, sort_keys=True, separators=(",", ":"))
-        return Scene.from_dict(data), "sha256:" + hashlib.sha256(text.encode()).hexdigest()
+        scene = Scene.from_dict(data, robot=robot)
+        return scene, "sha256:" + hashlib.sha256(text.encode()).hexdigest()
 
     return read_validated(scene_path(name_or_path), parse)
 
 
-def load_scene(name_or_path: str | os.PathLike[str]) -> Scene:
-    """A shipped scene by name, or a scene file by path; errors name the file and field."""
-    return read_scene(name_or_path)[0]
+def load_scene(name_or_path: str | os.PathLike[str], robot: Any = None) -> Scene:
+    """A shipped scene by name, or a scene file by path; errors name the file and field.
+
+    ``robot`` (a robot description; the shipped robot's if ``None``) is the robot a
+    ``motion`` field is generated for.
+    """
+    return read_scene(name_or_path, robot)[0]

@@ -34,6 +34,7 @@ from envs.occupancy import InsertionResult, OccupancyMap
 from envs.raycast import RayHits, RayScene
 from envs.rig import CameraRig, default_design_path
 from envs.scenes import Scene, load_scene
+from envs.scenes.scene_motion import robot_description
 from envs.sensor_model import SensorModel
 
 OBJECT_SURFACE_SAMPLES = 4000
@@ -44,7 +45,6 @@ class SchedulingModel:
 
     def __init__(self, config: dict[str, Any]) -> None:
         self.config = config
-        self.scene: Scene = load_scene(config["scene"])
         design = load_design(config["design"] or default_design_path())
         if config["image_scale"] < 1.0:
             k = design.intrinsics
@@ -56,6 +56,12 @@ class SchedulingModel:
             design = dataclasses.replace(design, intrinsics=scaled)
         self.rig = CameraRig(design)
         self.robot = self.rig.robot
+        # A scene's generated motion is for the robot that carries the cameras.
+        try:
+            self.scene: Scene = load_scene(config["scene"], robot_description(self.robot))
+        except Exception:
+            self.rig.close()
+            raise
         self.scene.apply(self.robot, 0.0)
         static_mesh, _ = self.scene.mesh()
         self._world = RayScene(static_mesh, self.robot)
