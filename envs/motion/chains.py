@@ -1,6 +1,6 @@
 """Limb chains of a robot description on a :class:`~envs.robot.Robot`: FK and Jacobians.
 
-A limb (see ``envs.robots.description.Limb``) names its joints root to tip, its end-effector
+A limb (:class:`envs.robots.description.Limb`) names its joints root to tip, its end-effector
 link and a contact point (3,) in that link's frame. :class:`LimbChain` resolves those names
 against the loaded URDF once and gives, for the robot's current configuration, the contact
 point's world position (3,) and its positional Jacobian (3, n_joints) with respect to the limb's
@@ -11,22 +11,13 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Protocol
 
 import numpy as np
 import pybullet
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import NDArray
 
 from envs.robot import Robot
-
-
-class LimbLike(Protocol):
-    """What motion needs of a described limb (``envs.robots.description.Limb`` has these)."""
-
-    name: str
-    joints: tuple[str, ...]
-    end_effector: str
-    contact_point: ArrayLike
+from envs.robots.description import Limb
 
 
 @dataclass(frozen=True)
@@ -89,7 +80,7 @@ def _joint_info(robot: Robot) -> dict[str, tuple[str, NDArray[np.float64], bool]
     return info
 
 
-def limb_chains(robot: Robot, limbs: Sequence[LimbLike]) -> tuple[LimbChain, ...]:
+def limb_chains(robot: Robot, limbs: Sequence[Limb]) -> tuple[LimbChain, ...]:
     """Resolve ``limbs`` against ``robot``; ``ValueError`` naming a limb's unknown joint or link."""
     info = _joint_info(robot)
     lookup = {name: k for k, name in enumerate(robot.joint_names)}

@@ -24,8 +24,9 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from envs.geometry import as_finite_array
-from envs.motion.chains import LimbChain, LimbLike, limb_chains
+from envs.motion.chains import LimbChain, limb_chains
 from envs.robot import Robot
+from envs.robots.description import Limb
 
 
 class IKError(ValueError):
@@ -92,7 +93,7 @@ class LimbIK:
     def __init__(
         self,
         robot: Robot,
-        limbs: Sequence[LimbLike],
+        limbs: Sequence[Limb],
         settings: IKSettings | None = None,
         rest: ArrayLike | None = None,
     ) -> None:

@@ -1,8 +1,7 @@
 """A described legged robot ready for motion: IK, base frame, nominal stance.
 
-:class:`MotionModel` takes a robot description (``envs.robots.description.RobotDescription``, or
-anything with its ``urdf``, ``limbs``, ``postures``, ``reference_posture`` and
-``base_to_canonical()``) and derives what the gait generator needs:
+:class:`MotionModel` takes a robot description (:class:`envs.robots.RobotDescription`: URDF,
+limbs, postures, base frame) and derives what the gait generator needs:
 
 - the canonical body frame (x forward, y left, z up) from the URDF base frame, so a y-up robot
   (laikago) is handled like a z-up one: world-from-base = world-from-canonical @ C, with C =
@@ -22,7 +21,6 @@ anything with its ``urdf``, ``limbs``, ``postures``, ``reference_posture`` and
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -30,6 +28,7 @@ from scipy.spatial.transform import Rotation
 
 from envs.motion.ik import IKError, IKResult, IKSettings, LimbIK
 from envs.robot import Robot
+from envs.robots.description import RobotDescription
 
 STANCE_FRACTION = 0.85  # default stance height / posture height
 KNEE_SEED = 0.6  # rad, bend tried on a straight leg's middle joint
@@ -69,14 +68,14 @@ class MotionModel:
 
     def __init__(
         self,
-        description: Any,
+        description: RobotDescription,
         robot: Robot | None = None,
         posture: str | None = None,
         ik: IKSettings | None = None,
     ) -> None:
         self.description = description
         self._owns_robot = robot is None
-        self.robot = Robot(description.urdf) if robot is None else robot
+        self.robot = Robot(description) if robot is None else robot
         if posture is None:
             posture = "stand" if "stand" in description.postures else description.reference_posture
         name = posture

@@ -35,8 +35,8 @@ from envs.motion.gait import GAITS, GaitSpec, Motion, generate
 from envs.motion.model import MotionModel
 from envs.motion.path import Path
 from envs.motion.terrain import MeshTerrain, Terrain
-from envs.robot import Robot, default_urdf_path
-from envs.robots.description import shipped_description
+from envs.robot import Robot
+from envs.robots.description import RobotDescription
 from envs.scenes.geometry import Primitive, scene_mesh
 from envs.scenes.trajectory import Trajectory
 from envs.scenes.validation import check_keys, is_number, number, require_object, vector
@@ -63,12 +63,12 @@ class UndescribedRobot:
     urdf: Any
 
 
-def robot_description(robot: Robot) -> Any:
-    """The description of a loaded robot, for resolving scene motion: the shipped robot's
-    description, or an :class:`UndescribedRobot` for any other URDF (a scene with ``motion``
-    then says it needs a description)."""
-    if robot.urdf_path == default_urdf_path().resolve():
-        return shipped_description()
+def robot_description(robot: Robot) -> RobotDescription | UndescribedRobot:
+    """The description a loaded robot came from, for resolving scene motion; an
+    :class:`UndescribedRobot` for a bare URDF (a scene with ``motion`` then says it needs a
+    description)."""
+    if robot.description is not None:
+        return robot.description
     return UndescribedRobot(robot.name, robot.urdf_path)
 
 
