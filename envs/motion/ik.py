@@ -10,9 +10,12 @@ URDF limits after every step. A target left further than ``tolerance`` from the 
 raises :class:`IKError` (or is flagged in :attr:`IKResult.errors` with ``strict=False``): an
 unreachable target is never returned as if it had been reached.
 
-Why not ``pybullet.calculateInverseKinematics``: it solves for a link's inertial-frame origin,
-not a point on the link, ignores limits on joints it treats as unlimited, and returns no residual,
-so every answer would need this module's check anyway (see experiments/bench/bench_ik.py).
+Why not ``pybullet.calculateInverseKinematics``: measured by ``python -m
+experiments.bench.bench_ik`` (random targets, zero-posture start, pybullet_data quadrupeds), one
+call with the URDF limits (its null-space form) reaches 1 mm on 30 % of aliengo's targets and
+5 % of laikago's and mini_cheetah's, 20 chained calls no better; without limits it needs
+repeated calls to converge and may leave the limits; it reports no residual. This solver
+reached all of them (about 15 ms a cold solve, a few ms warm-started along a motion).
 """
 
 from __future__ import annotations
