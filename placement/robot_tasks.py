@@ -194,28 +194,27 @@ def walk(
     ]
 
 
-def task_specs(
-    model: MotionModel,
-) -> dict[str, Callable[[], tuple[list[Configuration], bool, float]]]:
+Builder = Callable[[], tuple[list[Configuration], bool, float]]
+
+
+def task_specs(model: MotionModel) -> dict[str, Builder]:
     """Task name -> builder of (configurations, cycle, cycle shift along x in m)."""
     scale = model.stance_height / SHIPPED_WALK_HEIGHT
     step = 0.15 * scale
-    stand_walk = GaitSpec("crawl", speed=0.1, step_length=step, swing_height=0.06 * scale)
-    # Over stairs and the step the base runs lower, leaving the legs reach for the terrain.
-    climb = GaitSpec(
-        "crawl",
-        speed=0.1,
-        step_length=step,
-        swing_height=0.06 * scale,
-        stance_height=0.8 * model.stance_height,
-    )
-    low_walk = GaitSpec(
-        "crawl",
-        speed=0.1,
-        step_length=step,
-        swing_height=0.05 * scale,
-        stance_height=0.65 * model.stance_height,
-    )
+
+    def walk_spec(height: float, swing: float) -> GaitSpec:
+        """A crawl at ``height`` times the stance height, feet ``swing`` * scale m up."""
+        return GaitSpec(
+            "crawl",
+            speed=0.1,
+            step_length=step,
+            swing_height=swing * scale,
+            stance_height=height * model.stance_height,
+        )
+
+    stand_walk = walk_spec(1.0, 0.06)
+    climb = walk_spec(0.8, 0.06)  # lower over stairs and the step: the legs keep reach
+    low_walk = walk_spec(0.65, 0.05)
     stairs = terrains.stairs(0.5 * scale, 0.12 * scale, 0.3 * scale, 6)
     step_up = terrains.HeightFunction(
         lambda x, y: np.where(np.asarray(x) >= 0.6 * scale, 0.2 * scale, 0.0)

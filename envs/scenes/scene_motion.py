@@ -32,6 +32,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from envs.motion.gait import GAITS, GaitSpec, Motion, generate
+from envs.motion.keyframes import build_keyframes
 from envs.motion.model import MotionModel
 from envs.motion.path import Path
 from envs.motion.terrain import MeshTerrain, Terrain
@@ -232,4 +233,20 @@ def leg_wave(
         np.tile(quaternion, (len(times), 1)),
         angles,
         cyclic=True,
+    )
+
+
+def keyframe_trajectory(
+    joint_names: Sequence[str], keyframes: Sequence[Any], cyclic: bool = False
+) -> Trajectory:
+    """A scene trajectory from keyframes naming their joints (see :mod:`envs.motion.keyframes`:
+    a keyframe that leaves out a joint is an error naming it, not a silent zero)."""
+    frames = build_keyframes(joint_names, keyframes)
+    return Trajectory.from_arrays(
+        frames.joint_names,
+        frames.times,
+        frames.base_positions,
+        frames.base_quaternions,
+        frames.joint_angles,
+        cyclic,
     )

@@ -88,3 +88,13 @@ def test_mesh_terrain_matches_the_height_function_of_the_same_stairs():
     assert MeshTerrain(mesh).height([[0.2, 0.0]])[0] == pytest.approx(1.025)  # the beam's top
     with pytest.raises(ValueError, match="no ground below"):
         MeshTerrain(mesh).height([[9.0, 0.0]])
+
+
+def test_keyframe_trajectory_interpolates_named_joints():
+    from envs.scenes.scene_motion import keyframe_trajectory
+
+    frames = [_frame(0, a=0.0, b=1.0, c=2.0), _frame(2.0, c=4.0, b=3.0, a=2.0)]
+    trajectory = keyframe_trajectory(JOINTS, frames)
+    np.testing.assert_allclose(trajectory.at(1.0).joint_angles, [1.0, 2.0, 3.0])
+    with pytest.raises(ValueError, match="missing"):
+        keyframe_trajectory(JOINTS, [_frame(0, a=0.0)])
