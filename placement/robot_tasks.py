@@ -86,13 +86,14 @@ def wheeled(model: MotionModel) -> list[Configuration]:
 
 
 def _reach(
-    model: MotionModel, limb: str, base: NDArray, foot: NDArray, waypoints: int
+    model: MotionModel, limb: str, base: NDArray, stand: Configuration, waypoints: int
 ) -> list[NDArray[np.float64]]:
     """Joint angles of ``limb`` working in front of and above its foothold ``foot``: at the
     farthest point ``foot + t (0.6 h, 0, 0.8 h)`` (t = 1, 0.9, ... 0.3; h the stance height) it
     reaches, or (``waypoints`` > 0) along the farthest circle around such a point it can trace
-    (radius 0.15 t h, in the body's y-z plane)."""
+    (radius 0.15 t h, in the body's y-z plane); the other limbs stand as in ``stand``."""
     h = model.stance_height
+    foot = _ground(model)[limb]
     for t in np.arange(1.0, 0.25, -0.1):
         centre = foot + t * np.array([0.6 * h, 0.0, 0.8 * h])
         angles = np.linspace(0, 2 * np.pi, waypoints, endpoint=False)
@@ -102,7 +103,7 @@ def _reach(
             else [centre + 0.15 * t * h * np.array([0.0, math.cos(a), math.sin(a)]) for a in angles]
         )
         try:
-            seed, out = None, []
+            seed, out = np.array(stand.joint_angles), []
             for target in targets:
                 seed = model.pose(base, LEVEL, {limb: target}, seed).joint_angles
                 out.append(seed)
@@ -122,7 +123,7 @@ def manipulation(model: MotionModel, waypoints: int = 0) -> list[Configuration]:
     for limb in _front(model)[: 1 if waypoints == 0 else 2]:
         lifted = dict.fromkeys(model.limbs, True) | {limb: False}
         out.append(stand)
-        for angles in _reach(model, limb, base, _ground(model)[limb], waypoints):
+        for angles in _reach(model, limb, base, stand, waypoints):
             out.append(_configuration(model, base, LEVEL, angles, lifted))
     return out
 

@@ -32,7 +32,7 @@ from envs.robots.description import RobotDescription
 
 STANCE_FRACTION = 0.85  # default stance height / posture height
 KNEE_SEED = 0.6  # rad, bend tried on a straight leg's middle joint
-FOOT_ITERATIONS = 4  # IK solves per pose correcting for the foot mesh's lowest point
+FOOT_ITERATIONS = 6  # IK solves per pose correcting for the foot mesh's lowest point
 FOOT_GAP = 5e-4  # m, accepted gap between a foot's lowest point and its surface
 
 
@@ -131,9 +131,13 @@ class MotionModel:
             q = result.joint_angles
             gaps = {k: self.foot_gap(k, p, n) for k, (p, n) in surface.items()}
             if all(abs(g) <= FOOT_GAP for g in gaps.values()):
-                break
+                return result
             targets = {k: targets[k] - gaps[k] * surface[k][1] for k in targets}
-        return result
+        worst = max(gaps, key=lambda k: abs(gaps[k]))
+        raise IKError(
+            f"{worst}: its foot stays {gaps[worst] * 1000:.1f} mm off its surface point "
+            f"{np.round(surface[worst][0], 4).tolist()} after {FOOT_ITERATIONS} corrections"
+        )
 
     def foot_gap(self, limb: str, point: NDArray[np.float64], normal: NDArray[np.float64]) -> float:
         """Signed distance (m) of ``limb``'s foot mesh from the plane through ``point`` with

@@ -38,7 +38,7 @@ def test_optimisation_tasks_stand_on_their_feet(model):
         for configuration in task.configurations:
             heights = _foot_heights(model, configuration)
             down = np.array(configuration.contacts)
-            assert np.all(np.abs(heights[down]) <= 0.01)
+            assert np.all(np.abs(heights[down]) <= 0.002)  # the foot mesh touches down
             assert np.all(heights[~down] > 0.1)  # a lifted limb is well off the ground
     assert tasks["crawl"].cycle and tasks["crawl"].cycle_shift[0] > 0
     assert sum(not c for c in tasks["manipulation"].configurations[1].contacts) == 1
