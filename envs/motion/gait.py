@@ -7,7 +7,10 @@ Given a :class:`~envs.motion.model.MotionModel`, a :class:`~envs.motion.path.Pat
 - Timing: one gait cycle lasts ``step_length / speed``; each foot swings once per cycle for
   ``1 - duty`` of it. ``crawl`` swings one foot at a time (left legs rear to front, then the
   right ones; RL, FL, RR, FR on a quadruped), statically stable with ``duty`` >= 0.75;
-  ``trot`` swings the diagonal pairs in turn.
+  ``trot`` swings the diagonal pairs in turn (not statically stable: two feet down).
+- Sway (crawl): while a foot is up the base moves the least it must, off the path, to lie in
+  the other feet's triangle shrunk to half its size about its centroid, blending between
+  offsets while all feet are down, so its ground projection stays in the support polygon.
 - Footholds: a foot lands where its nominal foothold (:attr:`MotionModel.footholds`, turned
   with the heading) will be at the middle of its next stance, on the terrain; in stance it stays
   there. The base moves along the path at ``speed`` and stops at its end; the feet then take
@@ -31,6 +34,7 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
+from scipy.spatial import ConvexHull
 from scipy.spatial.transform import Rotation
 
 from envs.motion.ik import IKError
@@ -39,9 +43,10 @@ from envs.motion.path import Path
 from envs.motion.terrain import Terrain
 
 GAITS = ("crawl", "trot")
-DEFAULT_DUTY = {"crawl": 0.8, "trot": 0.6}
+DEFAULT_DUTY = {"crawl": 0.9, "trot": 0.6}
 LIFT, ACROSS = 0.25, (0.2, 0.8)  # swing fractions: lift/lower time, horizontal move window
 CLEARANCE_SAMPLES = 11
+SWAY_SHRINK = 0.5  # a crawl keeps its base inside the support triangle shrunk to this size
 
 
 @dataclass(frozen=True)
@@ -54,7 +59,9 @@ class GaitSpec:
         step_length: distance the base advances per gait cycle (= a foot's stride), m.
         stance_height: base height above the support plane, m (the model's default if None).
         swing_height: swing foot clearance above its path's ground, m.
-        duty: fraction of the cycle a foot is on the ground (crawl 0.8, trot 0.6 if None).
+        duty: fraction of the cycle a foot is on the ground (crawl 0.9, trot 0.6 if None); a
+            crawl's base sways between support triangles while all feet are down, in
+            ``cycle * (1 / legs - (1 - duty))``.
         sample_time: time between output samples, s.
     """
 
@@ -151,6 +158,20 @@ def _swing_shape(u: float) -> tuple[float, float]:
     return across, lift
 
 
+def closest_in_polygon(
+    vertices: NDArray[np.float64], point: NDArray[np.float64]
+) -> NDArray[np.float64]:
+    """The point (2,) of the convex polygon ``vertices`` (V, 2) nearest to ``point`` (2,)."""
+    hull = vertices[ConvexHull(vertices).vertices]  # counter-clockwise
+    edges = np.roll(hull, -1, axis=0) - hull
+    inward = edges[:, 0] * (point[1] - hull[:, 1]) - edges[:, 1] * (point[0] - hull[:, 0])
+    if np.all(inward >= 0):
+        return np.array(point, dtype=np.float64)
+    along = np.clip(np.einsum("ij,ij->i", point - hull, edges) / np.sum(edges**2, axis=1), 0, 1)
+    nearest = hull + along[:, None] * edges
+    return nearest[np.argmin(np.linalg.norm(nearest - point, axis=1))]
+
+
 def phase_offsets(model: MotionModel, gait: str) -> dict[str, float]:
     """Fraction of the cycle at which each limb's swing starts."""
     xy = model.footholds
@@ -168,12 +189,17 @@ class GaitPlan:
     def __init__(self, model: MotionModel, path: Path, terrain: Terrain, spec: GaitSpec) -> None:
         self.model, self.path, self.terrain, self.spec = model, path, terrain, spec
         self.walk_time = path.length / spec.speed
-        self.duration = self.walk_time + spec.cycle
         self.swing_time = (1.0 - spec.duty_factor) * spec.cycle
+        # A crawl waits one gap between swings before its first lift, so the base can sway
+        # over the first support triangle.
+        crawl = spec.gait == "crawl"
+        self.delay = spec.cycle / len(model.limbs) - self.swing_time if crawl else 0.0
+        self.duration = self.delay + self.walk_time + spec.cycle
         self.swings: dict[str, list[_Swing]] = {}
         self.final: dict[str, NDArray[np.float64]] = {}  # where each foot ends
         for limb, offset in phase_offsets(model, spec.gait).items():
             self.swings[limb], self.final[limb] = self._swings(limb, offset)
+        self._sway = self._sway_targets() if crawl else []
 
     def swing_events(self) -> list[tuple[float, float, str]]:
         """(lift time, landing time, limb) of every swing, in time order (s)."""
@@ -197,7 +223,9 @@ class GaitPlan:
         swings: list[_Swing] = []
         current = self.foothold(limb, 0.0)
         k = 0
-        while (lift := (k + offset) * spec.cycle) + self.swing_time <= self.duration + 1e-9:
+        while (lift := self.delay + (k + offset) * spec.cycle) + self.swing_time <= (
+            self.duration + 1e-9
+        ):
             land = lift + self.swing_time
             target = self.foothold(limb, land + 0.5 * spec.duty_factor * spec.cycle)
             k += 1
@@ -210,6 +238,39 @@ class GaitPlan:
             swings.append(_Swing(lift, land, current, target, height))
             current = target
         return swings, current
+
+    def _sway_targets(self) -> list[tuple[float, float, NDArray[np.float64]]]:
+        """(lift, land, base offset (2,)) per swing: the smallest offset from the path (at
+        mid-swing) that puts the base inside the other feet's support polygon shrunk towards
+        its centroid to :data:`SWAY_SHRINK` of its size (a stability margin)."""
+        targets = []
+        for lift, land, limb in self.swing_events():
+            middle = 0.5 * (lift + land)
+            others = np.array([self.foot(k, middle)[0][:2] for k in self.model.limbs if k != limb])
+            centre = others.mean(axis=0)
+            safe = centre + SWAY_SHRINK * (others - centre)
+            xy, _ = self.body(middle)
+            targets.append((lift, land, closest_in_polygon(safe, xy) - xy))
+        return targets
+
+    def sway(self, t: float) -> NDArray[np.float64]:
+        """World (x, y) offset (m) of the base from the path at ``t``: a crawl's base holds its
+        swing's offset while the foot is up and blends smoothly to the next one in between
+        (from and back to zero at the start and the end); zero for a trot."""
+        if not self._sway:
+            return np.zeros(2)
+        zero = np.zeros(2)
+        previous_end, previous = 0.0, zero
+        for lift, land, offset in self._sway:
+            if t < lift:
+                w = float(_smooth((t - previous_end) / max(lift - previous_end, 1e-9)))
+                return (1.0 - w) * previous + w * offset
+            if t < land:
+                return offset
+            previous_end, previous = land, offset
+        settle = self.spec.cycle / len(self.model.limbs)
+        w = float(_smooth((t - previous_end) / settle))
+        return (1.0 - w) * previous
 
     def foot(self, limb: str, t: float) -> tuple[NDArray[np.float64], NDArray[np.float64], bool]:
         """(foot ground point (3,), support point (3,), in stance) of ``limb`` at ``t``."""
@@ -226,18 +287,22 @@ class GaitPlan:
         return self.final[limb], self.final[limb], True
 
     def base_pose(
-        self, support: NDArray[np.float64], yaw: float, xy: NDArray[np.float64]
+        self, support: NDArray[np.float64], yaw: float, t: float
     ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-        """Base position (3,) and world-from-canonical rotation (3, 3) over ``support`` (L, 3)."""
-        design = np.column_stack([np.ones(len(support)), support[:, :2]])
-        (a, gx, gy), *_ = np.linalg.lstsq(design, support[:, 2], rcond=None)
+        """Base position (3,) and world-from-canonical rotation (3, 3) at ``t`` over ``support``
+        (L, 3). The height is taken over the path point, not the swayed one, so a crawl's
+        sway does not bob the base up and down slopes."""
+        path_xy = self.body(t)[0]
+        xy = path_xy + self.sway(t)
+        columns = np.column_stack([np.ones(len(support)), support[:, :2]])
+        (a, gx, gy), *_ = np.linalg.lstsq(columns, support[:, 2], rcond=None)
         c, s = math.cos(yaw), math.sin(yaw)
         forward, left = c * gx + s * gy, -s * gx + c * gy
         pitch, roll = -math.atan(forward), math.atan(left)
         rotation = Rotation.from_euler("ZYX", (yaw, pitch, roll)).as_matrix()
         normal_z = 1.0 / math.sqrt(1.0 + gx * gx + gy * gy)
         height = self.spec.stance_height or self.model.stance_height
-        z = a + gx * xy[0] + gy * xy[1] + height / normal_z
+        z = a + gx * path_xy[0] + gy * path_xy[1] + height / normal_z
         return np.array([xy[0], xy[1], z]), rotation
 
 
@@ -249,11 +314,16 @@ def generate(
     times: ArrayLike | None = None,
 ) -> Motion:
     """Walk ``path`` over ``terrain`` with ``spec``, sampled every ``spec.sample_time`` from 0
-    to the end (or at ``times`` (N,), s, non-decreasing); ``IKError`` naming the time and limb
+    to the end and at every swing's lift-off, middle and touch-down (or at ``times`` (N,), s,
+    non-decreasing); ``IKError`` naming the time and limb
     when a foothold is out of reach (joint limits enforced)."""
     plan = GaitPlan(model, path, terrain, spec)
     if times is None:
-        times = np.arange(0.0, plan.duration + 1e-9, spec.sample_time)
+        # Every lift-off, mid-swing and touch-down is a sample too, so no swing falls between
+        # samples; rounded to the microseconds a trajectory file keeps.
+        events = [(a, 0.5 * (a + b), b) for a, b, _ in plan.swing_events()]
+        grid = np.arange(0.0, plan.duration + 1e-9, spec.sample_time)
+        times = np.unique(np.round(np.concatenate([grid, np.ravel(events)]), 6))
     times = np.asarray(times, dtype=np.float64)
     if times.ndim != 1 or np.any(np.diff(times) < 0) or not np.all(np.isfinite(times)):
         raise ValueError("times must be a non-decreasing 1-D array of finite seconds")
@@ -269,8 +339,7 @@ def generate(
         states = [plan.foot(limb, t) for limb in limbs]
         feet[i] = [s[0] for s in states]
         contacts[i] = [s[2] for s in states]
-        xy, _ = plan.body(t)
-        positions[i], rotation = plan.base_pose(np.array([s[1] for s in states]), yaws[i], xy)
+        positions[i], rotation = plan.base_pose(np.array([s[1] for s in states]), yaws[i], t)
         quaternions[i] = model.base_quaternion(rotation)
         points = dict(zip(limbs, feet[i], strict=True))
         try:

@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 import pytest
+from scipy.spatial import Delaunay
 from scipy.spatial.transform import Rotation
 
 from envs.motion import terrain as terrains
@@ -88,7 +89,9 @@ def test_slope_pitches_the_base_and_keeps_its_height(aliengo):
     np.testing.assert_allclose(pitch, -angle, atol=math.radians(1))
     np.testing.assert_allclose(roll, 0.0, atol=1e-6)
     above = motion.base_positions[:, 2] - ground.height(motion.base_positions[:, :2])
-    np.testing.assert_allclose(above, 0.33 / math.cos(angle), atol=0.02)
+    # The crawl sways the base up to ~8 cm fore and aft of the path (over each support
+    # triangle) at the path point's height: tan(12 deg) * 8 cm ~ 1.7 cm either way.
+    np.testing.assert_allclose(above, 0.33 / math.cos(angle), atol=0.025)
 
 
 def test_stairs_raise_the_base_by_the_total_rise(aliengo):
@@ -108,7 +111,7 @@ def test_stairs_raise_the_base_by_the_total_rise(aliengo):
 
 def test_heading_follows_the_waypoints(aliengo):
     path = Path(np.array([[0.0, 0.0], [0.6, 0.0], [0.6, 0.6]]), turn_window=0.1)
-    motion = generate(aliengo, path, terrains.flat(), GaitSpec(speed=0.3))
+    motion = generate(aliengo, path, terrains.flat(), GaitSpec("trot", speed=0.3))  # no sway
     yaw = Rotation.from_quat(motion.base_quaternions).as_euler("ZYX")[:, 0]
     xy = motion.base_positions[:, :2]
     first = (xy[:, 1] < 1e-9) & (xy[:, 0] < 0.45)
@@ -117,6 +120,17 @@ def test_heading_follows_the_waypoints(aliengo):
     np.testing.assert_allclose(yaw[second], math.pi / 2, atol=1e-6)
     assert np.max(np.abs(np.diff(yaw))) < 0.2  # turns smoothly through the corner
     _check_feet(aliengo, motion, terrains.flat(), 0.06)
+
+
+@pytest.mark.parametrize("duty", [0.75, 0.8, 0.9])
+def test_crawl_keeps_the_base_over_its_support_polygon(aliengo, duty):
+    """Static stability: the base's ground projection inside the hull of the feet down."""
+    path = Path(np.array([[0.0, 0.0], [0.6, 0.0], [0.6, 0.4]]))
+    motion = generate(aliengo, path, terrains.flat(), GaitSpec(speed=0.3, duty=duty))
+    for i in range(len(motion.times)):
+        down = motion.feet[i][motion.contacts[i]][:, :2]
+        assert Delaunay(down).find_simplex(motion.base_positions[i, :2]) >= 0, motion.times[i]
+    np.testing.assert_allclose(motion.base_positions[-1, :2], (0.6, 0.4), atol=1e-9)
 
 
 def test_joint_limits_never_exceeded(aliengo):
@@ -160,3 +174,18 @@ def test_gait_spec_validation(field, value, match):
 def test_gait_spec_from_dict_rejects_unknown_keys():
     with pytest.raises(ValueError, match=r"scene\.motion\.sped: unknown key"):
         GaitSpec.from_dict({"sped": 0.2}, "scene.motion")
+
+
+def test_closest_in_polygon_against_a_dense_sample():
+    from envs.motion.gait import closest_in_polygon
+
+    rng = np.random.default_rng(3)
+    triangle = np.array([[0.0, 0.0], [1.0, 0.2], [0.3, 0.9]])
+    weights = rng.dirichlet(np.ones(3), 20000)
+    dense = weights @ triangle
+    for point in rng.uniform(-1, 2, (25, 2)):
+        got = closest_in_polygon(triangle, point)
+        best = dense[np.argmin(np.linalg.norm(dense - point, axis=1))]
+        assert np.linalg.norm(got - point) <= np.linalg.norm(best - point) + 1e-12
+        barycentric = np.linalg.solve(np.vstack([triangle.T, np.ones(3)]), [*got, 1.0])
+        assert np.all(barycentric >= -1e-9)  # on the triangle

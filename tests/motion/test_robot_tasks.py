@@ -68,7 +68,9 @@ def test_walk_tasks_swing_one_foot_per_event(model):
     assert np.all((~contacts[1::2]).sum(axis=1) == 1)  # mid-swing: one foot up
     assert contacts[2::2].all()  # landed: all down
     x = [c.base_position[0] for c in task.configurations]
-    assert np.all(np.diff(x) >= 0) and x[-1] > 0.3
+    # The base sways back and forth over each support triangle but gains a stride per cycle
+    # (8 configurations: a mid-swing and a landing per leg).
+    assert np.all(np.diff(x[::8]) > 0.05) and x[-1] > 0.3
 
 
 def test_unknown_task_is_an_error(model):
