@@ -29,7 +29,7 @@ import hashlib
 import importlib.resources
 import json
 import os
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -39,7 +39,7 @@ import trimesh
 from numpy.typing import NDArray
 
 from envs.json_files import read_validated
-from envs.robot import POSTURES, Robot
+from envs.robot import Robot
 from envs.robots.description import shipped_description
 from envs.scenes.geometry import Primitive, parse_geometry, scene_mesh
 from envs.scenes.scene_motion import SceneMotion
@@ -47,7 +47,7 @@ from envs.scenes.trajectory import Configuration, Trajectory
 from envs.scenes.validation import (
     base_orientation,
     check_keys,
-    is_number,
+    posture_angles,
     require_object,
     vector,
 )
@@ -86,26 +86,7 @@ class RobotPlacement:
         check_keys(entry, ROBOT_KEYS, where, required=("base_position",))
         position = vector(entry, "base_position", where, 3)
         quaternion = base_orientation(entry, where)
-        posture = entry.get("posture", "stand")
-        if isinstance(posture, str):
-            if posture not in POSTURES:
-                raise ValueError(
-                    f"{where}.posture must be one of {sorted(POSTURES)} or a joint-angle map, "
-                    f"got {posture!r}"
-                )
-            angles = dict(POSTURES[posture].joint_angles)
-        elif isinstance(posture, Mapping):
-            angles = {}
-            for joint, value in posture.items():
-                # float() would raise TypeError on null and accept NaN; name the field instead.
-                if not is_number(value):
-                    raise ValueError(
-                        f"{where}.posture[{joint!r}] must be a finite number of radians, "
-                        f"got {value!r}"
-                    )
-                angles[str(joint)] = float(value)
-        else:
-            raise ValueError(f"{where}.posture must be a posture name or a joint-angle map")
+        angles = posture_angles(entry.get("posture", "stand"), f"{where}.posture")
         return cls(tuple(float(v) for v in position), tuple(float(v) for v in quaternion), angles)
 
     def trajectory(self) -> Trajectory:
@@ -156,11 +137,19 @@ class Scene:
         robot.set_configuration(c.base_position, c.base_quaternion, joints)
 
     @classmethod
-    def from_dict(cls, data: Any, where: str = "scene", robot: Any = None) -> Scene:
+    def from_dict(
+        cls,
+        data: Any,
+        where: str = "scene",
+        robot_joints: Sequence[str] | None = None,
+        robot: Any = None,
+    ) -> Scene:
         """Validated scene; errors name the field's path (``scene.trajectory.keyframes[3]...``).
 
-        A ``motion`` field is generated for ``robot`` (a robot description; the shipped
-        robot's if ``None``): see :mod:`envs.scenes.scene_motion`.
+        ``robot_joints``: the robot's joint names; a joint the scene moves that is not one of
+        them is an error naming its field (None: not checked). A ``motion`` field is generated
+        for ``robot`` (a robot description; the shipped robot's if ``None``): see
+        :mod:`envs.scenes.scene_motion`.
         """
         data = require_object(data, where)
         check_keys(data, SCENE_KEYS, where, required=("schema_version", "name", "geometry"))
@@ -192,6 +181,8 @@ class Scene:
                 raise ValueError(f"{where}.motion for {description.name}: {exc}") from None
         else:
             trajectory = RobotPlacement.from_dict(data["robot"], f"{where}.robot").trajectory()
+        if robot_joints is not None:
+            _check_joints(data, trajectory.joint_names, robot_joints, where)
         scene = cls(name, description, primitives, trajectory, data.get("object_of_interest"))
         label = scene.object_of_interest
         if label is not None and label not in scene.labels():
@@ -214,10 +205,35 @@ class Scene:
         return data
 
 
+def _check_joints(
+    data: Mapping[str, Any], names: Sequence[str], robot_joints: Sequence[str], where: str
+) -> None:
+    """Raise naming the field of the first joint in ``names`` the robot does not have."""
+    known = set(robot_joints)
+    for i, name in enumerate(names):
+        if name in known:
+            continue
+        if "trajectory" in data:
+            field = f"{where}.trajectory.joint_names[{i}]"
+        elif isinstance(data["robot"].get("posture", "stand"), str):
+            field = f"{where}.robot.posture ({data['robot'].get('posture', 'stand')!r})"
+        else:
+            field = f"{where}.robot.posture[{name!r}]"
+        raise ValueError(
+            f"{field}: the robot has no joint {name!r}; its joints: {', '.join(robot_joints)}"
+        )
+
+
 def shipped_scene_names() -> tuple[str, ...]:
     """Names of the scene files shipped in this package."""
     folder = importlib.resources.files("envs.scenes")
-    return tuple(sorted(p.name[:-5] for p in folder.iterdir() if p.name.endswith(".json")))
+    return tuple(
+        sorted(
+            p.name[:-5]
+            for p in folder.iterdir()
+            if p.name.endswith(".json") and not p.name.endswith(".schema.json")
+        )
+    )
 
 
 def scene_path(name_or_path: str | os.PathLike[str]) -> Path:
@@ -231,7 +247,11 @@ def scene_path(name_or_path: str | os.PathLike[str]) -> Path:
     return Path(str(importlib.resources.files("envs.scenes") / f"{name_or_path}.json"))
 
 
-def read_scene(name_or_path: str | os.PathLike[str], robot: Any = None) -> tuple[Scene, str]:
+def read_scene(
+    name_or_path: str | os.PathLike[str],
+    robot_joints: Sequence[str] | None = None,
+    robot: Any = None,
+) -> tuple[Scene, str]:
     """A scene (see :func:`load_scene`) and the ``sha256:<hex>`` digest of its file's content.
 
     The digest is of the file's JSON values (key order and formatting do not count, every
@@ -241,16 +261,21 @@ def read_scene(name_or_path: str | os.PathLike[str], robot: Any = None) -> tuple
 
     def parse(data: Any) -> tuple[Scene, str]:
         text = json.dumps(data, sort_keys=True, separators=(",", ":"))
-        scene = Scene.from_dict(data, robot=robot)
+        scene = Scene.from_dict(data, robot_joints=robot_joints, robot=robot)
         return scene, "sha256:" + hashlib.sha256(text.encode()).hexdigest()
 
     return read_validated(scene_path(name_or_path), parse)
 
 
-def load_scene(name_or_path: str | os.PathLike[str], robot: Any = None) -> Scene:
+def load_scene(
+    name_or_path: str | os.PathLike[str],
+    robot_joints: Sequence[str] | None = None,
+    robot: Any = None,
+) -> Scene:
     """A shipped scene by name, or a scene file by path; errors name the file and field.
 
-    ``robot`` (a robot description; the shipped robot's if ``None``) is the robot a
-    ``motion`` field is generated for.
+    ``robot_joints``: the robot's joint names, to check the scene's joints against; ``robot``
+    (a robot description; the shipped robot's if ``None``): the robot a ``motion`` field is
+    generated for.
     """
-    return read_scene(name_or_path, robot)[0]
+    return read_scene(name_or_path, robot_joints, robot)[0]
