@@ -28,6 +28,7 @@ from envs.rig import CameraRig, default_design_path
 from envs.robot import POSTURES
 from envs.scenes.checks import check_scene
 from envs.scenes.scene import Scene, load_scene
+from envs.scenes.scene_motion import robot_description
 from envs.scheduling.config import default_config
 
 STARTER_SPEED = 0.25  # m/s along +x, the shipped scenes' walking speed
@@ -89,7 +90,8 @@ def _check(args: argparse.Namespace) -> int:
     rig = CameraRig(load_design(args.design or default_design_path()))
     try:
         try:
-            scene = load_scene(args.file, rig.robot.joint_names)
+            # A scene's motion is generated for the design's robot.
+            scene = load_scene(args.file, rig.robot.joint_names, robot_description(rig.robot))
         except (ValueError, FileNotFoundError) as exc:
             print(f"error: {exc}")
             return 1
