@@ -117,3 +117,47 @@ def test_motion_needs_a_described_robot(tmp_path):
 def test_motion_defaults_to_the_shipped_robot(tmp_path):
     scene = load_scene(_write(tmp_path, {"gait": "stand"}, [GROUND]))
     assert scene.trajectory.joint_names[0] == "FL_hip_roll"
+
+
+def test_env_generates_a_scene_motion_for_the_robot_carrying_the_cameras(tmp_path, laikago_model):
+    """The env builds a y-up laikago (one camera) on a scene with a ``stand`` motion: the
+    motion is generated for laikago, whose feet are on the ground at t = 0."""
+    import gymnasium as gym
+
+    import envs  # noqa: F401  (registers the environments)
+
+    description = tmp_path / "laikago.json"
+    description.write_text(json.dumps(laikago().content()))
+    design = tmp_path / "design.json"
+    design.write_text(
+        json.dumps(
+            {
+                "schema_version": 1,
+                "name": "one-camera",
+                "robot": "laikago",
+                "robot_description": "laikago.json",
+                "robot_digest": laikago().digest(),
+                "sensors": [
+                    {
+                        "name": "front",
+                        "link": "chassis",
+                        "position": [0.0, 0.15, 0.35],
+                        "quaternion": [0.0, 0.0, 0.0, 1.0],
+                    }
+                ],
+            }
+        )
+    )
+    scene = _write(tmp_path, {"gait": "stand", "position": [0.0, 0.0]}, [GROUND])
+    env = gym.make("ManySensor/LadderScan-v0", design=str(design), scene=str(scene), k_max=1)
+    try:
+        env.reset(seed=0)
+        robot = env.unwrapped.model.robot
+        assert robot.description.name == "laikago"
+        laikago_model.robot.set_configuration(
+            robot.base_position, robot.base_orientation, robot.joint_angles
+        )
+        heights = [laikago_model.foot_lowest(limb) for limb in laikago_model.limbs]
+        assert np.all(np.abs(heights) <= 0.01)
+    finally:
+        env.close()
