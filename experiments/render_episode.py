@@ -1,7 +1,7 @@
 """Save a short animation of a scheduling episode (occupied voxels, robot, active frusta).
 
     python -m experiments.render_episode --env ManySensor/LadderScan-v0 --steps 30
-        [--k-max 1] [--seed 0] [--out results/render_episode/LadderScan.gif]
+        [--k-max 1] [--seed 0] [--design DESIGN.json] [--out results/render_episode/LadderScan.gif]
     python -m experiments.render_episode --scene my_scene.json   # results/.../<its name>.gif
 
 Cameras are chosen round-robin (K_max per step). Writes a GIF (Pillow) frame per step.
@@ -19,18 +19,23 @@ from PIL import Image
 
 import envs  # registers the environments
 from envs.atomic_files import atomic_path
-from experiments.cli_types import non_negative_int, positive_int
+from experiments.cli_types import existing_file, non_negative_int, positive_int
 from experiments.results import results_dir
 from experiments.scheduling_common import SceneTarget, scene_targets
 
 
-def record(scene: SceneTarget, steps: int, k_max: int, seed: int, out: Path) -> Path:
+def record(
+    scene: SceneTarget, steps: int, k_max: int, seed: int, out: Path, design: Path | None = None
+) -> Path:
+    """Render ``steps`` round-robin steps of ``scene`` (``design``: default the shipped one)."""
+    extra = {} if design is None else {"design": str(design.resolve())}
     env = gym.make(
         scene.env_id,
         render_mode="rgb_array",
         k_max=k_max,
         episode_length=steps,
         **scene.env_kwargs,
+        **extra,
     )
     try:
         env.reset(seed=seed)
@@ -59,6 +64,7 @@ def main(argv: Sequence[str] | None = None) -> None:
     parser.add_argument("--steps", type=positive_int, default=30)
     parser.add_argument("--k-max", type=positive_int, default=1)
     parser.add_argument("--seed", type=non_negative_int, default=0)
+    parser.add_argument("--design", type=existing_file, help="design file (default: shipped)")
     parser.add_argument("--out", type=Path, default=None)
     args = parser.parse_args(argv)
     if args.out is not None and args.out.suffix.lower() != ".gif":
@@ -72,7 +78,7 @@ def main(argv: Sequence[str] | None = None) -> None:
         (scene,) = scene_targets([args.scene], parser)
         name = scene.label  # the scene's own name
     out = args.out or results_dir("render_episode") / f"{name}.gif"
-    print(f"wrote {record(scene, args.steps, args.k_max, args.seed, out)}")
+    print(f"wrote {record(scene, args.steps, args.k_max, args.seed, out, args.design)}")
 
 
 if __name__ == "__main__":
