@@ -9,6 +9,46 @@ from agents.som.geometry import BACKENDS
 
 
 @dataclass(frozen=True)
+class PostOptConfig:
+    """Local search run on the SOM's best plan once it has converged; each move can be switched
+    off. Every accepted move keeps each path within its budget and either raises the team reward
+    or keeps it and shortens the paths, so the search ends.
+
+    two_opt / or_opt: reorder each robot's waypoints (2-opt; moving chains of 1-3 waypoints).
+    reproject: move each waypoint to the point of the region only it observes that is cheapest
+        between its new neighbours, and drop waypoints that observe nothing on their own.
+    insertion: insert unobserved regions while budgets allow, best reward per extra length first.
+    exchange: move a waypoint to another robot where it costs less, and replace a waypoint by an
+        unobserved region of higher reward that fits the budget.
+    max_rounds: cap on rounds of all the moves (a round repeats while something improved).
+    perturbations: kicks of an iterated local search after the first local optimum: delete a
+        random run of waypoints, search again, keep the result only if it is better (0: none).
+    time_limit: wall-clock limit (s) on the kicks (``None``: none).
+    """
+
+    two_opt: bool = True
+    or_opt: bool = True
+    reproject: bool = True
+    insertion: bool = True
+    exchange: bool = True
+    max_rounds: int = 50
+    perturbations: int = 0
+    time_limit: float | None = None
+
+    def __post_init__(self) -> None:
+        checks = [
+            ("max_rounds", self.max_rounds >= 1, ">= 1"),
+            ("perturbations", self.perturbations >= 0, ">= 0"),
+            ("time_limit", self.time_limit is None or 0 < self.time_limit < math.inf, "> 0"),
+        ]
+        for name, ok, allowed in checks:
+            if not ok:
+                raise ValueError(
+                    f"PostOptConfig.{name} must be {allowed}, got {getattr(self, name)!r}"
+                )
+
+
+@dataclass(frozen=True)
 class SOMConfig:
     """Parameters of the SOM planner.
 
@@ -28,6 +68,12 @@ class SOMConfig:
         (to verify that nothing changes after convergence).
     geometry: geometry back end, ``numba`` or ``shapely``.
     seed: seed of every random choice (initial nodes, permutations, regeneration).
+    restarts: independent SOM runs with seeds seed, seed + 1, ...; the best plan is returned
+        (ties: the lowest seed), so the result depends only on the seed, not on scheduling.
+        ``time_limit`` applies to each run.
+    workers: processes running the restarts (``None``: the available cores, at most
+        ``restarts``; 1 runs them one after another in this process).
+    post_opt: local search after convergence (``None``: [S]'s pure SOM).
     """
 
     sigma0: float = 1.0
@@ -42,6 +88,9 @@ class SOMConfig:
     stop_on_convergence: bool = True
     geometry: str = "numba"
     seed: int = 0
+    restarts: int = 1
+    workers: int | None = None
+    post_opt: PostOptConfig | None = None
 
     def __post_init__(self) -> None:
         checks = [
@@ -54,6 +103,8 @@ class SOMConfig:
             ("max_epochs", self.max_epochs is None or self.max_epochs >= 1, ">= 1"),
             ("time_limit", self.time_limit is None or self.time_limit > 0, "> 0"),
             ("patience", self.patience >= 1, ">= 1"),
+            ("restarts", self.restarts >= 1, ">= 1"),
+            ("workers", self.workers is None or self.workers >= 1, ">= 1"),
         ]
         for name, ok, allowed in checks:
             if not ok:
@@ -61,6 +112,11 @@ class SOMConfig:
         if self.geometry not in BACKENDS:
             raise ValueError(
                 f"SOMConfig.geometry must be one of {sorted(BACKENDS)}, got {self.geometry!r}"
+            )
+        if self.post_opt is not None and not isinstance(self.post_opt, PostOptConfig):
+            raise TypeError(
+                "SOMConfig.post_opt must be a PostOptConfig or None, got "
+                f"{type(self.post_opt).__name__}"
             )
 
 

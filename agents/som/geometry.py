@@ -16,10 +16,9 @@ import numpy as np
 import shapely
 
 from agents.som import kernels
+from agents.som.problem import OBSERVE_TOL
 
-#: A waypoint observes a region when its distance to the region is at most this (world units).
-#: The tolerance makes the definition robust to round-off of points projected onto a boundary.
-OBSERVE_TOL = 1e-9
+__all__ = ["OBSERVE_TOL", "BACKENDS", "GeometryBackend", "Regions", "make_backend"]
 
 
 #: Winner of a region on a path: (is_edge, index, zx, zy, xx, xy). ``is_edge`` selects the meaning
@@ -75,24 +74,32 @@ def _signed_area(a: np.ndarray) -> float:
 
 
 class GeometryBackend(Protocol):
-    """What the planner needs from geometry. ``eps`` is the inward nudge distance."""
+    """What the planner needs from geometry. ``eps`` is the inward nudge distance; ``tol`` (world
+    units) is both the observation tolerance and the winner tie tolerance."""
 
     regions: Regions
+    tol: float
 
     def winner(self, path: np.ndarray, closed: bool, k: int, eps: float) -> Winner:
         """Winner of region k on a path (M, 2), M >= 1."""
         ...
 
     def coverage(self, points: np.ndarray) -> np.ndarray:
-        """Boolean (M, N): point m lies in region k (within OBSERVE_TOL)."""
+        """Boolean (M, N): point m lies in region k (within ``tol``)."""
+        ...
+
+    def path_coverage(self, path: np.ndarray, closed: bool) -> np.ndarray:
+        """Boolean (N,): some point of the path (M, 2) (waypoints and the segments between them,
+        the closing one for a closed loop) lies in region k (within ``tol``)."""
         ...
 
 
 class NumbaGeometry:
     """Compiled kernels; the default back end."""
 
-    def __init__(self, regions: Regions) -> None:
+    def __init__(self, regions: Regions, tol: float = OBSERVE_TOL) -> None:
         self.regions = regions
+        self.tol = tol
         # Plain Python scalars: indexing numpy arrays per query costs more than the kernel.
         self._spans = [
             (int(regions.offsets[k]), int(regions.offsets[k + 1]), float(regions.orient[k]))
@@ -101,19 +108,25 @@ class NumbaGeometry:
 
     def winner(self, path: np.ndarray, closed: bool, k: int, eps: float) -> Winner:
         s, e, o = self._spans[k]
-        return kernels.winner_query(path, closed, self.regions.verts, s, e, o, eps)
+        return kernels.winner_query(path, closed, self.regions.verts, s, e, o, eps, self.tol)
 
     def coverage(self, points: np.ndarray) -> np.ndarray:
         r = self.regions
         pts = np.ascontiguousarray(points, dtype=float).reshape(-1, 2)
-        return kernels.coverage_matrix(pts, r.verts, r.offsets, r.bbox, OBSERVE_TOL)
+        return kernels.coverage_matrix(pts, r.verts, r.offsets, r.bbox, self.tol)
+
+    def path_coverage(self, path: np.ndarray, closed: bool) -> np.ndarray:
+        r = self.regions
+        pts = np.ascontiguousarray(path, dtype=float).reshape(-1, 2)
+        return kernels.path_coverage(pts, closed, r.verts, r.offsets, r.bbox, self.tol)
 
 
 class ShapelyGeometry:
     """The same queries answered with shapely (one call per geometric query)."""
 
-    def __init__(self, regions: Regions) -> None:
+    def __init__(self, regions: Regions, tol: float = OBSERVE_TOL) -> None:
         self.regions = regions
+        self.tol = tol
         self._geoms = []
         self._edges = []
         for k in range(len(regions)):
@@ -145,7 +158,7 @@ class ShapelyGeometry:
             segs = shapely.linestrings(np.stack([start, nxt], axis=1))
             de_all = shapely.distance(segs, geom)
             ie = int(np.argmin(de_all))
-            if de_all[ie] < dw - kernels.TIE_TOL:
+            if de_all[ie] < dw - self.tol:
                 line = np.asarray(shapely.shortest_line(segs[ie], geom).coords)
                 z = self._nudge(line[1], k, eps)
                 return (True, ie, *z, float(line[0, 0]), float(line[0, 1]))
@@ -190,18 +203,27 @@ class ShapelyGeometry:
 
     def coverage(self, points: np.ndarray) -> np.ndarray:
         pts = shapely.points(np.asarray(points, dtype=float).reshape(-1, 2))
-        return shapely.distance(pts[:, None], self._geoms_arr[None, :]) <= OBSERVE_TOL
+        return shapely.distance(pts[:, None], self._geoms_arr[None, :]) <= self.tol
+
+    def path_coverage(self, path: np.ndarray, closed: bool) -> np.ndarray:
+        pts = np.asarray(path, dtype=float).reshape(-1, 2)
+        if pts.shape[0] == 0:
+            return np.zeros(len(self._geoms), dtype=bool)
+        if pts.shape[0] == 1:
+            return self.coverage(pts)[0]
+        ring = np.vstack([pts, pts[:1]]) if closed and pts.shape[0] >= 3 else pts
+        return shapely.distance(shapely.LineString(ring), self._geoms_arr) <= self.tol
 
 
 BACKENDS = {"numba": NumbaGeometry, "shapely": ShapelyGeometry}
 
 
-def make_backend(name: str, regions: Regions) -> GeometryBackend:
-    """Build a geometry back end by name (``numba`` or ``shapely``)."""
+def make_backend(name: str, regions: Regions, tol: float = OBSERVE_TOL) -> GeometryBackend:
+    """Build a geometry back end by name (``numba`` or ``shapely``) with tolerance ``tol``."""
     try:
         cls = BACKENDS[name]
     except KeyError:
         raise ValueError(
             f"geometry backend must be one of {sorted(BACKENDS)}; got {name!r}"
         ) from None
-    return cls(regions)
+    return cls(regions, tol)

@@ -11,9 +11,6 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-#: Distances (world units) closer than this count as a tie in winner selection.
-TIE_TOL = 1e-9
-
 
 @njit(cache=True)
 def _project(
@@ -194,13 +191,21 @@ def _box_gap(
 
 @njit(cache=True)
 def winner_query(
-    path: np.ndarray, closed: bool, verts: np.ndarray, s: int, e: int, orient: float, eps: float
+    path: np.ndarray,
+    closed: bool,
+    verts: np.ndarray,
+    s: int,
+    e: int,
+    orient: float,
+    eps: float,
+    tie: float,
 ) -> tuple[bool, int, float, float, float, float]:
     """[S] Alg. 2 lines 1-7 and the nudge: winner of region verts[s:e] on a path (M, 2).
 
-    Returns (is_edge, index, zx, zy, xx, xy). For a waypoint winner ``index`` is the waypoint;
-    for an edge winner the new waypoint (xx, xy) goes between ``index`` and ``index + 1``
-    (wrapping for closed paths). (zx, zy) is the nudged target inside the region.
+    Distances closer than ``tie`` (world units) count as a tie, won by the waypoint. Returns
+    (is_edge, index, zx, zy, xx, xy). For a waypoint winner ``index`` is the waypoint; for an edge
+    winner the new waypoint (xx, xy) goes between ``index`` and ``index + 1`` (wrapping for
+    closed paths). (zx, zy) is the nudged target inside the region.
     """
     m = path.shape[0]
     rx0 = verts[s, 0]
@@ -257,7 +262,7 @@ def winner_query(
                 exx, exy, ezx, ezy = xx, xy, zx, zy
     # An edge point wins only when it is closer by more than round-off: when the nearest edge
     # point is the nearest waypoint itself, the two distances tie up to the last bits.
-    if de >= dw - TIE_TOL:
+    if de >= dw - tie:
         if dw == 0.0:
             return False, bw, bzx, bzy, path[bw, 0], path[bw, 1]
         zx, zy = nudge_inside(bzx, bzy, verts, s, e, orient, eps)
@@ -288,6 +293,54 @@ def coverage_matrix(
                 continue
             _, _, d = region_nearest(px, py, verts, offsets[k], offsets[k + 1])
             cov[a, k] = d <= tol
+    return cov
+
+
+@njit(cache=True)
+def path_coverage(
+    path: np.ndarray,
+    closed: bool,
+    verts: np.ndarray,
+    offsets: np.ndarray,
+    bbox: np.ndarray,
+    tol: float,
+) -> np.ndarray:
+    """cov[k] is True when some point of the path (M, 2) (its waypoints and the segments between
+    them, the closing one too for a closed loop of >= 3 waypoints) lies within tol of region k."""
+    n = offsets.shape[0] - 1
+    m = path.shape[0]
+    cov = np.zeros(n, dtype=np.bool_)
+    if m == 0:
+        return cov
+    n_edges = m if (closed and m >= 3) else m - 1
+    for k in range(n):
+        s = offsets[k]
+        e = offsets[k + 1]
+        if m == 1:
+            _, _, d = region_nearest(path[0, 0], path[0, 1], verts, s, e)
+            cov[k] = d <= tol
+            continue
+        for i in range(n_edges):
+            j = i + 1 if i + 1 < m else 0
+            ax = path[i, 0]
+            ay = path[i, 1]
+            bx = path[j, 0]
+            by = path[j, 1]
+            gap = _box_gap(
+                min(ax, bx),
+                min(ay, by),
+                max(ax, bx),
+                max(ay, by),
+                bbox[k, 0],
+                bbox[k, 1],
+                bbox[k, 2],
+                bbox[k, 3],
+            )
+            if gap > tol:
+                continue
+            if segment_region_nearest(ax, ay, bx, by, verts, s, e)[4] <= tol:
+                cov[k] = True
+                break
     return cov
 
 

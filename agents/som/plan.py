@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from agents.som.geometry import GeometryBackend, NumbaGeometry, Regions
-from agents.som.problem import Problem
+from agents.som.problem import Credit, Problem
 
 
 def path_cost(path: np.ndarray, closed: bool, speed: float) -> float:
@@ -27,8 +27,9 @@ class Plan:
 
     ``paths[i]`` is robot i's waypoint array (M_i, 2) in world coordinates (closed loops do not
     repeat the first waypoint); ``costs[i]`` its travel time (s); ``observed[i]`` the sorted node
-    indices robot i observes (a node seen by several robots is listed for each); ``reward`` the sum
-    of rewards of the nodes observed by at least one robot.
+    indices robot i observes (a node seen by several robots is listed for each; by its waypoints,
+    or anywhere on its path under ``Credit.PATH``); ``reward`` the sum of rewards of the nodes
+    observed by at least one robot.
     """
 
     paths: tuple[np.ndarray, ...]
@@ -40,13 +41,14 @@ class Plan:
     def evaluate(
         cls, problem: Problem, paths: list[np.ndarray], backend: GeometryBackend | None = None
     ) -> Plan:
-        """Evaluate paths from scratch (costs from geometry, observations from the regions)."""
+        """Evaluate paths from scratch (costs from geometry, observations from the regions with
+        the problem's credit rule). ``backend`` must hold the problem's own regions."""
         if len(paths) != problem.n_robots:
             raise ValueError(
                 f"plan has {len(paths)} paths but the problem has {problem.n_robots} robots"
             )
         if backend is None:
-            backend = NumbaGeometry(Regions.from_polygons(problem.polygons))
+            backend = NumbaGeometry(Regions.from_polygons(problem.polygons), problem.observe_tol)
         clean = []
         for i, p in enumerate(paths):
             arr = np.array(p, dtype=float).reshape(-1, 2)
@@ -59,8 +61,12 @@ class Plan:
         )
         seen = np.zeros(problem.n_nodes, dtype=bool)
         observed = []
-        for p in clean:
-            hit = backend.coverage(p).any(axis=0) if p.shape[0] else seen & False
+        path_credit = problem.credit is Credit.PATH
+        for p, robot in zip(clean, problem.robots, strict=True):
+            if path_credit:
+                hit = backend.path_coverage(p, robot.mode.closed)
+            else:
+                hit = backend.coverage(p).any(axis=0) if p.shape[0] else seen & False
             observed.append(tuple(int(k) for k in np.flatnonzero(hit)))
             seen |= hit
         reward = float(np.sum(problem.rewards[seen]))

@@ -8,7 +8,9 @@ Choices where [S] and the SPEC are silent:
 * A robot whose path has a single free waypoint has no edges, so, like a fixed waypoint, that
   waypoint is copied and the copy adapted; otherwise the path could never grow again.
 * A two-waypoint loop is one segment travelled twice and is tested once; an edge point wins only
-  if it is closer than the nearest waypoint by more than ``kernels.TIE_TOL``.
+  if it is closer than the nearest waypoint by more than ``Problem.observe_tol``.
+* Zero-reward nodes are never presented (they are duplicated 0 times) and never chosen as the
+  centre of a fresh path.
 * Accepted paths stay a relative 1e-12 below the budget, far above round-off, so re-summing the
   cost in any order can never exceed the budget.
 * Converged: the neighbours no longer move (f(sigma, 1) underflows to 0) and the network has not
@@ -18,6 +20,7 @@ Choices where [S] and the SPEC are silent:
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 from collections.abc import Callable
@@ -31,7 +34,9 @@ from agents.som import kernels
 from agents.som.config import SOMConfig
 from agents.som.geometry import GeometryBackend, Regions, Winner, make_backend
 from agents.som.plan import Plan, path_cost
-from agents.som.problem import PathMode, Problem, Robot
+from agents.som.postopt import post_optimise
+from agents.som.problem import Credit, PathMode, Problem, Robot
+from agents.som.restarts import best_of
 
 
 @dataclass(frozen=True)
@@ -50,7 +55,9 @@ class SOMResult:
     """Best feasible plan and the run's history (one entry per epoch, index 0 = epoch 1).
 
     ``best_epoch``: last epoch that improved the best reward (0: the initial network);
-    ``converged_epoch``: first epoch at which the convergence test held (``None``: never).
+    ``converged_epoch``: first epoch at which the convergence test held (``None``: never);
+    ``som_reward``: the SOM's reward before post-optimisation; ``seed``: the seed of the run that
+    gave the plan (of the best restart); ``wall_time`` covers all restarts.
     """
 
     plan: Plan
@@ -61,23 +68,34 @@ class SOMResult:
     converged_epoch: int | None
     stop_reason: str
     wall_time: float
+    som_reward: float
+    seed: int
 
 
 Callback = Callable[[EpochInfo], bool | None]
 
 
 def duplication_counts(rewards: np.ndarray, divisor: float | None) -> np.ndarray:
-    """How often each node is presented per epoch: round(w / divisor), at least 1 ([S] §4.3)."""
+    """How often each node is presented per epoch: round(w / divisor), at least 1 ([S] §4.3);
+    0 for a zero reward. The default divisor is the GCD of the positive rewards."""
+    rewards = np.asarray(rewards, dtype=float)
+    positive = rewards > 0
+    if not positive.any():
+        return np.zeros(rewards.shape[0], dtype=np.int64)
     if divisor is None:
-        fracs = [Fraction(float(w)).limit_denominator(1000) for w in rewards]
-        if any(abs(float(f) - w) > 1e-9 * max(1.0, w) for f, w in zip(fracs, rewards, strict=True)):
+        fracs = [Fraction(float(w)).limit_denominator(1000) for w in rewards[positive]]
+        if any(
+            abs(float(f) - w) > 1e-9 * max(1.0, w)
+            for f, w in zip(fracs, rewards[positive], strict=True)
+        ):
             raise ValueError(
                 "rewards have no common divisor with a denominator <= 1000; set "
                 "SOMConfig.reward_divisor to the reward quantum to duplicate by"
             )
         lcm_den = reduce(math.lcm, (f.denominator for f in fracs))
         divisor = reduce(math.gcd, (int(f * lcm_den) for f in fracs)) / lcm_den
-    return np.maximum(1, np.rint(np.asarray(rewards) / divisor)).astype(np.int64)
+    counts = np.maximum(1, np.rint(rewards / divisor)).astype(np.int64)
+    return np.where(positive, counts, 0)
 
 
 class SOMPlanner:
@@ -94,9 +112,19 @@ class SOMPlanner:
     ) -> SOMResult:
         """Plan from scratch. ``regions`` optionally replaces the regions the planner adapts
         towards (same count and order as the nodes, e.g. centroid points); the returned plan is
-        always evaluated against the problem's own polygons."""
-        run = _Run(problem, self.config, self.config.sigma0, regions)
-        return run.solve(run.initial_network(), callback)
+        always evaluated against the problem's own polygons. With ``restarts`` > 1 the best of
+        the runs is returned; a callback then makes them run one after another here."""
+        cfg = self.config
+        if cfg.restarts == 1:
+            return _plan_once(problem, cfg, callback, regions)
+        t0 = time.perf_counter()
+        configs = [
+            dataclasses.replace(cfg, seed=cfg.seed + j, restarts=1) for j in range(cfg.restarts)
+        ]
+        workers = 1 if callback is not None else cfg.workers
+        results = best_of(_plan_once, [(problem, c, callback, regions) for c in configs], workers)
+        best = max(range(len(results)), key=lambda j: (results[j].plan.reward, -j))
+        return dataclasses.replace(results[best], wall_time=time.perf_counter() - t0)
 
     def replan(
         self,
@@ -119,6 +147,14 @@ class SOMPlanner:
         return run.solve(run.network_from(previous.paths), callback)
 
 
+def _plan_once(
+    problem: Problem, cfg: SOMConfig, callback: Callback | None, regions: Regions | None
+) -> SOMResult:
+    """One planning run from scratch (module level so restarts can run in worker processes)."""
+    run = _Run(problem, cfg, cfg.sigma0, regions)
+    return run.solve(run.initial_network(), callback)
+
+
 Network = tuple[list[np.ndarray], list[np.ndarray]]
 
 
@@ -132,13 +168,15 @@ class _Run:
         self.cfg = cfg
         self.sigma0 = sigma0
         self.rng = np.random.default_rng(cfg.seed)
+        tol = problem.observe_tol
         eval_regions = Regions.from_polygons(problem.polygons)
-        self.eval_geo = make_backend(cfg.geometry, eval_regions)
+        self.eval_geo = make_backend(cfg.geometry, eval_regions, tol)
         if regions is not None and len(regions) != problem.n_nodes:
             raise ValueError(f"regions has {len(regions)} entries, problem has {problem.n_nodes}")
         self.geo: GeometryBackend = (
-            self.eval_geo if regions is None else make_backend(cfg.geometry, regions)
+            self.eval_geo if regions is None else make_backend(cfg.geometry, regions, tol)
         )
+        self.path_credit = problem.credit is Credit.PATH
         self.rewards = problem.rewards
         self.robots = problem.robots
         self.closed = [r.mode.closed for r in problem.robots]
@@ -154,6 +192,11 @@ class _Run:
         self.centres = np.array(
             [self.geo.regions.polygon(k).mean(axis=0) for k in range(problem.n_nodes)]
         )
+        # Fresh paths start around nodes worth visiting; with every reward positive this is
+        # every node, and the random draws are those of [S]'s planner.
+        self.useful = np.flatnonzero(self.rewards > 0)
+        if self.useful.size == 0:
+            self.useful = np.arange(problem.n_nodes)
 
     # -- initial networks -------------------------------------------------------------------
 
@@ -185,8 +228,8 @@ class _Run:
         return circle, np.zeros(m, dtype=bool)
 
     def initial_network(self) -> Network:
-        n, r = self.problem.n_nodes, self.problem.n_robots
-        picks = self.rng.choice(n, size=r, replace=n < r)
+        n, r = self.useful.size, self.problem.n_robots
+        picks = self.useful[self.rng.choice(n, size=r, replace=n < r)]
         out = [self.fresh_path(i, self.centres[k]) for i, k in enumerate(picks)]
         return [p for p, _ in out], [f for _, f in out]
 
@@ -206,7 +249,8 @@ class _Run:
                     break
                 free = free[:-1]
             if cand.shape[0] == 0:
-                cand, fixed = self.fresh_path(i, self.centres[self.rng.integers(len(self.centres))])
+                k = self.useful[self.rng.integers(self.useful.size)]
+                cand, fixed = self.fresh_path(i, self.centres[k])
             else:
                 fixed = np.zeros(cand.shape[0], dtype=bool)
                 fixed[:1] = n_fixed >= 1
@@ -264,12 +308,19 @@ class _Run:
             paths[i] = paths[i][sel]
             fixed[i] = fixed[i][sel]
             if paths[i].shape[0] == 0:
-                pool = np.flatnonzero(~has)
-                k = self.rng.choice(pool) if pool.size else self.rng.integers(len(has))
+                pool = np.setdiff1d(self.useful, np.flatnonzero(has))
+                k = self.rng.choice(pool) if pool.size else self.rng.choice(self.useful)
                 paths[i], fixed[i] = self.fresh_path(i, self.centres[k])
                 restarted = True
-        if self.geo is self.eval_geo and not restarted:
+        if self.geo is self.eval_geo and not restarted and not self.path_credit:
             return cov[keep].any(axis=0)
+        return self.observed(paths)
+
+    def observed(self, paths: list[np.ndarray]) -> np.ndarray:
+        """(N,) mask of the nodes the team observes, by the problem's credit rule."""
+        if self.path_credit:
+            pairs = zip(paths, self.closed, strict=True)
+            return np.any([self.eval_geo.path_coverage(p, c) for p, c in pairs], axis=0)
         return self.eval_geo.coverage(np.concatenate(paths)).any(axis=0)
 
     # -- Alg. 1 -------------------------------------------------------------------------------
@@ -281,7 +332,7 @@ class _Run:
         for i, p in enumerate(paths):
             if path_cost(p, self.closed[i], self.robots[i].speed) > self.robots[i].budget:
                 raise RuntimeError(f"initial path of robot {i} exceeds its budget")
-        seen = self.eval_geo.coverage(np.concatenate(paths)).any(axis=0)
+        seen = self.observed(paths)
         best_reward = float(self.rewards[seen].sum())
         best_paths = [p.copy() for p in paths]
         best_epoch = 0
@@ -332,6 +383,14 @@ class _Run:
         plan = Plan.evaluate(self.problem, best_paths, self.eval_geo)
         if not math.isclose(plan.reward, best_reward, rel_tol=0, abs_tol=1e-9):
             raise RuntimeError(f"tracked reward {best_reward} != recomputed {plan.reward}")
+        if cfg.post_opt is not None:
+            improved = post_optimise(
+                self.problem, best_paths, self.eval_geo, self.eps, cfg.post_opt, cfg.seed
+            )
+            better = Plan.evaluate(self.problem, improved, self.eval_geo)
+            # Path credit can lose regions a reordered path no longer passes through.
+            if better.reward >= plan.reward:
+                plan = better
         if not plan.is_feasible(self.problem):
             raise RuntimeError(f"best plan is infeasible: {plan.violations(self.problem)}")
         return SOMResult(
@@ -343,4 +402,6 @@ class _Run:
             converged_epoch=converged_epoch,
             stop_reason=reason,
             wall_time=time.perf_counter() - t0,
+            som_reward=best_reward,
+            seed=cfg.seed,
         )

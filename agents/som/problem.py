@@ -8,12 +8,17 @@ the robot's speed.
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass
 from enum import StrEnum
 
 import numpy as np
 import shapely
 from shapely.geometry import Polygon
+
+#: A point observes a region within this distance (world units) in a 1000-unit world; see
+#: ``Problem.observe_tol``. The tolerance absorbs round-off of points projected onto a boundary.
+OBSERVE_TOL = 1e-9
 
 
 class PathMode(StrEnum):
@@ -91,11 +96,15 @@ class Robot:
 
 @dataclass(frozen=True)
 class Node:
-    """A node to observe: a simple polygon viewpoint region (V, 2) and a positive reward.
+    """A node to observe: a viewpoint region and a reward >= 0.
 
-    Vertices are world coordinates. A vertex exactly equal to the one before it (cyclically, so
-    an explicitly closed ring's repeated first vertex too) is dropped, so the stored ring has no
-    zero-length edges; at least 3 distinct vertices must remain.
+    ``polygon`` is either a simple polygon (V, 2), V >= 3, or a single point, given as (1, 2) or
+    (2,) and stored as (1, 2): a point region is observed only by a waypoint on it (or, with
+    ``Credit.PATH``, by a path through it). Vertices are world coordinates. A polygon vertex
+    exactly equal to the one before it (cyclically, so an explicitly closed ring's repeated first
+    vertex too) is dropped, so the stored ring has no zero-length edges; at least 3 distinct
+    vertices must remain. A zero reward (a depot or waypoint kept in the data) is allowed: such a
+    node adds nothing to a plan's reward and the planners never steer towards it.
     """
 
     polygon: np.ndarray
@@ -103,36 +112,40 @@ class Node:
 
     def __post_init__(self) -> None:
         verts = np.asarray(self.polygon, dtype=float)
-        if verts.ndim != 2 or verts.shape[1] != 2 or verts.shape[0] < 3:
+        if verts.shape == (2,):
+            verts = verts.reshape(1, 2)
+        is_point = verts.shape == (1, 2)
+        if not is_point and (verts.ndim != 2 or verts.shape[1] != 2 or verts.shape[0] < 3):
             raise ValueError(
-                f"Node.polygon must be a (V, 2) vertex array with V >= 3, got shape {verts.shape}"
+                "Node.polygon must be a point (1, 2) or a (V, 2) vertex array with V >= 3, got "
+                f"shape {verts.shape}"
             )
         if not np.all(np.isfinite(verts)):
             raise ValueError("Node.polygon vertices must be finite")
-        # Zero-length edges have no normal, and the kernels divide by edge lengths (the inward
-        # nudge), so repeated vertices are removed here. Comparing each vertex with its successor
-        # keeps the first of a run, so a closed ring keeps its original first vertex.
-        distinct = np.any(verts != np.roll(verts, -1, axis=0), axis=1)
-        verts = np.ascontiguousarray(verts[distinct])
-        if verts.shape[0] < 3:
-            raise ValueError(
-                f"Node.polygon needs at least 3 distinct vertices, got {verts.shape[0]} after "
-                "dropping repeated consecutive ones"
-            )
-        ring = shapely.LinearRing(verts)
-        if not ring.is_simple:
-            raise ValueError("Node.polygon must be a simple polygon (its edges self-intersect)")
-        if Polygon(verts).area <= 0:
-            raise ValueError("Node.polygon has zero area")
-        if not (math.isfinite(self.reward) and self.reward > 0):
-            raise ValueError(f"Node.reward must be a finite number > 0, got {self.reward!r}")
+        if not is_point:
+            verts = _simple_ring(verts)
+        if not (math.isfinite(self.reward) and self.reward >= 0):
+            raise ValueError(f"Node.reward must be a finite number >= 0, got {self.reward!r}")
+        verts = np.ascontiguousarray(verts)
         verts.setflags(write=False)
         object.__setattr__(self, "polygon", verts)
         object.__setattr__(self, "reward", float(self.reward))
 
+    @classmethod
+    def point(cls, x: float, y: float, reward: float = 1.0) -> Node:
+        """A point region at (x, y)."""
+        return cls(np.array([[x, y]], dtype=float), reward)
+
+    @property
+    def is_point(self) -> bool:
+        return self.polygon.shape[0] == 1
+
     def interior_point(self) -> np.ndarray:
-        """A point inside the region: the area centroid when it is inside, else shapely's
-        representative point (for non-convex regions whose centroid falls outside)."""
+        """A point inside the region: the point itself for a point region, else the area centroid
+        when it is inside, else shapely's representative point (for non-convex regions whose
+        centroid falls outside)."""
+        if self.is_point:
+            return self.polygon[0].copy()
         poly = Polygon(self.polygon)
         c = poly.centroid
         if not poly.contains(c):
@@ -140,17 +153,52 @@ class Node:
         return np.array([c.x, c.y])
 
 
+def _simple_ring(verts: np.ndarray) -> np.ndarray:
+    """Drop repeated consecutive vertices and check the ring is a simple polygon of area > 0."""
+    # Zero-length edges have no normal, and the kernels divide by edge lengths (the inward
+    # nudge), so repeated vertices are removed here. Comparing each vertex with its successor
+    # keeps the first of a run, so a closed ring keeps its original first vertex.
+    distinct = np.any(verts != np.roll(verts, -1, axis=0), axis=1)
+    verts = verts[distinct]
+    if verts.shape[0] < 3:
+        raise ValueError(
+            f"Node.polygon needs at least 3 distinct vertices, got {verts.shape[0]} after "
+            "dropping repeated consecutive ones (give a point region as a single vertex)"
+        )
+    if not shapely.LinearRing(verts).is_simple:
+        raise ValueError("Node.polygon must be a simple polygon (its edges self-intersect)")
+    if Polygon(verts).area <= 0:
+        raise ValueError("Node.polygon has zero area")
+    return verts
+
+
+class Credit(StrEnum):
+    """Which part of a path observes a region."""
+
+    WAYPOINTS = "waypoints"  # a waypoint inside the region ([S])
+    PATH = "path"  # any point of the path: a segment passing through a region collects it too
+
+
+#: Margin added on each side of the data's bounding box when bounds are inferred, as a fraction
+#: of its larger side.
+BOUNDS_MARGIN = 0.05
+
+
 @dataclass(frozen=True)
 class Problem:
-    """Robots, nodes and the world rectangle ``bounds = (xmin, ymin, xmax, ymax)``.
+    """Robots, nodes, the world rectangle ``bounds = (xmin, ymin, xmax, ymax)`` and the credit rule.
 
-    The world rectangle is used to validate fixed waypoints and to scale default parameters; the
-    regions themselves may extend beyond it.
+    The world rectangle validates fixed waypoints and scales the extent-based defaults (the
+    nudge, the initial radius, the observation tolerance); the regions may extend beyond it.
+    ``bounds=None`` infers it from the data: the bounding box of every region vertex and fixed
+    waypoint, grown by ``BOUNDS_MARGIN`` of its larger side on each side (by 1 unit when all the
+    data is one point). ``credit`` says whether only waypoints or whole paths observe regions.
     """
 
     robots: tuple[Robot, ...]
     nodes: tuple[Node, ...]
-    bounds: tuple[float, float, float, float] = (0.0, 0.0, 1000.0, 1000.0)
+    bounds: tuple[float, float, float, float] | None = None
+    credit: Credit = Credit.WAYPOINTS
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "robots", tuple(self.robots))
@@ -166,7 +214,16 @@ class Problem:
             if not isinstance(n, Node):
                 raise TypeError(f"Problem.nodes[{k}] must be a Node, got {type(n).__name__}")
         try:
-            xmin, ymin, xmax, ymax = (float(v) for v in self.bounds)
+            object.__setattr__(self, "credit", Credit(self.credit))
+        except ValueError:
+            allowed = ", ".join(c.value for c in Credit)
+            raise ValueError(
+                f"Problem.credit must be one of {allowed}; got {self.credit!r}"
+            ) from None
+        if self.bounds is None:
+            object.__setattr__(self, "bounds", self._inferred_bounds())
+        try:
+            xmin, ymin, xmax, ymax = (float(v) for v in self.bounds)  # type: ignore[union-attr]
         except (TypeError, ValueError):
             raise ValueError(
                 f"Problem.bounds must be 4 numbers (xmin, ymin, xmax, ymax), got {self.bounds!r}"
@@ -185,6 +242,15 @@ class Problem:
                         f"Problem.robots[{i}].{name} {p} lies outside the world bounds "
                         f"{self.bounds}"
                     )
+        if not np.any(self.rewards > 0):
+            warnings.warn("every node reward is 0: every plan has reward 0", stacklevel=2)
+
+    def _inferred_bounds(self) -> tuple[float, float, float, float]:
+        pts = np.vstack([n.polygon for n in self.nodes] + [r.fixed_points() for r in self.robots])
+        lo, hi = pts.min(axis=0), pts.max(axis=0)
+        span = float(np.max(hi - lo))
+        margin = BOUNDS_MARGIN * span if span > 0 else 1.0
+        return (lo[0] - margin, lo[1] - margin, hi[0] + margin, hi[1] + margin)
 
     @property
     def n_robots(self) -> int:
@@ -211,10 +277,18 @@ class Problem:
     @property
     def extent(self) -> float:
         """Largest side of the world rectangle."""
-        return max(self.bounds[2] - self.bounds[0], self.bounds[3] - self.bounds[1])
+        b = self.bounds
+        assert b is not None  # set in __post_init__
+        return max(b[2] - b[0], b[3] - b[1])
+
+    @property
+    def observe_tol(self) -> float:
+        """Distance (world units) within which a point observes a region: 1e-9 of a 1000-unit
+        world, scaled with the extent so that scaled problems behave alike."""
+        return OBSERVE_TOL * (self.extent / 1000.0)
 
     def with_nodes(self, nodes: tuple[Node, ...] | list[Node]) -> Problem:
-        return Problem(self.robots, tuple(nodes), self.bounds)
+        return Problem(self.robots, tuple(nodes), self.bounds, self.credit)
 
     def with_robots(self, robots: tuple[Robot, ...] | list[Robot]) -> Problem:
-        return Problem(tuple(robots), self.nodes, self.bounds)
+        return Problem(tuple(robots), self.nodes, self.bounds, self.credit)

@@ -29,14 +29,14 @@ def test_node_rejects_self_intersecting_polygon():
         Node(bowtie, 1.0)
 
 
-@pytest.mark.parametrize("reward", [0.0, -1.0, float("nan")])
-def test_node_rejects_non_positive_reward(reward):
+@pytest.mark.parametrize("reward", [-1e-9, -1.0, float("nan"), float("inf")])
+def test_node_rejects_negative_or_non_finite_reward(reward):
     with pytest.raises(ValueError, match="Node.reward"):
         Node(SQUARE, reward)
 
 
 def test_node_rejects_degenerate_polygons():
-    with pytest.raises(ValueError, match="V >= 3"):
+    with pytest.raises(ValueError, match="a point \\(1, 2\\) or a \\(V, 2\\) vertex array"):
         Node(SQUARE[:2], 1.0)
     with pytest.raises(ValueError, match="zero area|simple"):
         Node(np.array([[0, 0], [1, 1], [2, 2]], dtype=float), 1.0)
