@@ -10,7 +10,7 @@ from typing import Any
 import numpy as np
 
 from agents.som.plan import Plan
-from agents.som.problem import Node, PathMode, Problem, Robot
+from agents.som.problem import Credit, Node, PathMode, Problem, Robot
 from envs.atomic_files import write_text_atomic
 
 FORMAT_VERSION = 1
@@ -20,7 +20,8 @@ def problem_to_dict(problem: Problem) -> dict[str, Any]:
     return {
         "format": "som-problem",
         "version": FORMAT_VERSION,
-        "bounds": list(problem.bounds),
+        "bounds": list(problem.bounds),  # type: ignore[arg-type]
+        "credit": problem.credit.value,
         "robots": [
             {
                 "speed": r.speed,
@@ -47,6 +48,22 @@ def _expect(data: Any, kind: str) -> None:
             f"unsupported {kind} version {data.get('version')!r}; "
             f"this code reads version {FORMAT_VERSION}"
         )
+
+
+_KEYS = {
+    "the file": {"format", "version", "bounds", "credit", "robots", "nodes"},
+    "robot": {"speed", "budget", "mode", "start", "end"},
+    "node": {"polygon", "reward"},
+}
+
+
+def _known_keys(obj: dict[str, Any], kind: str, where: str) -> None:
+    """Unknown keys are errors naming their path (``nodes[3].weight: unknown key``)."""
+    for key in obj:
+        if key not in _KEYS[kind]:
+            allowed = ", ".join(sorted(_KEYS[kind]))
+            path = key if kind == "the file" else f"{where}.{key}"
+            raise ValueError(f"problem JSON: {path}: unknown key (allowed: {allowed})")
 
 
 def _json_type(value: Any) -> str:
@@ -118,12 +135,16 @@ def _points(value: Any, where: str, kind: str) -> np.ndarray:
 
 def problem_from_dict(data: dict[str, Any]) -> Problem:
     """Inverse of ``problem_to_dict``. Missing fields, values of the wrong JSON type and invalid
-    values raise ValueError naming the offending entry (e.g. ``robots[1].start``)."""
+    values raise ValueError naming the offending entry (e.g. ``robots[1].start``), as do unknown
+    keys. ``bounds`` may be missing or null (inferred from the data); ``credit`` defaults to
+    ``waypoints``. A node's polygon may be a single [x, y] vertex (a point region)."""
     _expect(data, "som-problem")
+    _known_keys(data, "the file", "")
     robots = []
     for i, r in enumerate(_array(_field(data, "robots", "the file"), "robots", "robot objects")):
         where = f"robots[{i}]"
         r = _object(r, where)
+        _known_keys(r, "robot", where)
         mode = _field(r, "mode", where)
         if not isinstance(mode, str):
             allowed = ", ".join(m.value for m in PathMode)
@@ -140,19 +161,28 @@ def problem_from_dict(data: dict[str, Any]) -> Problem:
     for k, n in enumerate(_array(_field(data, "nodes", "the file"), "nodes", "node objects")):
         where = f"nodes[{k}]"
         n = _object(n, where)
+        _known_keys(n, "node", where)
         poly = _points(_field(n, "polygon", where), f"{where}.polygon", "problem")
         reward = _number(_field(n, "reward", where), f"{where}.reward")
         try:
             nodes.append(Node(poly, reward))
         except ValueError as exc:
             raise ValueError(f"problem JSON {where}: {exc}") from None
-    bounds = _field(data, "bounds", "the file")
-    if not (isinstance(bounds, list) and len(bounds) == 4 and all(map(_is_number, bounds))):
+    bounds = data.get("bounds")
+    if bounds is not None and not (
+        isinstance(bounds, list) and len(bounds) == 4 and all(map(_is_number, bounds))
+    ):
         raise ValueError(
-            f"problem JSON: bounds must be [xmin, ymin, xmax, ymax] (4 numbers), got {bounds!r}"
+            "problem JSON: bounds must be null or [xmin, ymin, xmax, ymax] (4 numbers), got "
+            f"{bounds!r}"
         )
+    credit = data.get("credit", Credit.WAYPOINTS.value)
+    if credit not in [c.value for c in Credit]:
+        allowed = ", ".join(c.value for c in Credit)
+        raise ValueError(f"problem JSON: credit must be one of {allowed}; got {credit!r}")
+    box = None if bounds is None else tuple(float(v) for v in bounds)
     try:
-        return Problem(tuple(robots), tuple(nodes), tuple(float(v) for v in bounds))
+        return Problem(tuple(robots), tuple(nodes), box, Credit(credit))  # type: ignore[arg-type]
     except ValueError as exc:
         raise ValueError(f"problem JSON: {exc}") from None
 

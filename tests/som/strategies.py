@@ -10,7 +10,7 @@ from hypothesis import strategies as st
 
 from agents.som.generator import EnvConfig, random_environment
 from agents.som.plan import Plan
-from agents.som.problem import PathMode, Problem, Robot
+from agents.som.problem import Credit, PathMode, Problem, Robot
 
 
 @st.composite
@@ -46,10 +46,22 @@ def problems(draw: st.DrawFn) -> Problem:
     return base.with_robots(robots)
 
 
+def shapely_region(node):
+    return shapely.Point(node.polygon[0]) if node.is_point else shapely.Polygon(node.polygon)
+
+
 def shapely_reward(problem: Problem, paths) -> float:
-    """Reward recomputed from scratch with shapely only."""
-    pts = shapely.points(np.concatenate([p for p in paths if len(p)]))
-    seen = [shapely.Polygon(n.polygon).distance(pts).min() <= 1e-9 for n in problem.nodes]
+    """Reward recomputed from scratch with shapely only, by the problem's credit rule."""
+    if problem.credit is Credit.PATH:
+        geoms = []
+        for robot, p in zip(problem.robots, paths, strict=True):
+            ring = np.vstack([p, p[:1]]) if robot.mode.closed and len(p) >= 3 else p
+            geoms.append(shapely.LineString(ring) if len(ring) >= 2 else shapely.Point(ring[0]))
+        observer = shapely.GeometryCollection(geoms)
+    else:
+        observer = shapely.MultiPoint(np.concatenate([p for p in paths if len(p)]))
+    tol = problem.observe_tol
+    seen = [shapely_region(n).distance(observer) <= tol for n in problem.nodes]
     return float(sum(n.reward for n, s in zip(problem.nodes, seen, strict=True) if s))
 
 
