@@ -148,7 +148,9 @@ def test_restarts_are_deterministic_and_the_best_of_the_seeds():
     serial = SOMPlanner(SOMConfig(**{**cfg.__dict__, "workers": 1})).plan(problem)
     parallel = SOMPlanner(SOMConfig(**{**cfg.__dict__, "workers": 2})).plan(problem)
     assert serial.plan.reward == parallel.plan.reward and serial.seed == parallel.seed
-    assert all(np.array_equal(a, b) for a, b in zip(serial.plan.paths, parallel.plan.paths))
+    assert all(
+        np.array_equal(a, b) for a, b in zip(serial.plan.paths, parallel.plan.paths, strict=True)
+    )
     singles = [SOMPlanner(SOMConfig(delta=0.05, seed=s)).plan(problem) for s in (7, 8, 9)]
     rewards = [r.plan.reward for r in singles]
     assert serial.plan.reward == max(rewards)
