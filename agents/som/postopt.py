@@ -14,6 +14,7 @@ from __future__ import annotations
 import time
 
 import numpy as np
+import shapely
 
 from agents.som import kernels, tour_kernels
 from agents.som.config import PostOptConfig
@@ -158,9 +159,12 @@ class _Team:
                 changed = True
                 continue
             a, b = self.neighbours(i, j)
-            for k in own if (a is not None or b is not None) else ():
-                z = self._cheapest_point(k, a, b)
-                if z is None or not self.geo.coverage(z[None, :])[0][own].all():
+            if a is None and b is None:
+                j += 1
+                continue
+            for ring in self._targets(own, self.paths[i][j]):
+                z = _cheapest_point(ring, a, b, self.eps)
+                if not self.geo.coverage(z[None, :])[0][own].all():
                     continue
                 cand = self.paths[i].copy()
                 cand[j] = z
@@ -170,21 +174,24 @@ class _Team:
             j += 1
         return changed
 
-    def _cheapest_point(
-        self, k: int, a: np.ndarray | None, b: np.ndarray | None
-    ) -> np.ndarray | None:
-        r = self.regions
-        s, e = int(r.offsets[k]), int(r.offsets[k + 1])
-        a, b = (a, b) if a is not None else (b, a)
-        assert a is not None
-        if b is None:
-            x, y, _ = kernels.region_nearest(a[0], a[1], r.verts, s, e)
-        else:
-            x, y, _ = tour_kernels.best_point(a[0], a[1], b[0], b[1], r.verts, s, e)
-        return np.array(kernels.nudge_inside(x, y, r.verts, s, e, r.orient[k], self.eps))
+    def _targets(self, own: np.ndarray, here: np.ndarray) -> list[np.ndarray]:
+        """Rings (V, 2) a waypoint observing regions ``own`` may move within: their common part
+        when it is one polygon piece (the piece holding the waypoint), then each region alone
+        (the move is kept only if the new point still observes all of them)."""
+        rings = [self.regions.polygon(int(k)) for k in own]
+        if len(rings) < 2 or any(r.shape[0] < 3 for r in rings):
+            return rings
+        common = shapely.intersection_all([shapely.Polygon(r) for r in rings])
+        pieces = [g for g in getattr(common, "geoms", [common]) if g.geom_type == "Polygon"]
+        pieces = [g for g in pieces if g.area > 0]
+        if not pieces:
+            return rings
+        piece = min(pieces, key=lambda g: g.distance(shapely.Point(here)))
+        return [np.asarray(piece.exterior.coords)[:-1], *rings]
 
     def insert(self) -> bool:
-        """Insert unobserved regions while some fits, best reward per extra length first."""
+        """Insert unobserved regions while some fits, best reward per extra length first (the
+        reward of every unobserved region the inserted point observes)."""
         changed = False
         refused: set[tuple[int, int]] = set()
         while True:
@@ -192,14 +199,18 @@ class _Team:
             if cand.size == 0:
                 return changed
             best = None
+            new = np.where(self.seen, 0.0, self.rewards)
             for i in range(len(self.paths)):
                 pos, pts, extra = self.insertions(i, cand)
                 room = self.limits[i] - self.length(i)
-                for t in np.flatnonzero(extra <= room):
+                fits = np.flatnonzero(extra <= room)
+                # The point may observe other unobserved regions too (overlaps): count them.
+                gains = self.geo.coverage(pts[fits]) @ new if fits.size else []
+                for t, gain in zip(fits, gains, strict=True):
                     k = int(cand[t])
                     if (i, k) in refused:
                         continue
-                    ratio = self.rewards[k] / max(extra[t], self.tol)
+                    ratio = max(gain, self.rewards[k]) / max(extra[t], self.tol)
                     if best is None or ratio > best[0]:
                         best = (ratio, i, k, int(pos[t]), pts[t])
             if best is None:
@@ -326,6 +337,26 @@ class _Team:
         at = int(rng.integers(len(free) - run + 1))
         self.paths[i] = np.delete(self.paths[i], free[at : at + run], axis=0)
         self.refresh()
+
+
+def _cheapest_point(
+    ring: np.ndarray, a: np.ndarray | None, b: np.ndarray | None, eps: float
+) -> np.ndarray:
+    """Point of the region ``ring`` (V, 2) (a polygon or a single point) cheapest between the
+    neighbours a and b (either may be missing at a free end), nudged eps inside."""
+    a, b = (a, b) if a is not None else (b, a)
+    assert a is not None
+    v = np.ascontiguousarray(ring, dtype=float)
+    n = v.shape[0]
+    if b is None:
+        x, y, _ = kernels.region_nearest(a[0], a[1], v, 0, n)
+    else:
+        x, y, _ = tour_kernels.best_point(a[0], a[1], b[0], b[1], v, 0, n)
+    if n < 3:
+        return np.array([x, y])
+    x2, y2 = v[:, 0], v[:, 1]
+    orient = 1.0 if np.sum(x2 * np.roll(y2, -1) - np.roll(x2, -1) * y2) >= 0 else -1.0
+    return np.array(kernels.nudge_inside(x, y, v, 0, n, orient, eps))
 
 
 def _local_search(team: _Team, cfg: PostOptConfig) -> None:

@@ -63,7 +63,7 @@ def check_moves(problem: Problem, seed: int) -> None:
     for move in MOVES:
         before = [p.copy() for p in team.paths]
         lengths = [team.length(i) for i in range(len(before))]
-        reward, seen = team.reward, team.seen.copy()
+        reward, seen = team.reward, team.seen & (problem.rewards > 0)
         _apply(team, move, rng)
         after = [team.length(i) for i in range(len(before))]
         for i, robot in enumerate(problem.robots):
@@ -75,7 +75,7 @@ def check_moves(problem: Problem, seed: int) -> None:
             for i, (old, new) in enumerate(zip(before, team.paths, strict=True)):
                 assert np.array_equal(np.unique(old, axis=0), np.unique(new, axis=0))
                 assert after[i] <= lengths[i]
-        if move == "reproject":  # the same regions (or more), never a longer tour
+        if move == "reproject":  # the same rewarding regions (or more), never a longer tour
             assert np.all(team.seen >= seen)
             assert all(a <= b for a, b in zip(after, lengths, strict=True))
         if move == "relocate":
