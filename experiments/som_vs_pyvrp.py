@@ -83,7 +83,7 @@ def depot_environment(seed: int, n_nodes: int) -> Problem:
 
 
 @functools.cache
-def _warm() -> None:
+def warm_up() -> None:
     """Load the compiled kernels once per process so that no timed run pays for them."""
     p = point_instance(0, 8, 1, "uniform")
     SOMPlanner(SOMConfig(delta=0.2, post_opt=PostOptConfig(perturbations=1))).plan(p)
@@ -107,7 +107,7 @@ def _row(task: Task, problem: Problem, method: str, plan: Plan, wall: float, **e
 
 
 def _som_rows(task: Task, problem: Problem, s: Settings) -> tuple[list[Row], float]:
-    _warm()
+    warm_up()
     t0 = time.perf_counter()
     result = SOMPlanner(solver_config(task["seed"], task["sigma0"], task["delta"], s)).plan(problem)
     wall = time.perf_counter() - t0

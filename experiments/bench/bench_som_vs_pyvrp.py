@@ -23,7 +23,14 @@ import numpy as np
 from agents.som.planner import SOMPlanner
 from agents.som.problem import Problem
 from experiments.som_references import point_instance, pyvrp_plan
-from experiments.som_vs_pyvrp import FULL, QUICK, Settings, _warm, depot_environment, solver_config
+from experiments.som_vs_pyvrp import (
+    FULL,
+    QUICK,
+    Settings,
+    depot_environment,
+    solver_config,
+    warm_up,
+)
 
 POINTS = (
     ("uniform", 50, 1),
@@ -50,7 +57,7 @@ def main(argv: list[str] | None = None) -> dict[str, float]:
     ap.add_argument("--quick", action="store_true", help="two small instances of each kind")
     args = ap.parse_args(argv)
     s = QUICK if args.quick else FULL
-    _warm()
+    warm_up()
     ratios = []
     for layout, n, robots in QUICK_POINTS if args.quick else POINTS:
         problem = point_instance(0, n, robots, layout)
