@@ -164,8 +164,8 @@ def test_best_point_is_optimal_against_dense_sampling(seed):
     assert region.distance(shapely.Point(px, py)) <= 1e-9
     assert cost == pytest.approx(np.hypot(*(a - (px, py))) + np.hypot(*(b - (px, py))))
     ring = region.exterior
-    samples = np.array(
-        [ring.interpolate(t, normalized=True).coords[0] for t in np.linspace(0, 1, 4000)]
+    samples = shapely.get_coordinates(
+        shapely.line_interpolate_point(ring, np.linspace(0, 1, 4000), normalized=True)
     )
     sampled = np.hypot(*(samples - a).T) + np.hypot(*(samples - b).T)
     assert cost <= sampled.min() + 1e-9
