@@ -190,6 +190,21 @@ def _box_gap(
 
 
 @njit(cache=True)
+def _edge_gap(
+    path: np.ndarray, i: int, x0: float, y0: float, x1: float, y1: float
+) -> tuple[float, float, float, float, float]:
+    """Edge i of a path (to waypoint i + 1, wrapping) as (ax, ay, bx, by) and the gap between
+    its bounding box and the box (x0, y0, x1, y1)."""
+    j = i + 1 if i + 1 < path.shape[0] else 0
+    ax = path[i, 0]
+    ay = path[i, 1]
+    bx = path[j, 0]
+    by = path[j, 1]
+    gap = _box_gap(min(ax, bx), min(ay, by), max(ax, bx), max(ay, by), x0, y0, x1, y1)
+    return ax, ay, bx, by, gap
+
+
+@njit(cache=True)
 def winner_query(
     path: np.ndarray,
     closed: bool,
@@ -245,17 +260,10 @@ def winner_query(
     ezy = 0.0
     if dw > 0.0:
         for i in range(n_edges):
-            j = i + 1 if i + 1 < m else 0
-            ax = path[i, 0]
-            ay = path[i, 1]
-            bx = path[j, 0]
-            by = path[j, 1]
-            gap = _box_gap(min(ax, bx), min(ay, by), max(ax, bx), max(ay, by), rx0, ry0, rx1, ry1)
+            ax, ay, bx, by, gap = _edge_gap(path, i, rx0, ry0, rx1, ry1)
             if gap >= min(de, dw):
                 continue
-            xx, xy, zx, zy, d = segment_region_nearest(
-                path[i, 0], path[i, 1], path[j, 0], path[j, 1], verts, s, e
-            )
+            xx, xy, zx, zy, d = segment_region_nearest(ax, ay, bx, by, verts, s, e)
             if d < de:
                 de = d
                 be = i
@@ -321,21 +329,7 @@ def path_coverage(
             cov[k] = d <= tol
             continue
         for i in range(n_edges):
-            j = i + 1 if i + 1 < m else 0
-            ax = path[i, 0]
-            ay = path[i, 1]
-            bx = path[j, 0]
-            by = path[j, 1]
-            gap = _box_gap(
-                min(ax, bx),
-                min(ay, by),
-                max(ax, bx),
-                max(ay, by),
-                bbox[k, 0],
-                bbox[k, 1],
-                bbox[k, 2],
-                bbox[k, 3],
-            )
+            ax, ay, bx, by, gap = _edge_gap(path, i, bbox[k, 0], bbox[k, 1], bbox[k, 2], bbox[k, 3])
             if gap > tol:
                 continue
             if segment_region_nearest(ax, ay, bx, by, verts, s, e)[4] <= tol:

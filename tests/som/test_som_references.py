@@ -1,6 +1,7 @@
 """Routing references of the SOM benchmark: the MILP against brute force, the PyVRP adapter,
 and the experiment / benchmark end to end."""
 
+import dataclasses
 import itertools
 import json
 import math
@@ -15,7 +16,7 @@ from agents.som.plan import Plan
 from agents.som.problem import Node, PathMode, Problem, Robot
 from experiments.som_common import RunOptions
 from experiments.som_references import milp_optimum, point_instance, polygon_samples, pyvrp_plan
-from experiments.som_vs_pyvrp import Settings, run
+from experiments.som_vs_pyvrp import QUICK, Settings, run
 from tests.som.strategies import check_invariants
 
 
@@ -106,14 +107,12 @@ def test_polygon_samples_lie_in_the_polygon_and_groups_are_exclusive():
     assert isinstance(plan, Plan)
 
 
-TINY = Settings(
+TINY = dataclasses.replace(
+    QUICK,
     layouts=("clustered",),
     n_points=(8,),
-    robots=(1, 2),
-    seeds=1,
     milp_time=10,
     polygon_nodes=6,
-    polygon_envs=1,
     densities=(1, 3),
     restarts=2,
     perturbations=2,
