@@ -222,12 +222,16 @@ def summarise_points(rows: list[Row]) -> list[dict[str, Any]]:
             and int(m["som"]["robots"]) == rob
         ]
         ratios = [r["ratio"] for r in ratio_rows([x for m in sel for x in m.values()], "pyvrp")]
-        gaps = {meth: [] for meth in ("som", "som_pure", "pyvrp")}
-        for m in sel:
-            if "milp" in m and str(m["milp"].get("optimal")) == "True":
-                opt = float(m["milp"]["reward"])
-                for meth in gaps:
-                    gaps[meth].append(1 - float(m[meth]["reward"]) / opt if opt > 0 else 0.0)
+        gaps: dict[str, list[float]] = {meth: [] for meth in ("som", "som_pure", "pyvrp")}
+        bound_gaps: list[float] = []
+        exact = [m for m in sel if "milp" in m and str(m["milp"].get("optimal")) == "True"]
+        for m in exact:
+            opt = float(m["milp"]["reward"])
+            for meth in gaps:
+                gaps[meth].append(1 - float(m[meth]["reward"]) / opt if opt > 0 else 0.0)
+        for m in sel:  # the MILP's upper bound caps the gap when it ran out of time
+            if "milp" in m and float(m["milp"]["bound"]) > 0:
+                bound_gaps.append(1 - float(m["som"]["reward"]) / float(m["milp"]["bound"]))
         table.append(
             {
                 "layout": lay,
@@ -239,6 +243,8 @@ def summarise_points(rows: list[Row]) -> list[dict[str, Any]]:
                 "gap_som": _mean(gaps["som"]),
                 "gap_pure_som": _mean(gaps["som_pure"]),
                 "gap_pyvrp": _mean(gaps["pyvrp"]),
+                "milp_optimal": f"{len(exact)}/{sum('milp' in m for m in sel)}",
+                "som_gap_to_bound": _mean(bound_gaps),
                 "wall_time_s": float(np.mean([float(m["som"]["wall_time"]) for m in sel])),
                 "violations": int(sum(int(x["violations"]) for m in sel for x in m.values())),
             }
@@ -326,7 +332,9 @@ def run(settings: Settings, opt: RunOptions) -> dict[str, list[dict[str, Any]]]:
         "# SOM solver vs PyVRP at equal wall time\n\n"
         f"SOM: {settings.restarts} restarts (one process), post-optimisation with "
         f"{settings.perturbations} perturbations, {opt.settings}. PyVRP gets the SOM's wall "
-        "time. gap = 1 - reward / MILP optimum (instances the MILP proved optimal).\n\n"
+        "time. gap = 1 - reward / MILP optimum (instances the MILP proved optimal within its "
+        f"{settings.milp_time:g} s); som_gap_to_bound = 1 - SOM reward / the MILP's upper "
+        "bound (a bound on the SOM's gap where the MILP ran out of time).\n\n"
         f"![ratios](ratios.png)\n\n## (a) Points\n\nMean SOM / PyVRP over all instances: "
         f"**{head_p:.4f}**\n\n"
         + markdown_table(pt)
