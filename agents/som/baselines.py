@@ -2,8 +2,8 @@
 
 * ``plan_sequential``: the SOM for one robot at a time, each ignoring nodes already observed by the
   robots planned before it ([S] §5.2.1).
-* ``plan_uniform``: the SOM with every reward set to 1; the plan is scored with the true rewards
-  ([S] §5.2.2).
+* ``plan_uniform``: the SOM with every positive reward set to 1; the plan is scored with the true
+  rewards ([S] §5.2.2).
 * ``plan_centroid``: the SOM adapting towards one interior point per region instead of the polygon;
   scored against the polygons ([S] §5.2.3).
 * ``plan_greedy``: robots in turn move to the region with the best newly observed reward per unit
@@ -39,7 +39,9 @@ def plan_sequential(problem: Problem, config: SOMConfig | None = None) -> Plan:
         if not remaining:
             paths.append(_idle_path(robot, problem))
             continue
-        sub = Problem((robot,), tuple(problem.nodes[k] for k in remaining), problem.bounds)
+        sub = Problem(
+            (robot,), tuple(problem.nodes[k] for k in remaining), problem.bounds, problem.credit
+        )
         cfg = dataclasses.replace(config, seed=config.seed + i)
         plan = SOMPlanner(cfg).plan(sub).plan
         paths.append(plan.paths[0])
@@ -49,7 +51,7 @@ def plan_sequential(problem: Problem, config: SOMConfig | None = None) -> Plan:
 
 
 def plan_uniform(problem: Problem, config: SOMConfig | None = None) -> Plan:
-    flat = problem.with_nodes([Node(n.polygon, 1.0) for n in problem.nodes])
+    flat = problem.with_nodes([Node(n.polygon, float(n.reward > 0)) for n in problem.nodes])
     plan = SOMPlanner(config).plan(flat).plan
     return Plan.evaluate(problem, list(plan.paths))
 
@@ -71,7 +73,7 @@ def _tail_cost(robot: Robot, path: list[np.ndarray], p: np.ndarray) -> float:
 def plan_greedy(problem: Problem, nudge: float | None = None) -> Plan:
     """Deterministic greedy baseline (myopic: one region at a time)."""
     regions = Regions.from_polygons(problem.polygons)
-    geo = NumbaGeometry(regions)
+    geo = NumbaGeometry(regions, problem.observe_tol)
     eps = nudge if nudge is not None else 1e-4 * problem.extent
     rewards = problem.rewards
     seen = np.zeros(problem.n_nodes, dtype=bool)

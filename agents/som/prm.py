@@ -48,7 +48,7 @@ def build_roadmap(problem: Problem, n_vertices: int, seed: int, k_neighbours: in
     if any(s is None for s in starts):
         raise ValueError("the roadmap planner needs a fixed start for every robot")
     rng = np.random.default_rng(seed)
-    geo = NumbaGeometry(Regions.from_polygons(problem.polygons))
+    geo = NumbaGeometry(Regions.from_polygons(problem.polygons), problem.observe_tol)
     picks = rng.integers(problem.n_nodes, size=n_vertices)
     samples = [sample_in_polygon(rng, problem.nodes[k].polygon, geo, k) for k in picks]
     points = np.vstack([np.asarray(starts, dtype=float), np.asarray(samples)])
