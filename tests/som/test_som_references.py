@@ -157,3 +157,11 @@ def test_quick_experiment_and_benchmark(tmp_path, capsys):
     assert last[-2].startswith("som_reward_vs_pyvrp_points=")
     assert last[-1].startswith("som_reward_vs_pyvrp_polygons=")
     assert float(last[-1].split("=")[1]) > 0
+
+
+def test_experiment_cli_rejects_bad_input(capsys):
+    from experiments.som_vs_pyvrp import main
+
+    with pytest.raises(SystemExit):
+        main(["--n-envs", "0"])
+    assert "--n-envs" in capsys.readouterr().err
