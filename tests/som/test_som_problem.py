@@ -29,14 +29,14 @@ def test_node_rejects_self_intersecting_polygon():
         Node(bowtie, 1.0)
 
 
-@pytest.mark.parametrize("reward", [0.0, -1.0, float("nan")])
-def test_node_rejects_non_positive_reward(reward):
+@pytest.mark.parametrize("reward", [-1e-9, -1.0, float("nan"), float("inf")])
+def test_node_rejects_negative_or_non_finite_reward(reward):
     with pytest.raises(ValueError, match="Node.reward"):
         Node(SQUARE, reward)
 
 
 def test_node_rejects_degenerate_polygons():
-    with pytest.raises(ValueError, match="V >= 3"):
+    with pytest.raises(ValueError, match="a point \\(1, 2\\) or a \\(V, 2\\) vertex array"):
         Node(SQUARE[:2], 1.0)
     with pytest.raises(ValueError, match="zero area|simple"):
         Node(np.array([[0, 0], [1, 1], [2, 2]], dtype=float), 1.0)
@@ -201,8 +201,17 @@ def _set(path, value):
         (_set(["robots", 0, "speed"], None), r"robots\[0\]\.speed must be a number, got None"),
         (_set(["robots", 0, "budget"], "800"), r"robots\[0\]\.budget must be a number"),
         (_set(["robots", 0, "speed"], True), r"robots\[0\]\.speed must be a number"),
-        (_set(["bounds"], [0, 0, 5]), r"bounds must be \[xmin, ymin, xmax, ymax\] \(4 numbers\)"),
-        (_set(["bounds"], [0, 0, "a", 5]), r"bounds must be \[xmin, ymin, xmax, ymax\]"),
+        (_set(["bounds"], [0, 0, 5]), r"bounds must be null or \[xmin, ymin, xmax, ymax\] \(4"),
+        (_set(["bounds"], [0, 0, "a", 5]), r"bounds must be null or \[xmin, ymin, xmax, ymax\]"),
+        (_set(["credit"], "edges"), r"credit must be one of waypoints, path; got 'edges'"),
+        (_set(["nodes", 1, "weight"], 3), r"nodes\[1\]\.weight: unknown key"),
+        (_set(["robots", 0, "colour"], "red"), r"robots\[0\]\.colour: unknown key"),
+        (_set(["depot"], [0, 0]), r"problem JSON: depot: unknown key"),
+        (
+            _set(["nodes", 1, "polygon"], [[0, 0], [1, 1]]),
+            r"nodes\[1\]: Node.polygon must be a point",
+        ),
+        (_set(["nodes", 1, "reward"], -1), r"nodes\[1\]: Node.reward must be a finite number >= 0"),
         (_set(["robots", 0], 5), r"robots\[0\] must be an object, got 5"),
         (_set(["robots"], {"a": 1}), r"robots must be an array of robot objects"),
         (_set(["robots", 0, "mode"], 3), r"robots\[0\]\.mode must be one of closed, open"),
