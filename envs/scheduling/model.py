@@ -36,6 +36,7 @@ from envs.raycast import RayHits, RayScene
 from envs.rig import CameraRig, default_design_path
 from envs.scenes import Scene, load_scene, scene_path
 from envs.scenes.checks import check_scene
+from envs.scenes.scene_motion import robot_description
 from envs.sensor_model import SensorModel
 
 OBJECT_SURFACE_SAMPLES = 4000
@@ -57,7 +58,14 @@ class SchedulingModel:
             design = dataclasses.replace(design, intrinsics=scaled)
         self.rig = CameraRig(design)
         self.robot = self.rig.robot
-        self.scene: Scene = load_scene(config["scene"], self.robot.joint_names)
+        # A scene's generated motion is for the robot that carries the cameras.
+        try:
+            self.scene: Scene = load_scene(
+                config["scene"], self.robot.joint_names, robot_description(self.robot)
+            )
+        except Exception:
+            self.rig.close()
+            raise
         self._check_scene()
         self.scene.apply(self.robot, 0.0)
         static_mesh, _ = self.scene.mesh()
