@@ -1,0 +1,139 @@
+"""An ESF-like global shape descriptor (after Wohlkinger and Vincze's ensemble of shape
+functions) of a point cloud.
+
+Random point triples give three shape functions: D2 (the distance of a pair), A3 (the angle at
+the third point between the other two) and D3 (the square root of the triangle's area). Each
+connecting line is classified against a voxel occupancy grid of the cloud: *on* when every grid
+cell along it is occupied, *off* when none is, *mixed* otherwise; D2 and A3 take the class of
+their line (for A3, the line opposite the angle), D3 *on*/*off* when all three edges are, else
+*mixed*. A tenth histogram holds the occupied fraction of each D2 line. The descriptor is the ten
+histograms of ``bins`` bins concatenated, (10 bins,), each shape function normalised to sum 1.
+
+Unlike ESF, distances are binned in metres up to ``max_distance`` (larger ones fall in the last
+bin) rather than scaled to the cloud, because object parts of very different sizes should look
+different. The grid lives in a frame fixed by the cloud itself (centroid, principal horizontal
+axes with signs set by the third moments), and the triples are indices drawn from ``seed``, so
+the descriptor does not change when the cloud is translated or turned about the vertical.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+from numpy.typing import NDArray
+
+__all__ = ["N_HISTOGRAMS", "canonical_frame", "esf_descriptor"]
+
+N_HISTOGRAMS = 10
+
+
+def canonical_frame(points: NDArray[np.float64]) -> NDArray[np.float64]:
+    """``points`` (n, 3) moved to their centroid and turned about z so the principal horizontal
+    axis is x; each horizontal axis is flipped so the cloud's third moment along it is >= 0."""
+    p = np.asarray(points, dtype=np.float64) - np.mean(points, axis=0)
+    if len(p) < 2:
+        return p
+    cov = np.cov(p[:, :2].T)
+    _, vecs = np.linalg.eigh(cov)
+    axes = vecs[:, ::-1]  # major axis first
+    xy = p[:, :2] @ axes
+    skew = np.sum(xy**3, axis=0)
+    xy *= np.where(skew < 0, -1.0, 1.0)
+    if np.linalg.det(axes * np.where(skew < 0, -1.0, 1.0)) < 0:
+        xy[:, 1] *= -1.0  # keep it a rotation (no mirror), so shapes keep their handedness
+    return np.column_stack([xy, p[:, 2]])
+
+
+@njit(cache=True, nogil=True)
+def _line_occupancy(grid: NDArray, origin: NDArray, voxel: float, pts: NDArray, i: int, j: int) -> float:
+    """Occupied fraction of the grid cells sampled along the segment from point i to point j."""
+    ax, ay, az = pts[i, 0] - origin[0], pts[i, 1] - origin[1], pts[i, 2] - origin[2]
+    dx, dy, dz = pts[j, 0] - pts[i, 0], pts[j, 1] - pts[i, 1], pts[j, 2] - pts[i, 2]
+    length = math.sqrt(dx * dx + dy * dy + dz * dz)
+    steps = max(2, int(math.ceil(length / voxel)) + 1)
+    nx, ny, nz = grid.shape
+    hit = 0
+    for s in range(steps):
+        t = s / (steps - 1)
+        x = int(math.floor((ax + t * dx) / voxel))
+        y = int(math.floor((ay + t * dy) / voxel))
+        z = int(math.floor((az + t * dz) / voxel))
+        if 0 <= x < nx and 0 <= y < ny and 0 <= z < nz and grid[x, y, z]:
+            hit += 1
+    return hit / steps
+
+
+@njit(cache=True, nogil=True)
+def _line_class(fraction: float) -> int:
+    if fraction >= 1.0:
+        return 0  # on
+    if fraction <= 0.0:
+        return 1  # off
+    return 2  # mixed
+
+
+@njit(cache=True, nogil=True)
+def _bin(value: float, top: float, bins: int) -> int:
+    return min(bins - 1, max(0, int(value / top * bins)))
+
+
+@njit(cache=True, nogil=True)
+def _esf(
+    pts: NDArray, triples: NDArray, grid: NDArray, origin: NDArray, voxel: float,
+    max_distance: float, bins: int,
+) -> NDArray:
+    h = np.zeros((N_HISTOGRAMS, bins))
+    max_area = math.sqrt(math.sqrt(3.0) / 4.0) * max_distance  # equilateral triangle of max side
+    for t in range(len(triples)):
+        i, j, k = triples[t, 0], triples[t, 1], triples[t, 2]
+        f_ab = _line_occupancy(grid, origin, voxel, pts, i, j)
+        cls_ab = _line_class(f_ab)
+        cls_bc = _line_class(_line_occupancy(grid, origin, voxel, pts, j, k))
+        cls_ca = _line_class(_line_occupancy(grid, origin, voxel, pts, k, i))
+        abx, aby, abz = pts[j, 0] - pts[i, 0], pts[j, 1] - pts[i, 1], pts[j, 2] - pts[i, 2]
+        acx, acy, acz = pts[k, 0] - pts[i, 0], pts[k, 1] - pts[i, 1], pts[k, 2] - pts[i, 2]
+        h[cls_ab, _bin(math.sqrt(abx * abx + aby * aby + abz * abz), max_distance, bins)] += 1.0
+        h[3, _bin(f_ab, 1.0 + 1e-9, bins)] += 1.0
+        # angle at k between k->i and k->j
+        ux, uy, uz = -acx, -acy, -acz
+        vx, vy, vz = abx - acx, aby - acy, abz - acz
+        nu = math.sqrt(ux * ux + uy * uy + uz * uz)
+        nv = math.sqrt(vx * vx + vy * vy + vz * vz)
+        if nu > 0 and nv > 0:
+            cosang = min(1.0, max(-1.0, (ux * vx + uy * vy + uz * vz) / (nu * nv)))
+            h[4 + cls_ab, _bin(math.acos(cosang), math.pi + 1e-9, bins)] += 1.0
+        cx = aby * acz - abz * acy
+        cy = abz * acx - abx * acz
+        cz = abx * acy - aby * acx
+        area = math.sqrt(0.5 * math.sqrt(cx * cx + cy * cy + cz * cz))
+        d3 = cls_ab if cls_ab == cls_bc == cls_ca and cls_ab < 2 else 2
+        h[7 + d3, _bin(area, max_area, bins)] += 1.0
+    return h
+
+
+def esf_descriptor(
+    points: NDArray[np.float64],
+    samples: int = 4000,
+    bins: int = 32,
+    max_distance: float = 3.0,
+    voxel: float = 0.1,
+    seed: int = 0,
+) -> NDArray[np.float64]:
+    """Descriptor (10 bins,) of a cloud (n, 3), n >= 3 (metres); see the module docstring.
+    Histogram order: D2 on/off/mixed, D2 occupied fraction, A3 on/off/mixed, D3 on/off/mixed."""
+    pts = canonical_frame(np.asarray(points, dtype=np.float64))
+    if len(pts) < 3:
+        raise ValueError(f"a descriptor needs at least 3 points, got {len(pts)}")
+    origin = pts.min(axis=0) - voxel / 2
+    cells = np.floor((pts - origin) / voxel).astype(np.int64)
+    grid = np.zeros(tuple(cells.max(axis=0) + 1), dtype=np.bool_)
+    grid[cells[:, 0], cells[:, 1], cells[:, 2]] = True
+    triples = np.random.default_rng(seed).integers(len(pts), size=(samples, 3))
+    h = _esf(np.ascontiguousarray(pts), triples, grid, origin, voxel, max_distance, bins)
+    for group in (slice(0, 3), slice(3, 4), slice(4, 7), slice(7, 10)):
+        total = h[group].sum()
+        if total > 0:
+            h[group] /= total
+    return h.ravel()

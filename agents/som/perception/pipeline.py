@@ -1,0 +1,156 @@
+"""From a world point cloud to SOM nodes: parts, viewpoint regions and rewards ([S] §6.1).
+
+    seg -> parts (k-means) -> per part: occlusion angles -> viewing range -> region polygon
+                                        ESF-like descriptor -> discriminability -> reward
+
+:func:`perceive` runs it all on a cloud (N, 3) (world frame, metres, z up) and returns a
+:class:`Perception` whose :meth:`Perception.problem` is a SOM :class:`agents.som.Problem` with
+one node per part. Per-part work (occlusion angles, descriptors) runs in compiled kernels that
+release the GIL, spread over the process's cores.
+"""
+
+from __future__ import annotations
+
+import time
+import warnings
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+
+from agents.som.perception.config import PerceptionConfig
+from agents.som.perception.descriptor import esf_descriptor
+from agents.som.perception.regions import occlusion_angles, sector_polygon, viewing_range
+from agents.som.perception.rewards import part_rewards
+from agents.som.perception.segmentation import Segmentation, segment
+from agents.som.problem import Node, Problem, Robot
+from envs.threads import available_cores, chunk_bounds, run_chunks
+
+__all__ = ["Part", "Perception", "perceive", "part_view"]
+
+
+@dataclass(frozen=True)
+class Part:
+    """One object part: its ``object`` index, voxel-centroid ``points`` (K, 3), ``centroid``
+    (3,), viewing angles ``view`` = (lo, hi) radians (counter-clockwise from lo), viewpoint
+    ``polygon`` (V, 2), ``descriptor`` (D,), unrounded ``raw_reward`` and integer ``reward``."""
+
+    object: int
+    points: NDArray[np.float64]
+    centroid: NDArray[np.float64]
+    view: tuple[float, float]
+    polygon: NDArray[np.float64]
+    descriptor: NDArray[np.float64]
+    raw_reward: float
+    reward: float
+
+
+@dataclass(frozen=True)
+class Perception:
+    """The perceived scene: segmentation, parts in node order, and wall time (s) per stage."""
+
+    config: PerceptionConfig
+    segmentation: Segmentation
+    parts: tuple[Part, ...]
+    timings: dict[str, float] = field(default_factory=dict)
+
+    @property
+    def n_objects(self) -> int:
+        return self.segmentation.n_objects
+
+    @property
+    def total_reward(self) -> float:
+        return float(sum(p.reward for p in self.parts))
+
+    def nodes(self) -> tuple[Node, ...]:
+        """One SOM node per part: its viewpoint region and rounded reward."""
+        return tuple(Node(p.polygon, p.reward) for p in self.parts)
+
+    def problem(
+        self, robots: tuple[Robot, ...] | list[Robot], bounds: tuple[float, float, float, float]
+    ) -> Problem:
+        """The SOM problem of observing every part with ``robots`` in the world ``bounds``."""
+        return Problem(tuple(robots), self.nodes(), bounds)
+
+
+def _subsample(points: NDArray, cap: int, rng: np.random.Generator) -> NDArray:
+    return points if len(points) <= cap else points[rng.choice(len(points), cap, replace=False)]
+
+
+def part_view(
+    part: NDArray[np.float64],
+    others: NDArray[np.float64],
+    outward: NDArray[np.float64],
+    config: PerceptionConfig,
+    seed: int,
+) -> tuple[tuple[float, float], NDArray[np.float64]]:
+    """Viewing angles (lo, hi) and region polygon (V, 2) of a part (K, 3) given the object's
+    other points (M, 3). ``outward`` (2,) is the direction used when no occlusion vector is left
+    (the whole circle is free): the range is then centred on it (the object centroid to the part
+    centroid, so the robot looks at the part from outside)."""
+    cfg = config
+    rng = np.random.default_rng(seed)
+    angles = occlusion_angles(
+        _subsample(part, cfg.max_part_points, rng),
+        _subsample(others, cfg.max_other_points, rng),
+        cfg.vertical_limit,
+    )
+    if len(angles):
+        lo, hi = viewing_range(angles, cfg.occluded_fraction)
+    else:
+        centre = float(np.arctan2(outward[1], outward[0]))
+        lo, hi = centre - np.pi / 3, centre + np.pi / 3
+    centroid = part.mean(axis=0)
+    return (lo, hi), sector_polygon(centroid[:2], lo, hi, cfg.range_min, cfg.range_max)
+
+
+def perceive(points: NDArray[np.float64], config: PerceptionConfig | None = None) -> Perception:
+    """Segment a world cloud (N, 3) and build every part's region, descriptor and reward.
+
+    Warns (``RuntimeWarning``) when no object is found.
+    """
+    cfg = config or PerceptionConfig()
+    t0 = time.perf_counter()
+    seg = segment(np.asarray(points, dtype=np.float64), cfg)
+    t1 = time.perf_counter()
+    if seg.n_parts == 0:
+        warnings.warn("perception found no objects in the cloud", RuntimeWarning, stacklevel=2)
+    members = [np.flatnonzero(seg.part_of == p) for p in range(seg.n_parts)]
+    obj_pts = [seg.points[seg.object_of == o] for o in range(seg.n_objects)]
+    views: list = [None] * seg.n_parts
+    descriptors = np.zeros((seg.n_parts, 10 * cfg.esf_bins))
+
+    def work(lo: int, hi: int) -> None:
+        for p in range(lo, hi):
+            obj = int(seg.part_object[p])
+            pts = seg.points[members[p]]
+            others = seg.points[(seg.object_of == obj) & (seg.part_of != p)]
+            outward = pts.mean(axis=0)[:2] - obj_pts[obj].mean(axis=0)[:2]
+            views[p] = part_view(pts, others, outward, cfg, seed=cfg.seed + p)
+            # A part of 1-2 voxels still gets a descriptor (of its repeated points).
+            descriptors[p] = esf_descriptor(
+                np.resize(pts, (max(3, len(pts)), 3)),
+                cfg.esf_samples, cfg.esf_bins, cfg.esf_max_distance, cfg.esf_voxel, cfg.seed,
+            )
+
+    run_chunks(work, chunk_bounds(seg.n_parts, available_cores(), 1))
+    t2 = time.perf_counter()
+    raw, rounded = part_rewards(
+        descriptors, seg.part_object, cfg.reward_per_object, cfg.reward_temperature
+    )
+    parts = tuple(
+        Part(
+            int(seg.part_object[p]),
+            seg.points[members[p]],
+            seg.points[members[p]].mean(axis=0),
+            views[p][0],
+            views[p][1],
+            descriptors[p],
+            float(raw[p]),
+            float(rounded[p]),
+        )
+        for p in range(seg.n_parts)
+    )
+    t3 = time.perf_counter()
+    timings = {"segment_s": t1 - t0, "parts_s": t2 - t1, "rewards_s": t3 - t2, "total_s": t3 - t0}
+    return Perception(cfg, seg, parts, timings)

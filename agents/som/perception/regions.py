@@ -1,0 +1,105 @@
+"""Self-occlusion-free viewpoint regions of object parts ([S] §6.1, Fig. 8).
+
+For a part, every vector from one of its points to a point of the object's other parts is an
+occlusion vector: seen from the direction it points in, the other part stands in front of this
+one. Vectors steeper than the vertical limit (±π/8) are dropped, as they are unlikely to
+occlude a sensor near the ground. The horizontal angles of the rest are the occluded angles; the
+largest window of angles holding fewer than 10 % of them is found, its middle third is the viewing
+angle, and the region is that angular sector between the sensing ranges (1-4 m) about the part's
+centroid, as a polygon of 6-8 vertices. Angles are radians in the world frame (0 = +x,
+counter-clockwise), coordinates metres.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+from numpy.typing import NDArray
+
+__all__ = ["occlusion_angles", "sector_polygon", "viewing_range", "viewing_window"]
+
+TWO_PI = 2.0 * math.pi
+
+
+@njit(cache=True, nogil=True)
+def _occlusion_angles(part: NDArray, others: NDArray, vertical_limit: float) -> NDArray:
+    tan_limit = math.tan(vertical_limit)
+    out = np.empty(len(part) * len(others))
+    n = 0
+    for i in range(len(part)):
+        for j in range(len(others)):
+            dx = others[j, 0] - part[i, 0]
+            dy = others[j, 1] - part[i, 1]
+            dz = others[j, 2] - part[i, 2]
+            horizontal = math.sqrt(dx * dx + dy * dy)
+            if horizontal > 0.0 and abs(dz) <= tan_limit * horizontal:
+                out[n] = math.atan2(dy, dx)
+                n += 1
+    return out[:n]
+
+
+def occlusion_angles(
+    part: NDArray[np.float64], others: NDArray[np.float64], vertical_limit: float = math.pi / 8
+) -> NDArray[np.float64]:
+    """Horizontal angles (K,) in (-π, π] of the vectors from each point of ``part`` (n, 3) to
+    each point of ``others`` (m, 3) whose vertical angle lies within ±``vertical_limit``."""
+    p = np.ascontiguousarray(part, dtype=np.float64).reshape(-1, 3)
+    o = np.ascontiguousarray(others, dtype=np.float64).reshape(-1, 3)
+    return _occlusion_angles(p, o, float(vertical_limit))
+
+
+def viewing_window(angles: NDArray[np.float64], fraction: float = 0.1) -> tuple[float, float]:
+    """Largest open window of directions holding fewer than ``fraction`` of ``angles`` (K,):
+    ``(start, width)`` in radians, the window running counter-clockwise from ``start``.
+
+    With K angles sorted, a largest window holding m = ceil(fraction K) - 1 of them spans from
+    one angle to the (m + 1)-th next, cyclically (so windows may cross ±π). No angles: the whole
+    circle ``(0, 2π)``. Ties go to the window starting at the smallest angle.
+    """
+    a = np.sort(np.mod(np.asarray(angles, dtype=np.float64).ravel(), TWO_PI))
+    n = len(a)
+    if n == 0:
+        return 0.0, TWO_PI
+    m = math.ceil(fraction * n) - 1  # most angles a window may hold
+    if m + 1 >= n:  # the window may hold all but one angle: start just after it, all the way round
+        m = n - 1
+    idx = np.arange(n)
+    end = idx + m + 1
+    width = a[end % n] - a + TWO_PI * (end >= n)
+    best = int(np.argmax(width))
+    return float(a[best]), float(width[best])
+
+
+def viewing_range(angles: NDArray[np.float64], fraction: float = 0.1) -> tuple[float, float]:
+    """The middle third ``(lo, hi)`` (radians, lo in [0, 2π), hi = lo + width / 3) of
+    :func:`viewing_window`."""
+    start, width = viewing_window(angles, fraction)
+    lo = (start + width / 3.0) % TWO_PI
+    return lo, lo + width / 3.0
+
+
+def sector_polygon(
+    centre: NDArray[np.float64], lo: float, hi: float, r_min: float, r_max: float
+) -> NDArray[np.float64]:
+    """Polygon (V, 2), V in 6..8, counter-clockwise, approximating the annular sector of
+    directions [lo, hi] (radians, hi > lo, hi - lo <= 2π) and ranges [r_min, r_max] about
+    ``centre`` (2,). Vertices lie on the arcs: 4 on the outer and 2 on the inner arc for sectors
+    up to 60°, 5 and 3 beyond; with r_min = 0 the inner arc is the centre itself."""
+    span = hi - lo
+    if not 0 < span <= TWO_PI + 1e-12:
+        raise ValueError(f"sector needs 0 < hi - lo <= 2π, got {span}")
+    if not 0 <= r_min < r_max:
+        raise ValueError(f"sector needs 0 <= r_min < r_max, got {r_min}, {r_max}")
+    if span > TWO_PI - 1e-9:  # a full ring is not a simple polygon: keep a sliver open
+        hi = lo + TWO_PI - 1e-3
+    n_out, n_in = (4, 2) if span <= math.pi / 3 else (5, 3)
+    outer = np.linspace(lo, hi, n_out)
+    inner = np.linspace(hi, lo, n_in)
+    c = np.asarray(centre, dtype=np.float64)[:2]
+    ring = [c + r_max * np.stack([np.cos(outer), np.sin(outer)], axis=1)]
+    ring.append(
+        c[None] if r_min == 0 else c + r_min * np.stack([np.cos(inner), np.sin(inner)], axis=1)
+    )
+    return np.vstack(ring)

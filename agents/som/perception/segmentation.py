@@ -1,0 +1,186 @@
+"""Ground removal, voxel downsampling, Euclidean clustering and k-means parts ([S] §6.1).
+
+Input clouds are world-frame points (N, 3) in metres with z up. The ground is the dominant
+near-horizontal plane (RANSAC); objects are the connected components of the non-ground voxel
+centroids under a distance threshold (region growing on a k-d tree); each object is
+over-segmented into parts by k-means on its voxel centroids, so that dense near-sensor returns do
+not pull the parts towards the robot's path.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import connected_components
+from scipy.spatial import cKDTree
+
+from agents.som.perception.config import PerceptionConfig
+
+__all__ = [
+    "Segmentation",
+    "euclidean_clusters",
+    "fit_ground_plane",
+    "kmeans",
+    "segment",
+    "voxel_downsample",
+]
+
+
+def fit_ground_plane(
+    points: NDArray[np.float64], threshold: float, iterations: int, sample: int, seed: int
+) -> NDArray[np.float64]:
+    """RANSAC plane (a, b, c, d) with unit normal, c > 0, a x + b y + c z + d = 0: the
+    near-horizontal (normal within 30° of z) hypothesis with the most inliers within
+    ``threshold`` among ``sample`` random points, refined by least squares on its inliers."""
+    if len(points) < 3:
+        raise ValueError(f"ground fitting needs at least 3 points, got {len(points)}")
+    rng = np.random.default_rng(seed)
+    sub = points[rng.choice(len(points), size=min(sample, len(points)), replace=False)]
+    tri = sub[rng.integers(len(sub), size=(iterations, 3))]
+    normal = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+    norm = np.linalg.norm(normal, axis=1)
+    ok = norm > 1e-12
+    normal[ok] /= norm[ok, None]
+    normal *= np.where(normal[:, 2:] < 0, -1.0, 1.0)
+    ok &= normal[:, 2] > np.cos(np.radians(30))
+    if not ok.any():
+        raise ValueError("RANSAC found no near-horizontal ground plane")
+    d = -np.einsum("ij,ij->i", normal, tri[:, 0])
+    counts = (np.abs(sub @ normal[ok].T + d[ok]) < threshold).sum(axis=0)
+    best = np.flatnonzero(ok)[int(np.argmax(counts))]
+    inliers = sub[np.abs(sub @ normal[best] + d[best]) < threshold]
+    centre = inliers.mean(axis=0)
+    n = np.linalg.svd(inliers - centre, full_matrices=False)[2][-1]
+    n = n if n[2] > 0 else -n
+    return np.array([*n, -float(n @ centre)])
+
+
+def voxel_downsample(
+    points: NDArray[np.float64], voxel: float
+) -> tuple[NDArray[np.float64], NDArray[np.int64], NDArray[np.int64]]:
+    """Centroids (M, 3) of the occupied voxels of side ``voxel``, the raw-point count of each
+    (M,) and each raw point's voxel index (N,)."""
+    keys = np.floor(points / voxel).astype(np.int64)
+    keys -= keys.min(axis=0)
+    span = keys.max(axis=0) + 1
+    flat = (keys[:, 0] * span[1] + keys[:, 1]) * span[2] + keys[:, 2]
+    _, inverse, counts = np.unique(flat, return_inverse=True, return_counts=True)
+    centroids = np.stack(
+        [np.bincount(inverse, weights=points[:, k]) for k in range(3)], axis=1
+    ) / counts[:, None]
+    return centroids, counts, inverse
+
+
+def euclidean_clusters(points: NDArray[np.float64], tolerance: float) -> NDArray[np.int64]:
+    """Connected components of ``points`` (M, 3) joined when closer than ``tolerance`` (region
+    growing over a k-d tree): component index per point (M,), numbered from 0 in order of
+    first appearance."""
+    pairs = cKDTree(points).query_pairs(tolerance, output_type="ndarray")
+    n = len(points)
+    graph = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(n, n))
+    _, labels = connected_components(graph, directed=False)
+    _, first, relabel = np.unique(labels, return_index=True, return_inverse=True)
+    order = np.argsort(np.argsort(first))
+    return order[relabel].astype(np.int64)
+
+
+def kmeans(
+    points: NDArray[np.float64], k: int, seed: int, iterations: int = 100
+) -> NDArray[np.int64]:
+    """Seeded k-means (k-means++ start, Lloyd iterations to convergence): cluster per point (M,).
+    With at most ``k`` points each point is its own cluster."""
+    n = len(points)
+    if n <= k:
+        return np.arange(n, dtype=np.int64)
+    rng = np.random.default_rng(seed)
+    c = np.empty((k, 3))
+    c[0] = points[rng.integers(n)]
+    d2 = np.sum((points - c[0]) ** 2, axis=1)
+    for j in range(1, k):
+        total = d2.sum()
+        pick = rng.choice(n, p=d2 / total) if total > 0 else rng.integers(n)
+        c[j] = points[pick]
+        d2 = np.minimum(d2, np.sum((points - c[j]) ** 2, axis=1))
+    sq = np.sum(points**2, axis=1)
+    labels = np.full(n, -1, dtype=np.int64)
+    for _ in range(iterations):
+        dist = sq[:, None] - 2.0 * points @ c.T + np.sum(c**2, axis=1)[None]
+        new = np.argmin(dist, axis=1)
+        if np.array_equal(new, labels):
+            break
+        labels = new
+        size = np.bincount(labels, minlength=k)
+        for a in range(3):
+            c[:, a] = np.bincount(labels, weights=points[:, a], minlength=k) / np.maximum(size, 1)
+        for j in np.flatnonzero(size == 0):  # an emptied cluster restarts at the worst-fit point
+            c[j] = points[np.argmax(dist[np.arange(n), labels])]
+    return labels
+
+
+@dataclass(frozen=True)
+class Segmentation:
+    """Segmented cloud.
+
+    ``plane``: ground plane (a, b, c, d) (:func:`fit_ground_plane`); ``is_ground`` (N,) per raw
+    point; ``points`` (M, 3) voxel centroids of the non-ground points with raw ``counts`` (M,);
+    ``object_of`` (M,) object index or -1 (a dropped small cluster); ``part_of`` (M,) global part
+    index or -1; ``part_object`` (P,) the object of each part; ``raw_object`` (N,) each raw
+    point's object (-1 for ground and dropped points).
+    """
+
+    plane: NDArray[np.float64]
+    is_ground: NDArray[np.bool_]
+    points: NDArray[np.float64]
+    counts: NDArray[np.int64]
+    object_of: NDArray[np.int64]
+    part_of: NDArray[np.int64]
+    part_object: NDArray[np.int64]
+    raw_object: NDArray[np.int64]
+
+    @property
+    def n_objects(self) -> int:
+        return int(self.object_of.max()) + 1 if len(self.object_of) else 0
+
+    @property
+    def n_parts(self) -> int:
+        return len(self.part_object)
+
+
+def segment(points: NDArray[np.float64], config: PerceptionConfig) -> Segmentation:
+    """Ground removal, downsampling, clustering and part split of a world cloud (N, 3)."""
+    cfg = config
+    plane = fit_ground_plane(
+        points, cfg.ground_threshold, cfg.ransac_iterations, cfg.ransac_sample, cfg.seed
+    )
+    is_ground = points @ plane[:3] + plane[3] < cfg.ground_threshold
+    rest = np.flatnonzero(~is_ground)
+    raw_object = np.full(len(points), -1, dtype=np.int64)
+    if len(rest) == 0:
+        empty = np.zeros(0, dtype=np.int64)
+        return Segmentation(plane, is_ground, np.zeros((0, 3)), empty, empty, empty, empty, raw_object)
+    centroids, counts, inverse = voxel_downsample(points[rest], cfg.voxel)
+    # Cluster a coarser copy (voxels of a fifth of the tolerance), which bounds the number of
+    # neighbour pairs; the grouping moves by at most one coarse voxel diagonal (0.35 tolerance
+    # at most, in practice far less since centroids sit on the surface).
+    coarse, _, coarse_of = voxel_downsample(centroids, cfg.cluster_tolerance / 5)
+    cluster = euclidean_clusters(coarse, cfg.cluster_tolerance)[coarse_of]
+    sizes = np.bincount(cluster, weights=counts)
+    keep = np.flatnonzero(sizes >= cfg.min_object_points)
+    remap = np.full(len(sizes), -1, dtype=np.int64)
+    remap[keep] = np.arange(len(keep))
+    object_of = remap[cluster]
+    part_of = np.full(len(centroids), -1, dtype=np.int64)
+    part_object = []
+    for obj in range(len(keep)):
+        members = np.flatnonzero(object_of == obj)
+        labels = kmeans(centroids[members], cfg.n_parts, seed=cfg.seed + obj)
+        part_of[members] = len(part_object) + labels
+        part_object += [obj] * (int(labels.max()) + 1)
+    raw_object[rest] = object_of[inverse]
+    return Segmentation(
+        plane, is_ground, centroids, counts, object_of, part_of,
+        np.array(part_object, dtype=np.int64), raw_object,
+    )
