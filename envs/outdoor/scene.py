@@ -162,15 +162,16 @@ class OutdoorScene:
         return mesh, labels.astype(np.int64)
 
     def subset(self, n_objects: int, name: str | None = None) -> OutdoorScene:
-        """The scene with only its first ``n_objects`` objects (same survey path)."""
+        """The scene with only its first ``n_objects`` objects and their survey path."""
         if not 1 <= n_objects <= len(self.objects):
             raise ValueError(f"n_objects must be in 1..{len(self.objects)}, got {n_objects}")
+        objects = self.objects[:n_objects]
         return OutdoorScene(
             name or f"{self.name}_{n_objects}",
-            self.description,
+            f"first {n_objects} objects of {self.name}",
             self.size,
-            self.objects[:n_objects],
-            self.survey,
+            objects,
+            survey_path(objects, self.size),
         )
 
     def to_dict(self) -> dict[str, Any]:
