@@ -23,7 +23,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from agents.som import SOMConfig, SOMPlanner  # noqa: E402
-from agents.som.io import problem_from_dict, problem_to_dict, save_problem  # noqa: E402
+from agents.som.io import problem_from_dict, save_problem  # noqa: E402
 from agents.som.perception.plotting import draw_cloud, part_region_figure  # noqa: E402
 from agents.som.plotting import draw_plan  # noqa: E402
 from experiments.results import markdown_table, save_figure, write_text  # noqa: E402
@@ -34,6 +34,7 @@ from experiments.som_perception_common import (  # noqa: E402
     full_coverage_budget,
     lidar_config,
     perceive_scene,
+    problem_data,
 )
 
 NAME = "som_perception"
@@ -98,7 +99,7 @@ def main(argv: list[str] | None = None) -> list[Row]:
         budgets[sc.key] = budget
         problems[sc.key] = problem_for(budget)
         save_problem(problems[sc.key], opt.out / f"problem_{sc.key}.json")
-        data = problem_to_dict(problems[sc.key])
+        data = problem_data(problems[sc.key])
         tasks += [
             {
                 "key": f"{sc.key}_t{t}",

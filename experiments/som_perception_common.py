@@ -4,12 +4,14 @@ scenes observed by the lidar along their survey paths and perceived into SOM pro
 
 from __future__ import annotations
 
+import json
 from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 
 from agents.som import Problem, Robot, SOMConfig, SOMPlanner
+from agents.som.io import problem_to_dict
 from agents.som.perception import Perception, PerceptionConfig, perceive
 from envs.lidar import LidarConfig, SpinningLidar
 from envs.outdoor import OutdoorScene, load_outdoor_scene
@@ -119,3 +121,8 @@ def full_coverage_budget(
         mid = float(np.sqrt(low * high))
         low, high = (low, mid) if covers(mid) else (mid, high)
     return high
+
+
+def problem_data(problem: Problem) -> dict:
+    """The problem as JSON data (what a problem file holds), to ship inside a task."""
+    return json.loads(json.dumps(problem_to_dict(problem)))

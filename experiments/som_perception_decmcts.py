@@ -1,0 +1,126 @@
+"""[S] Fig. 11: SOM (continuous regions) vs Dec-MCTS on roadmaps of several sizes sampled in the
+viewpoint regions of the perceived high-clutter scene; 3 robots with fixed starts spread near the
+centre, free ends, a new roadmap and seed per trial.
+
+    python -m experiments.som_perception_decmcts [--quick] [--n-envs TRIALS] [--backend ray]
+
+Writes rows.csv, fig11.png (box plots of reward / total per roadmap size, SOM repeated for
+reference) and summary.md with one-sided paired t-tests (SOM > Dec-MCTS, paired by trial).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import time
+
+import numpy as np
+
+from agents.som import PathMode, Robot, SOMConfig, SOMPlanner
+from agents.som.decmcts import DecMCTS, DecMCTSConfig
+from agents.som.io import problem_from_dict, save_problem
+from agents.som.prm import build_roadmap
+from experiments.results import markdown_table, write_text
+from experiments.som_common import Row, RunOptions, Task, boxplot, paired_test, run_tasks
+from experiments.som_perception_common import perceive_scene, problem_data
+
+NAME = "som_perception_decmcts"
+STARTS = ((18.0, 20.0), (20.0, 22.0), (22.0, 20.0))
+BUDGET = 40.0  # s at speed 1 (m); about half of what covering every part takes (RESULTS.md)
+
+
+def run_task(task: Task) -> list[Row]:
+    prob = problem_from_dict(task["problem"])
+    if task["method"] == "som":
+        cfg = SOMConfig(sigma0=task["sigma0"], delta=task["delta"], seed=task["trial"])
+        res = SOMPlanner(cfg).plan(prob)
+        plan, wall = res.plan, res.wall_time
+    else:
+        t0 = time.perf_counter()
+        roadmap = build_roadmap(prob, task["prm"], seed=task["trial"])
+        cfg = dataclasses.replace(DecMCTSConfig(**task["mcts"]), seed=task["trial"])
+        plan = DecMCTS(prob, roadmap, cfg).solve()
+        wall = time.perf_counter() - t0
+    return [
+        {
+            "key": task["key"],
+            "trial": task["trial"],
+            "method": task["method"],
+            "prm": task["prm"],
+            "reward": plan.reward,
+            "total": prob.total_reward,
+            "ratio": plan.reward / prob.total_reward,
+            "wall_s": wall,
+        }
+    ]
+
+
+def main(argv: list[str] | None = None) -> list[Row]:
+    opt = RunOptions.parse(NAME, __doc__, argv, n_envs="number of trials (roadmaps)")
+    n_trials = opt.n_envs or (2 if opt.quick else 10)
+    sizes = (50, 200) if opt.quick else (50, 100, 200, 400, 800)
+    mcts = {"rounds": 10, "iterations": 60} if opt.quick else {"rounds": 60, "iterations": 200}
+    per = perceive_scene("high", opt.quick)
+    robots = tuple(Robot(1.0, BUDGET, PathMode.FIXED_START, start=s) for s in STARTS)
+    prob = per.perception.problem(robots, per.scene.bounds)
+    save_problem(prob, opt.out / "problem.json")
+    base = {
+        "sigma0": opt.sigma0,
+        "delta": opt.delta,
+        "mcts": mcts,
+        "problem": problem_data(prob),
+    }
+    tasks = [
+        {"key": f"som_t{t}", "method": "som", "prm": 0, "trial": t, **base} for t in range(n_trials)
+    ]
+    tasks += [
+        {"key": f"mcts_v{v}_t{t}", "method": "decmcts", "prm": v, "trial": t, **base}
+        for v in sizes
+        for t in range(n_trials)
+    ]
+    rows = run_tasks(opt.out / "rows.csv", tasks, run_task, opt.backend)
+
+    def ratios(method: str, prm: int | None = None) -> np.ndarray:
+        sel = [r for r in rows if r["method"] == method and (prm is None or int(r["prm"]) == prm)]
+        return np.array([float(r["ratio"]) for r in sorted(sel, key=lambda r: int(r["trial"]))])
+
+    som = ratios("som")
+    summary = []
+    for v in sizes:
+        mc = ratios("decmcts", v)
+        walls = [
+            float(r["wall_s"]) for r in rows if r["method"] == "decmcts" and int(r["prm"]) == v
+        ]
+        summary.append(
+            {
+                "prm_vertices": v,
+                "mean_som": float(som.mean()),
+                "mean_decmcts": float(mc.mean()),
+                "som_wins": int(np.sum(som > mc)),
+                "p_one_sided": paired_test(som, mc),
+                "mean_decmcts_wall_s": float(np.mean(walls)),
+            }
+        )
+    plot_rows = [dict(r, prm=v) for r in rows if r["method"] == "som" for v in sizes]
+    plot_rows += [r for r in rows if r["method"] == "decmcts"]
+    boxplot(
+        plot_rows,
+        "prm",
+        ("som", "decmcts"),
+        opt.out / "fig11.png",
+        "roadmap vertices (Dec-MCTS); SOM repeated for reference",
+    )
+    som_wall = np.mean([float(r["wall_s"]) for r in rows if r["method"] == "som"])
+    text = (
+        f"# SOM vs Dec-MCTS on the perceived high-clutter scene ([S] Fig. 11)\n\n"
+        f"{prob.n_nodes} parts, total reward {prob.total_reward:g}; 3 robots, fixed starts "
+        f"{STARTS}, free ends, budget {BUDGET:g} s at speed 1; {n_trials} trials, SOM "
+        f"{opt.settings} (mean wall time {som_wall:.2f} s), Dec-MCTS {mcts}. p = one-sided "
+        f"paired t-test for SOM > Dec-MCTS.\n\n![fig11](fig11.png)\n\n" + markdown_table(summary)
+    )
+    write_text(opt.out / "summary.md", text)
+    print(text)
+    return summary
+
+
+if __name__ == "__main__":
+    main()
