@@ -47,7 +47,11 @@ class LidarConfig:
     def __post_init__(self) -> None:
         checks = [
             ("beams", 1 <= self.beams <= 128, "in 1..128"),
-            ("elevation_min", -90 <= self.elevation_min < self.elevation_max, "in [-90, elevation_max)"),
+            (
+                "elevation_min",
+                -90 <= self.elevation_min < self.elevation_max,
+                "in [-90, elevation_max)",
+            ),
             ("elevation_max", self.elevation_max <= 90, "<= 90"),
             ("azimuth_step", 0 < self.azimuth_step <= 45, "in (0, 45]"),
             ("min_range", 0 <= self.min_range < self.max_range, "in [0, max_range)"),
@@ -57,7 +61,9 @@ class LidarConfig:
         ]
         for name, ok, allowed in checks:
             if not ok:
-                raise ValueError(f"LidarConfig.{name} must be {allowed}, got {getattr(self, name)!r}")
+                raise ValueError(
+                    f"LidarConfig.{name} must be {allowed}, got {getattr(self, name)!r}"
+                )
 
     @property
     def rays_per_scan(self) -> int:
@@ -69,7 +75,9 @@ class LidarConfig:
         elev = np.radians(np.linspace(self.elevation_min, self.elevation_max, self.beams))
         az = np.radians(np.arange(n_az) * 360.0 / n_az)
         e, a = np.meshgrid(elev, az, indexing="ij")
-        return np.stack([np.cos(e) * np.cos(a), np.cos(e) * np.sin(a), np.sin(e)], -1).reshape(-1, 3)
+        return np.stack([np.cos(e) * np.cos(a), np.cos(e) * np.sin(a), np.sin(e)], -1).reshape(
+            -1, 3
+        )
 
 
 class SpinningLidar:
@@ -87,7 +95,9 @@ class SpinningLidar:
         self.config = config or LidarConfig()
         labels = np.ascontiguousarray(face_labels, dtype=np.int64)
         if labels.shape != (len(mesh.faces),):
-            raise ValueError(f"face_labels must have shape ({len(mesh.faces)},), got {labels.shape}")
+            raise ValueError(
+                f"face_labels must have shape ({len(mesh.faces)},), got {labels.shape}"
+            )
         self._labels = labels
         self._mesh = EmbreeMesh(np.asarray(mesh.vertices), np.asarray(mesh.faces, dtype=np.int64))
         self._directions = self.config.directions()
@@ -118,9 +128,7 @@ class SpinningLidar:
         points = pos + dirs[keep] * r[:, None]
         return PointCloud(points, label[keep], np.full(len(r), scan_index))
 
-    def survey(
-        self, positions: ArrayLike, seed: int, progress: bool = False
-    ) -> PointCloud:
+    def survey(self, positions: ArrayLike, seed: int, progress: bool = False) -> PointCloud:
         """Scans from every ground position (M, 2) along a path, fused in the world frame; scan
         i draws its noise from ``(seed, i)``."""
         pts = np.asarray(positions, dtype=np.float64).reshape(-1, 2)

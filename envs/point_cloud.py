@@ -42,7 +42,9 @@ class PointCloud:
         for name in ("labels", "scans"):
             arr = np.ascontiguousarray(getattr(self, name), dtype=np.int64)
             if arr.shape != (len(pts),):
-                raise ValueError(f"PointCloud.{name} must have shape ({len(pts)},), got {arr.shape}")
+                raise ValueError(
+                    f"PointCloud.{name} must have shape ({len(pts)},), got {arr.shape}"
+                )
             object.__setattr__(self, name, arr)
         object.__setattr__(self, "points", pts)
 

@@ -27,7 +27,7 @@ from agents.som.io import problem_from_dict, save_problem  # noqa: E402
 from agents.som.perception.plotting import draw_cloud, part_region_figure  # noqa: E402
 from agents.som.plotting import draw_plan  # noqa: E402
 from experiments.results import markdown_table, save_figure, write_text  # noqa: E402
-from experiments.som_common import RunOptions, Row, Task, run_tasks  # noqa: E402
+from experiments.som_common import Row, RunOptions, Task, run_tasks  # noqa: E402
 from experiments.som_perception_common import (  # noqa: E402
     SCENARIOS,
     PerceivedScene,

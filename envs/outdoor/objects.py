@@ -59,8 +59,10 @@ def chair(rng: np.random.Generator) -> list[Part]:
 def bench(rng: np.random.Generator) -> list[Part]:
     """Park bench: 1.5-2 m seat at ~0.45 m on two end slabs, with a backrest."""
     length, depth, seat_h = rng.uniform(1.5, 2.0), rng.uniform(0.4, 0.5), 0.45
-    parts = [_box((0.06, depth, seat_h - 0.05), (sx * (length / 2 - 0.1), 0, (seat_h - 0.05) / 2))
-             for sx in (-1, 1)]
+    parts = [
+        _box((0.06, depth, seat_h - 0.05), (sx * (length / 2 - 0.1), 0, (seat_h - 0.05) / 2))
+        for sx in (-1, 1)
+    ]
     parts.append(_box((length, depth, 0.05), (0, 0, seat_h - 0.025)))
     parts.append(_box((length, 0.05, 0.4), (0, -depth / 2 + 0.025, seat_h + 0.25)))
     return parts

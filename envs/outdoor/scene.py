@@ -153,7 +153,9 @@ class OutdoorScene:
         if not self.objects:
             raise ValueError("the scene has no objects")
         prims = [p for o in self.objects for p in o.primitives]
-        owner_of = np.concatenate([np.full(len(o.primitives), i) for i, o in enumerate(self.objects)])
+        owner_of = np.concatenate(
+            [np.full(len(o.primitives), i) for i, o in enumerate(self.objects)]
+        )
         side = self.size + 2 * ground_margin
         centre = (self.size / 2, self.size / 2, -0.05)
         ground = Primitive("box", (side, side, 0.1), centre, (0.0, 0.0, 0.0), "ground")
@@ -201,7 +203,9 @@ class OutdoorScene:
         entries = data.get("objects")
         if not isinstance(entries, list) or not entries:
             raise ValueError("scene.objects must be a non-empty list")
-        objects = tuple(OutdoorObject.from_dict(e, f"scene.objects[{i}]") for i, e in enumerate(entries))
+        objects = tuple(
+            OutdoorObject.from_dict(e, f"scene.objects[{i}]") for i, e in enumerate(entries)
+        )
         names = [o.name for o in objects]
         if len(set(names)) != len(names):
             raise ValueError(f"scene.objects: object names must be unique, got {names}")
@@ -248,9 +252,18 @@ def generate_scene(
         for _ in range(10_000):
             x, y = rng.uniform(margin, size - margin, size=2)
             yaw = float(rng.uniform(-np.pi, np.pi))
-            obj = OutdoorObject(f"{kind}_{k}", kind, (float(x), float(y)), yaw, place(parts, x, y, yaw, f"{kind}_{k}"))
+            obj = OutdoorObject(
+                f"{kind}_{k}",
+                kind,
+                (float(x), float(y)),
+                yaw,
+                place(parts, x, y, yaw, f"{kind}_{k}"),
+            )
             r = obj.radius
-            if all(np.hypot(x - o.position[0], y - o.position[1]) >= r + o.radius + gap for o in objects):
+            if all(
+                np.hypot(x - o.position[0], y - o.position[1]) >= r + o.radius + gap
+                for o in objects
+            ):
                 objects.append(obj)
                 break
         else:
@@ -275,7 +288,10 @@ def survey_path(
     pts = []
     for i, y in enumerate(ys):
         for x in xs if i % 2 == 0 else xs[::-1]:
-            if all(np.hypot(x - o.position[0], y - o.position[1]) > o.radius + clearance for o in objects):
+            if all(
+                np.hypot(x - o.position[0], y - o.position[1]) > o.radius + clearance
+                for o in objects
+            ):
                 pts.append((x, y))
     return np.array(pts, dtype=np.float64)
 

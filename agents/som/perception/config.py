@@ -32,7 +32,7 @@ class PerceptionConfig:
 
     ground_threshold: float = 0.06
     ransac_iterations: int = 100
-    ransac_sample: int = 20_000
+    ransac_sample: int = 5000
     voxel: float = 0.05
     cluster_tolerance: float = 0.5
     min_object_points: int = 100
@@ -41,9 +41,9 @@ class PerceptionConfig:
     occluded_fraction: float = 0.1
     range_min: float = 1.0
     range_max: float = 4.0
-    max_part_points: int = 100
-    max_other_points: int = 400
-    esf_samples: int = 4000
+    max_part_points: int = 64
+    max_other_points: int = 256
+    esf_samples: int = 2000
     esf_bins: int = 32
     esf_max_distance: float = 3.0
     esf_voxel: float = 0.1
@@ -53,21 +53,34 @@ class PerceptionConfig:
 
     def __post_init__(self) -> None:
         positive = (
-            "ground_threshold", "voxel", "cluster_tolerance", "esf_max_distance", "esf_voxel",
-            "reward_per_object", "range_max",
+            "ground_threshold",
+            "voxel",
+            "cluster_tolerance",
+            "esf_max_distance",
+            "esf_voxel",
+            "reward_per_object",
+            "range_max",
         )
         for name in positive:
             value = getattr(self, name)
             if not (math.isfinite(value) and value > 0):
                 raise ValueError(f"PerceptionConfig.{name} must be finite and > 0, got {value!r}")
         counts = {
-            "ransac_iterations": 1, "ransac_sample": 3, "min_object_points": 1, "n_parts": 1,
-            "max_part_points": 1, "max_other_points": 1, "esf_samples": 1, "esf_bins": 2,
+            "ransac_iterations": 1,
+            "ransac_sample": 3,
+            "min_object_points": 1,
+            "n_parts": 1,
+            "max_part_points": 1,
+            "max_other_points": 1,
+            "esf_samples": 1,
+            "esf_bins": 2,
         }
         for name, low in counts.items():
             value = getattr(self, name)
             if not isinstance(value, int) or value < low:
-                raise ValueError(f"PerceptionConfig.{name} must be an integer >= {low}, got {value!r}")
+                raise ValueError(
+                    f"PerceptionConfig.{name} must be an integer >= {low}, got {value!r}"
+                )
         checks = [
             ("vertical_limit", 0 < self.vertical_limit <= math.pi / 2, "in (0, pi/2]"),
             ("occluded_fraction", 0 < self.occluded_fraction <= 1, "in (0, 1]"),
@@ -80,4 +93,6 @@ class PerceptionConfig:
         ]
         for name, ok, allowed in checks:
             if not ok:
-                raise ValueError(f"PerceptionConfig.{name} must be {allowed}, got {getattr(self, name)!r}")
+                raise ValueError(
+                    f"PerceptionConfig.{name} must be {allowed}, got {getattr(self, name)!r}"
+                )

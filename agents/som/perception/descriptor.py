@@ -12,7 +12,7 @@ histograms of ``bins`` bins concatenated, (10 bins,), each shape function normal
 Unlike ESF, distances are binned in metres up to ``max_distance`` (larger ones fall in the last
 bin) rather than scaled to the cloud, because object parts of very different sizes should look
 different. The grid lives in a frame fixed by the cloud itself (centroid, principal horizontal
-axes with signs set by the third moments), and the triples are indices drawn from ``seed``, so
+axis, its direction set by the third moment), and the triples are indices drawn from ``seed``, so
 the descriptor does not change when the cloud is translated or turned about the vertical.
 """
 
@@ -30,24 +30,23 @@ N_HISTOGRAMS = 10
 
 
 def canonical_frame(points: NDArray[np.float64]) -> NDArray[np.float64]:
-    """``points`` (n, 3) moved to their centroid and turned about z so the principal horizontal
-    axis is x; each horizontal axis is flipped so the cloud's third moment along it is >= 0."""
+    """``points`` (n, 3) moved to their centroid and turned about z so that the principal
+    horizontal axis is x, pointing the way the cloud's third moment along it is >= 0."""
     p = np.asarray(points, dtype=np.float64) - np.mean(points, axis=0)
-    if len(p) < 2:
-        return p
-    cov = np.cov(p[:, :2].T)
-    _, vecs = np.linalg.eigh(cov)
-    axes = vecs[:, ::-1]  # major axis first
-    xy = p[:, :2] @ axes
-    skew = np.sum(xy**3, axis=0)
-    xy *= np.where(skew < 0, -1.0, 1.0)
-    if np.linalg.det(axes * np.where(skew < 0, -1.0, 1.0)) < 0:
-        xy[:, 1] *= -1.0  # keep it a rotation (no mirror), so shapes keep their handedness
-    return np.column_stack([xy, p[:, 2]])
+    x, y = p[:, 0], p[:, 1]
+    sxx, syy, sxy = float(x @ x), float(y @ y), float(x @ y)
+    theta = 0.5 * np.arctan2(2.0 * sxy, sxx - syy)  # major axis of the 2 x 2 scatter matrix
+    c, s = np.cos(theta), np.sin(theta)
+    u, v = c * x + s * y, -s * x + c * y
+    if float(np.sum(u**3)) < 0:  # turn half a turn (a rotation, never a mirror)
+        u, v = -u, -v
+    return np.column_stack([u, v, p[:, 2]])
 
 
 @njit(cache=True, nogil=True)
-def _line_occupancy(grid: NDArray, origin: NDArray, voxel: float, pts: NDArray, i: int, j: int) -> float:
+def _line_occupancy(
+    grid: NDArray, origin: NDArray, voxel: float, pts: NDArray, i: int, j: int
+) -> float:
     """Occupied fraction of the grid cells sampled along the segment from point i to point j."""
     ax, ay, az = pts[i, 0] - origin[0], pts[i, 1] - origin[1], pts[i, 2] - origin[2]
     dx, dy, dz = pts[j, 0] - pts[i, 0], pts[j, 1] - pts[i, 1], pts[j, 2] - pts[i, 2]
@@ -81,8 +80,13 @@ def _bin(value: float, top: float, bins: int) -> int:
 
 @njit(cache=True, nogil=True)
 def _esf(
-    pts: NDArray, triples: NDArray, grid: NDArray, origin: NDArray, voxel: float,
-    max_distance: float, bins: int,
+    pts: NDArray,
+    triples: NDArray,
+    grid: NDArray,
+    origin: NDArray,
+    voxel: float,
+    max_distance: float,
+    bins: int,
 ) -> NDArray:
     h = np.zeros((N_HISTOGRAMS, bins))
     max_area = math.sqrt(math.sqrt(3.0) / 4.0) * max_distance  # equilateral triangle of max side
@@ -115,7 +119,7 @@ def _esf(
 
 def esf_descriptor(
     points: NDArray[np.float64],
-    samples: int = 4000,
+    samples: int = 2000,
     bins: int = 32,
     max_distance: float = 3.0,
     voxel: float = 0.1,

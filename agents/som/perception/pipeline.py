@@ -17,6 +17,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import NDArray
+from threadpoolctl import threadpool_limits
 
 from agents.som.perception.config import PerceptionConfig
 from agents.som.perception.descriptor import esf_descriptor
@@ -107,16 +108,24 @@ def part_view(
 def perceive(points: NDArray[np.float64], config: PerceptionConfig | None = None) -> Perception:
     """Segment a world cloud (N, 3) and build every part's region, descriptor and reward.
 
-    Warns (``RuntimeWarning``) when no object is found.
+    Warns (``RuntimeWarning``) when no object is found. BLAS runs single-threaded inside:
+    its matrices here are small, and on a busy machine multi-threaded OpenBLAS was measured
+    10-100x slower on them (a 90 x 320 SVD: 3 ms on one thread, 70-370 ms on two).
     """
-    cfg = config or PerceptionConfig()
+    with threadpool_limits(limits=1, user_api="blas"):
+        return _perceive(np.asarray(points, dtype=np.float64), config or PerceptionConfig())
+
+
+def _perceive(points: NDArray[np.float64], cfg: PerceptionConfig) -> Perception:
     t0 = time.perf_counter()
-    seg = segment(np.asarray(points, dtype=np.float64), cfg)
+    seg = segment(points, cfg)
     t1 = time.perf_counter()
     if seg.n_parts == 0:
-        warnings.warn("perception found no objects in the cloud", RuntimeWarning, stacklevel=2)
+        warnings.warn("perception found no objects in the cloud", RuntimeWarning, stacklevel=3)
     members = [np.flatnonzero(seg.part_of == p) for p in range(seg.n_parts)]
-    obj_pts = [seg.points[seg.object_of == o] for o in range(seg.n_objects)]
+    in_object = [np.flatnonzero(seg.object_of == o) for o in range(seg.n_objects)]
+    obj_pts = [seg.points[i] for i in in_object]
+    obj_part = [seg.part_of[i] for i in in_object]
     views: list = [None] * seg.n_parts
     descriptors = np.zeros((seg.n_parts, 10 * cfg.esf_bins))
 
@@ -124,13 +133,17 @@ def perceive(points: NDArray[np.float64], config: PerceptionConfig | None = None
         for p in range(lo, hi):
             obj = int(seg.part_object[p])
             pts = seg.points[members[p]]
-            others = seg.points[(seg.object_of == obj) & (seg.part_of != p)]
+            others = obj_pts[obj][obj_part[obj] != p]
             outward = pts.mean(axis=0)[:2] - obj_pts[obj].mean(axis=0)[:2]
             views[p] = part_view(pts, others, outward, cfg, seed=cfg.seed + p)
             # A part of 1-2 voxels still gets a descriptor (of its repeated points).
             descriptors[p] = esf_descriptor(
                 np.resize(pts, (max(3, len(pts)), 3)),
-                cfg.esf_samples, cfg.esf_bins, cfg.esf_max_distance, cfg.esf_voxel, cfg.seed,
+                cfg.esf_samples,
+                cfg.esf_bins,
+                cfg.esf_max_distance,
+                cfg.esf_voxel,
+                cfg.seed,
             )
 
     run_chunks(work, chunk_bounds(seg.n_parts, available_cores(), 1))

@@ -81,5 +81,3 @@ def part_region_figure(perception: Perception, part: int, n_vectors: int = 150) 
     right.autoscale_view()
     fig.tight_layout()
     return fig
-
-

@@ -12,9 +12,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 from numpy.typing import NDArray
-from scipy.sparse import coo_matrix
-from scipy.sparse.csgraph import connected_components
 from scipy.spatial import cKDTree
 
 from agents.som.perception.config import PerceptionConfig
@@ -38,7 +37,8 @@ def fit_ground_plane(
     if len(points) < 3:
         raise ValueError(f"ground fitting needs at least 3 points, got {len(points)}")
     rng = np.random.default_rng(seed)
-    sub = points[rng.choice(len(points), size=min(sample, len(points)), replace=False)]
+    # Drawn with replacement: a permutation of a million-point cloud costs more than the fit.
+    sub = points[rng.integers(len(points), size=min(sample, len(points)))]
     tri = sub[rng.integers(len(sub), size=(iterations, 3))]
     normal = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
     norm = np.linalg.norm(normal, axis=1)
@@ -68,10 +68,39 @@ def voxel_downsample(
     span = keys.max(axis=0) + 1
     flat = (keys[:, 0] * span[1] + keys[:, 1]) * span[2] + keys[:, 2]
     _, inverse, counts = np.unique(flat, return_inverse=True, return_counts=True)
-    centroids = np.stack(
-        [np.bincount(inverse, weights=points[:, k]) for k in range(3)], axis=1
-    ) / counts[:, None]
+    centroids = (
+        np.stack([np.bincount(inverse, weights=points[:, k]) for k in range(3)], axis=1)
+        / counts[:, None]
+    )
     return centroids, counts, inverse
+
+
+@njit(cache=True, nogil=True)
+def _components(n: int, pairs: NDArray) -> NDArray:
+    """Connected components of n vertices joined by ``pairs`` (E, 2) (union-find), numbered
+    from 0 in order of each component's first vertex."""
+    parent = np.arange(n)
+    for e in range(len(pairs)):
+        a, b = pairs[e, 0], pairs[e, 1]
+        while parent[a] != a:
+            parent[a] = parent[parent[a]]
+            a = parent[a]
+        while parent[b] != b:
+            parent[b] = parent[parent[b]]
+            b = parent[b]
+        if a != b:
+            parent[max(a, b)] = min(a, b)
+    label = np.full(n, -1, dtype=np.int64)
+    count = 0
+    for i in range(n):
+        root = i
+        while parent[root] != root:
+            root = parent[root]
+        if label[root] < 0:
+            label[root] = count
+            count += 1
+        label[i] = label[root]
+    return label
 
 
 def euclidean_clusters(points: NDArray[np.float64], tolerance: float) -> NDArray[np.int64]:
@@ -79,18 +108,52 @@ def euclidean_clusters(points: NDArray[np.float64], tolerance: float) -> NDArray
     growing over a k-d tree): component index per point (M,), numbered from 0 in order of
     first appearance."""
     pairs = cKDTree(points).query_pairs(tolerance, output_type="ndarray")
-    n = len(points)
-    graph = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(n, n))
-    _, labels = connected_components(graph, directed=False)
-    _, first, relabel = np.unique(labels, return_index=True, return_inverse=True)
-    order = np.argsort(np.argsort(first))
-    return order[relabel].astype(np.int64)
+    return _components(len(points), pairs.astype(np.int64).reshape(-1, 2))
+
+
+@njit(cache=True, nogil=True)
+def _lloyd(points: NDArray, centres: NDArray, iterations: int) -> NDArray:
+    """Lloyd iterations from ``centres`` (k, 3) (updated in place) until no label changes."""
+    n, k = len(points), len(centres)
+    labels = np.full(n, -1, dtype=np.int64)
+    for _ in range(iterations):
+        changed = False
+        worst, worst_d = 0, -1.0
+        for i in range(n):
+            best, best_d = 0, np.inf
+            for j in range(k):
+                d = 0.0
+                for a in range(3):
+                    d += (points[i, a] - centres[j, a]) ** 2
+                if d < best_d:
+                    best, best_d = j, d
+            if best != labels[i]:
+                labels[i] = best
+                changed = True
+            if best_d > worst_d:
+                worst, worst_d = i, best_d
+        if not changed:
+            break
+        sums = np.zeros((k, 3))
+        size = np.zeros(k)
+        for i in range(n):
+            size[labels[i]] += 1.0
+            for a in range(3):
+                sums[labels[i], a] += points[i, a]
+        for j in range(k):
+            if size[j] > 0:
+                for a in range(3):
+                    centres[j, a] = sums[j, a] / size[j]
+            else:  # an emptied cluster restarts at the worst-fit point
+                for a in range(3):
+                    centres[j, a] = points[worst, a]
+    return labels
 
 
 def kmeans(
     points: NDArray[np.float64], k: int, seed: int, iterations: int = 100
 ) -> NDArray[np.int64]:
-    """Seeded k-means (k-means++ start, Lloyd iterations to convergence): cluster per point (M,).
+    """Seeded k-means (greedy k-means++ start, Lloyd iterations to convergence): cluster per point (M,).
     With at most ``k`` points each point is its own cluster."""
     n = len(points)
     if n <= k:
@@ -99,25 +162,14 @@ def kmeans(
     c = np.empty((k, 3))
     c[0] = points[rng.integers(n)]
     d2 = np.sum((points - c[0]) ** 2, axis=1)
+    tries = 2 + int(np.log(k))  # greedy k-means++: the best of a few D^2-weighted draws
     for j in range(1, k):
         total = d2.sum()
-        pick = rng.choice(n, p=d2 / total) if total > 0 else rng.integers(n)
-        c[j] = points[pick]
-        d2 = np.minimum(d2, np.sum((points - c[j]) ** 2, axis=1))
-    sq = np.sum(points**2, axis=1)
-    labels = np.full(n, -1, dtype=np.int64)
-    for _ in range(iterations):
-        dist = sq[:, None] - 2.0 * points @ c.T + np.sum(c**2, axis=1)[None]
-        new = np.argmin(dist, axis=1)
-        if np.array_equal(new, labels):
-            break
-        labels = new
-        size = np.bincount(labels, minlength=k)
-        for a in range(3):
-            c[:, a] = np.bincount(labels, weights=points[:, a], minlength=k) / np.maximum(size, 1)
-        for j in np.flatnonzero(size == 0):  # an emptied cluster restarts at the worst-fit point
-            c[j] = points[np.argmax(dist[np.arange(n), labels])]
-    return labels
+        picks = rng.choice(n, size=tries, p=d2 / total) if total > 0 else rng.integers(n, size=1)
+        options = np.minimum(d2[None], ((points[None] - points[picks][:, None]) ** 2).sum(axis=2))
+        best = int(np.argmin(options.sum(axis=1)))
+        c[j], d2 = points[picks[best]], options[best]
+    return _lloyd(np.ascontiguousarray(points, dtype=np.float64), c, iterations)
 
 
 @dataclass(frozen=True)
@@ -160,7 +212,9 @@ def segment(points: NDArray[np.float64], config: PerceptionConfig) -> Segmentati
     raw_object = np.full(len(points), -1, dtype=np.int64)
     if len(rest) == 0:
         empty = np.zeros(0, dtype=np.int64)
-        return Segmentation(plane, is_ground, np.zeros((0, 3)), empty, empty, empty, empty, raw_object)
+        return Segmentation(
+            plane, is_ground, np.zeros((0, 3)), empty, empty, empty, empty, raw_object
+        )
     centroids, counts, inverse = voxel_downsample(points[rest], cfg.voxel)
     # Cluster a coarser copy (voxels of a fifth of the tolerance), which bounds the number of
     # neighbour pairs; the grouping moves by at most one coarse voxel diagonal (0.35 tolerance
@@ -181,6 +235,12 @@ def segment(points: NDArray[np.float64], config: PerceptionConfig) -> Segmentati
         part_object += [obj] * (int(labels.max()) + 1)
     raw_object[rest] = object_of[inverse]
     return Segmentation(
-        plane, is_ground, centroids, counts, object_of, part_of,
-        np.array(part_object, dtype=np.int64), raw_object,
+        plane,
+        is_ground,
+        centroids,
+        counts,
+        object_of,
+        part_of,
+        np.array(part_object, dtype=np.int64),
+        raw_object,
     )
