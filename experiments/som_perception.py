@@ -66,9 +66,13 @@ def _example_part(per: PerceivedScene) -> int:
     for k, part in enumerate(per.perception.parts):
         centre = part.centroid[:2]
         for obj in per.scene.objects:
-            if obj.kind == "table" and np.hypot(*(centre - obj.position)) < obj.radius:
-                if np.sum(seg.object_of == part.object) > len(part.points):
-                    return k
+            near = np.hypot(*(centre - obj.position)) < obj.radius
+            if (
+                obj.kind == "table"
+                and near
+                and np.sum(seg.object_of == part.object) > len(part.points)
+            ):
+                return k
     return 0
 
 

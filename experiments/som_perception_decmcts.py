@@ -25,7 +25,7 @@ from experiments.som_perception_common import perceive_scene, problem_data
 
 NAME = "som_perception_decmcts"
 STARTS = ((18.0, 20.0), (20.0, 22.0), (22.0, 20.0))
-BUDGET = 40.0  # s at speed 1 (m); about half of what covering every part takes (RESULTS.md)
+BUDGET = 40.0  # s at speed 1 (m); SOM then observes about 90 % of the reward (RESULTS.md)
 
 
 def run_task(task: Task) -> list[Row]:
@@ -58,7 +58,7 @@ def main(argv: list[str] | None = None) -> list[Row]:
     opt = RunOptions.parse(NAME, __doc__, argv, n_envs="number of trials (roadmaps)")
     n_trials = opt.n_envs or (2 if opt.quick else 10)
     sizes = (50, 200) if opt.quick else (50, 100, 200, 400, 800)
-    mcts = {"rounds": 10, "iterations": 60} if opt.quick else {"rounds": 60, "iterations": 200}
+    mcts = {"rounds": 10, "iterations": 60} if opt.quick else {"rounds": 30, "iterations": 100}
     per = perceive_scene("high", opt.quick)
     robots = tuple(Robot(1.0, BUDGET, PathMode.FIXED_START, start=s) for s in STARTS)
     prob = per.perception.problem(robots, per.scene.bounds)

@@ -84,7 +84,7 @@ def tree(rng: np.random.Generator) -> list[Part]:
     return [
         _cyl(trunk_r, trunk_h, (0, 0, trunk_h / 2)),
         _cyl(crown_r, crown_h, (0, 0, trunk_h + crown_h / 2)),
-        _cyl(0.6 * crown_r, 0.6 * crown_h, (0, 0, trunk_h + 1.3 * crown_h)),
+        _cyl(0.75 * crown_r, 0.6 * crown_h, (0, 0, trunk_h + 1.3 * crown_h)),
     ]
 
 

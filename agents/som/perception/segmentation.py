@@ -153,8 +153,8 @@ def _lloyd(points: NDArray, centres: NDArray, iterations: int) -> NDArray:
 def kmeans(
     points: NDArray[np.float64], k: int, seed: int, iterations: int = 100
 ) -> NDArray[np.int64]:
-    """Seeded k-means (greedy k-means++ start, Lloyd iterations to convergence): cluster per point (M,).
-    With at most ``k`` points each point is its own cluster."""
+    """Seeded k-means (greedy k-means++ start, Lloyd iterations to convergence): the cluster
+    of each point (M,). With at most ``k`` points each point is its own cluster."""
     n = len(points)
     if n <= k:
         return np.arange(n, dtype=np.int64)
