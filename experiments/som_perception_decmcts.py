@@ -10,48 +10,18 @@ reference) and summary.md with one-sided paired t-tests (SOM > Dec-MCTS, paired 
 
 from __future__ import annotations
 
-import dataclasses
-import time
-
 import numpy as np
 
-from agents.som import PathMode, Robot, SOMConfig, SOMPlanner
-from agents.som.decmcts import DecMCTS, DecMCTSConfig
-from agents.som.io import problem_from_dict, save_problem
-from agents.som.prm import build_roadmap
+from agents.som import PathMode, Robot
+from agents.som.io import save_problem
 from experiments.results import markdown_table, write_text
-from experiments.som_common import Row, RunOptions, Task, boxplot, paired_test, run_tasks
+from experiments.som_common import Row, RunOptions, run_tasks
 from experiments.som_perception_common import perceive_scene, problem_data
+from experiments.som_vs_decmcts import run_task, summarise
 
 NAME = "som_perception_decmcts"
 STARTS = ((18.0, 20.0), (20.0, 22.0), (22.0, 20.0))
 BUDGET = 40.0  # s at speed 1 (m); SOM then observes about 90 % of the reward (RESULTS.md)
-
-
-def run_task(task: Task) -> list[Row]:
-    prob = problem_from_dict(task["problem"])
-    if task["method"] == "som":
-        cfg = SOMConfig(sigma0=task["sigma0"], delta=task["delta"], seed=task["trial"])
-        res = SOMPlanner(cfg).plan(prob)
-        plan, wall = res.plan, res.wall_time
-    else:
-        t0 = time.perf_counter()
-        roadmap = build_roadmap(prob, task["prm"], seed=task["trial"])
-        cfg = dataclasses.replace(DecMCTSConfig(**task["mcts"]), seed=task["trial"])
-        plan = DecMCTS(prob, roadmap, cfg).solve()
-        wall = time.perf_counter() - t0
-    return [
-        {
-            "key": task["key"],
-            "trial": task["trial"],
-            "method": task["method"],
-            "prm": task["prm"],
-            "reward": plan.reward,
-            "total": prob.total_reward,
-            "ratio": plan.reward / prob.total_reward,
-            "wall_s": wall,
-        }
-    ]
 
 
 def main(argv: list[str] | None = None) -> list[Row]:
@@ -79,36 +49,7 @@ def main(argv: list[str] | None = None) -> list[Row]:
     ]
     rows = run_tasks(opt.out / "rows.csv", tasks, run_task, opt.backend)
 
-    def ratios(method: str, prm: int | None = None) -> np.ndarray:
-        sel = [r for r in rows if r["method"] == method and (prm is None or int(r["prm"]) == prm)]
-        return np.array([float(r["ratio"]) for r in sorted(sel, key=lambda r: int(r["trial"]))])
-
-    som = ratios("som")
-    summary = []
-    for v in sizes:
-        mc = ratios("decmcts", v)
-        walls = [
-            float(r["wall_s"]) for r in rows if r["method"] == "decmcts" and int(r["prm"]) == v
-        ]
-        summary.append(
-            {
-                "prm_vertices": v,
-                "mean_som": float(som.mean()),
-                "mean_decmcts": float(mc.mean()),
-                "som_wins": int(np.sum(som > mc)),
-                "p_one_sided": paired_test(som, mc),
-                "mean_decmcts_wall_s": float(np.mean(walls)),
-            }
-        )
-    plot_rows = [dict(r, prm=v) for r in rows if r["method"] == "som" for v in sizes]
-    plot_rows += [r for r in rows if r["method"] == "decmcts"]
-    boxplot(
-        plot_rows,
-        "prm",
-        ("som", "decmcts"),
-        opt.out / "fig11.png",
-        "roadmap vertices (Dec-MCTS); SOM repeated for reference",
-    )
+    summary = summarise(rows, sizes, opt.out / "fig11.png")
     som_wall = np.mean([float(r["wall_s"]) for r in rows if r["method"] == "som"])
     text = (
         f"# SOM vs Dec-MCTS on the perceived high-clutter scene ([S] Fig. 11)\n\n"

@@ -9,11 +9,13 @@ from __future__ import annotations
 
 import dataclasses
 import time
+from pathlib import Path
 
 import numpy as np
 
 from agents.som.decmcts import DecMCTS, DecMCTSConfig
 from agents.som.generator import random_environment
+from agents.som.io import problem_from_dict
 from agents.som.planner import SOMConfig, SOMPlanner
 from agents.som.prm import build_roadmap
 from agents.som.problem import PathMode, Problem, Robot
@@ -38,7 +40,8 @@ def problem() -> Problem:
 
 
 def run_task(task: Task) -> list[Row]:
-    prob = problem()
+    """One trial; the task's ``problem`` (problem-file data) if it has one, else :func:`problem`."""
+    prob = problem_from_dict(task["problem"]) if "problem" in task else problem()
     total = prob.total_reward
     if task["method"] == "som":
         cfg = SOMConfig(sigma0=task["sigma0"], delta=task["delta"], seed=task["trial"])
@@ -64,6 +67,43 @@ def run_task(task: Task) -> list[Row]:
     ]
 
 
+def summarise(rows: list[Row], sizes: tuple[int, ...], png: Path) -> list[Row]:
+    """Per roadmap size: mean reward ratios, SOM wins and the one-sided paired t-test (paired
+    by trial), and the box plot of both methods (SOM repeated for reference) written to ``png``."""
+
+    def ratios(method: str, prm: int | None = None) -> np.ndarray:
+        sel = [r for r in rows if r["method"] == method and (prm is None or int(r["prm"]) == prm)]
+        return np.array([float(r["ratio"]) for r in sorted(sel, key=lambda r: int(r["trial"]))])
+
+    som = ratios("som")
+    summary = []
+    for v in sizes:
+        mc = ratios("decmcts", v)
+        walls = [
+            float(r["wall_s"]) for r in rows if r["method"] == "decmcts" and int(r["prm"]) == v
+        ]
+        summary.append(
+            {
+                "prm_vertices": v,
+                "mean_som": float(som.mean()),
+                "mean_decmcts": float(mc.mean()),
+                "som_wins": int(np.sum(som > mc)),
+                "p_one_sided": paired_test(som, mc),
+                "mean_decmcts_wall_s": float(np.mean(walls)),
+            }
+        )
+    plot_rows = [dict(r, prm=v) for r in rows if r["method"] == "som" for v in sizes]
+    plot_rows += [r for r in rows if r["method"] == "decmcts"]
+    boxplot(
+        plot_rows,
+        "prm",
+        ("som", "decmcts"),
+        png,
+        "roadmap vertices (Dec-MCTS); SOM repeated for reference",
+    )
+    return summary
+
+
 def main(argv: list[str] | None = None) -> list[Row]:
     opt = RunOptions.parse(NAME, __doc__, argv, n_envs="number of trials (roadmaps)")
     n_trials = opt.n_envs or (3 if opt.quick else 10)
@@ -79,52 +119,7 @@ def main(argv: list[str] | None = None) -> list[Row]:
         for t in range(n_trials)
     ]
     rows = run_tasks(opt.out / "rows.csv", tasks, run_task, opt.backend)
-    som = np.array(
-        [
-            float(r["ratio"])
-            for r in sorted(
-                (r for r in rows if r["method"] == "som"), key=lambda r: int(r["trial"])
-            )
-        ]
-    )
-    summary = []
-    for v in sizes:
-        mc = np.array(
-            [
-                float(r["ratio"])
-                for r in sorted(
-                    (r for r in rows if r["method"] == "decmcts" and int(r["prm"]) == v),
-                    key=lambda r: int(r["trial"]),
-                )
-            ]
-        )
-        summary.append(
-            {
-                "prm_vertices": v,
-                "mean_som": float(som.mean()),
-                "mean_decmcts": float(mc.mean()),
-                "som_wins": int(np.sum(som > mc)),
-                "p_one_sided": paired_test(som, mc),
-                "mean_decmcts_wall_s": float(
-                    np.mean(
-                        [
-                            float(r["wall_s"])
-                            for r in rows
-                            if r["method"] == "decmcts" and int(r["prm"]) == v
-                        ]
-                    )
-                ),
-            }
-        )
-    plot_rows = [dict(r, prm=v) for r in rows if r["method"] == "som" for v in sizes]
-    plot_rows += [r for r in rows if r["method"] == "decmcts"]
-    boxplot(
-        plot_rows,
-        "prm",
-        ("som", "decmcts"),
-        opt.out / "som_vs_decmcts.png",
-        "roadmap vertices (Dec-MCTS); SOM repeated for reference",
-    )
+    summary = summarise(rows, sizes, opt.out / "som_vs_decmcts.png")
     som_wall = np.mean([float(r["wall_s"]) for r in rows if r["method"] == "som"])
     text = (
         f"# SOM vs Dec-MCTS ([S] Fig. 11)\n\nEnvironment seed {ENV_SEED}, 3 robots with fixed "
