@@ -17,7 +17,7 @@ from agents.som.io import save_problem
 from experiments.results import markdown_table, write_text
 from experiments.som_common import Row, RunOptions, run_tasks
 from experiments.som_perception_common import perceive_scene, problem_data
-from experiments.som_vs_decmcts import run_task, summarise
+from experiments.som_vs_decmcts import make_tasks, run_task, summarise
 
 NAME = "som_perception_decmcts"
 STARTS = ((18.0, 20.0), (20.0, 22.0), (22.0, 20.0))
@@ -39,14 +39,7 @@ def main(argv: list[str] | None = None) -> list[Row]:
         "mcts": mcts,
         "problem": problem_data(prob),
     }
-    tasks = [
-        {"key": f"som_t{t}", "method": "som", "prm": 0, "trial": t, **base} for t in range(n_trials)
-    ]
-    tasks += [
-        {"key": f"mcts_v{v}_t{t}", "method": "decmcts", "prm": v, "trial": t, **base}
-        for v in sizes
-        for t in range(n_trials)
-    ]
+    tasks = make_tasks(n_trials, sizes, base)
     rows = run_tasks(opt.out / "rows.csv", tasks, run_task, opt.backend)
 
     summary = summarise(rows, sizes, opt.out / "fig11.png")

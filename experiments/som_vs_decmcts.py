@@ -67,6 +67,18 @@ def run_task(task: Task) -> list[Row]:
     ]
 
 
+def make_tasks(n_trials: int, sizes: tuple[int, ...], base: Task) -> list[Task]:
+    """SOM trials and Dec-MCTS trials per roadmap size, each with the shared ``base`` fields."""
+    tasks = [
+        {"key": f"som_t{t}", "method": "som", "prm": 0, "trial": t, **base} for t in range(n_trials)
+    ]
+    return tasks + [
+        {"key": f"mcts_v{v}_t{t}", "method": "decmcts", "prm": v, "trial": t, **base}
+        for v in sizes
+        for t in range(n_trials)
+    ]
+
+
 def summarise(rows: list[Row], sizes: tuple[int, ...], png: Path) -> list[Row]:
     """Per roadmap size: mean reward ratios, SOM wins and the one-sided paired t-test (paired
     by trial), and the box plot of both methods (SOM repeated for reference) written to ``png``."""
@@ -110,14 +122,7 @@ def main(argv: list[str] | None = None) -> list[Row]:
     sizes = (50, 200) if opt.quick else (50, 100, 200, 400, 800)
     mcts = {"rounds": 10, "iterations": 60} if opt.quick else {"rounds": 60, "iterations": 200}
     base = {"sigma0": opt.sigma0, "delta": opt.delta, "mcts": mcts}
-    tasks = [
-        {"key": f"som_t{t}", "method": "som", "prm": 0, "trial": t, **base} for t in range(n_trials)
-    ]
-    tasks += [
-        {"key": f"mcts_v{v}_t{t}", "method": "decmcts", "prm": v, "trial": t, **base}
-        for v in sizes
-        for t in range(n_trials)
-    ]
+    tasks = make_tasks(n_trials, sizes, base)
     rows = run_tasks(opt.out / "rows.csv", tasks, run_task, opt.backend)
     summary = summarise(rows, sizes, opt.out / "som_vs_decmcts.png")
     som_wall = np.mean([float(r["wall_s"]) for r in rows if r["method"] == "som"])
