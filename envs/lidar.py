@@ -14,6 +14,7 @@ scan positions must lie outside every object (:func:`envs.outdoor.survey_path` k
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -130,7 +131,7 @@ class SpinningLidar:
 
     def survey(self, positions: ArrayLike, seed: int, progress: bool = False) -> PointCloud:
         """Scans from every ground position (M, 2) along a path, fused in the world frame; scan
-        i draws its noise from ``(seed, i)``."""
+        i draws its noise from ``(seed, i)``. Warns (``RuntimeWarning``) when no ray hit."""
         pts = np.asarray(positions, dtype=np.float64).reshape(-1, 2)
         if len(pts) == 0:
             raise ValueError("survey needs at least one scan position")
@@ -138,4 +139,12 @@ class SpinningLidar:
             self.scan(p, seed=np.random.SeedSequence([seed, i]).generate_state(1)[0], scan_index=i)
             for i, p in enumerate(tqdm(pts, desc="lidar", unit="scan", disable=not progress))
         ]
-        return PointCloud.concatenate(scans)
+        cloud = PointCloud.concatenate(scans)
+        if len(cloud) == 0:
+            warnings.warn(
+                f"lidar survey of {len(pts)} scans returned no points (nothing within "
+                f"{self.config.max_range} m?)",
+                RuntimeWarning,
+                stacklevel=2,
+            )
+        return cloud
