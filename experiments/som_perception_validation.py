@@ -46,6 +46,7 @@ def run_task(task: Task) -> list[Row]:
             "sigma0": task["sigma0"],
             "delta": task["delta"],
             "reward": plan.reward,
+            "n_observed": plan.n_observed,
             "path": ";".join(f"{x:.4f},{y:.4f}" for x, y in plan.paths[0]),
         }
     ]
@@ -76,15 +77,19 @@ def main(argv: list[str] | None = None) -> dict[str, float]:
     rows = run_tasks(opt.out / "rows.csv", tasks, run_task, opt.backend)
     recogniser = Recogniser(build_database(per.scene, n_views=8, progress=True))
     cfg = per.perception.config
-    reward, entropy = [], []
+    reward, count, entropy = [], [], []
     for r in sorted(rows, key=lambda r: int(r["trial"])):
         pts = path_samples(_path(r["path"]), closed=True)
         views = recogniser.observed_views(pts, cfg.range_min, cfg.range_max)
         reward.append(float(r["reward"]))
+        count.append(float(r["n_observed"]))
         entropy.append(recogniser.entropy(views))
-    reward, entropy = np.array(reward), np.array(entropy)
+    reward, count, entropy = np.array(reward), np.array(count), np.array(entropy)
     fit = stats.linregress(reward, entropy)
     r2 = float(fit.rvalue**2)
+    # The same fit on the number of parts observed (every part weighted 1): how much of the
+    # agreement the discriminability weights add beyond visiting more parts.
+    r2_count = float(stats.linregress(count, entropy).rvalue ** 2)
     fig, ax = plt.subplots(figsize=(6, 4.5))
     ax.scatter(reward, entropy, s=12)
     xs = np.linspace(reward.min(), reward.max(), 2)
@@ -98,6 +103,7 @@ def main(argv: list[str] | None = None) -> dict[str, float]:
     summary = {
         "paths": n_paths,
         "r2": r2,
+        "r2_parts_count": r2_count,
         "slope": float(fit.slope),
         "p_value": float(fit.pvalue),
         "reward_min": float(reward.min()),
@@ -110,7 +116,8 @@ def main(argv: list[str] | None = None) -> dict[str, float]:
         f"# Reward model vs Bayesian recogniser ([S] Fig. 9)\n\n{n_paths} random single-robot "
         f"SOM paths on the perceived high-clutter scene ({prob.n_nodes} parts); database of "
         f"{recogniser.db.n_objects} objects x 8 lidar viewpoints; held-out observations from "
-        f"jittered viewpoints. [S]: r^2 = 0.67.\n\n![fig9](fig9.png)\n\n"
+        f"jittered viewpoints. [S]: r^2 = 0.67. r2_parts_count: the same fit against the "
+        f"number of parts observed, unweighted.\n\n![fig9](fig9.png)\n\n"
         + markdown_table([summary])
     )
     write_text(opt.out / "summary.md", text)
