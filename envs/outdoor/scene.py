@@ -241,6 +241,13 @@ def generate_scene(
     """
     if n_objects < 1:
         raise ValueError(f"n_objects must be >= 1, got {n_objects}")
+    if not (np.isfinite(size) and size > 0):
+        raise ValueError(f"size must be finite and > 0 metres, got {size!r}")
+    for field, value in (("gap", gap), ("margin", margin)):
+        if not (np.isfinite(value) and value >= 0):
+            raise ValueError(f"{field} must be finite and >= 0 metres, got {value!r}")
+    if 2 * margin >= size:
+        raise ValueError(f"margin {margin} leaves no room in a {size} m world")
     if not kinds or any(k not in KINDS for k in kinds):
         raise ValueError(f"kinds must be a non-empty subset of {sorted(KINDS)}, got {kinds!r}")
     rng = np.random.default_rng(seed)

@@ -22,13 +22,14 @@ from agents.som.perception import PerceptionConfig, perceive
 from envs.lidar import LidarConfig
 from envs.outdoor import load_outdoor_scene
 from experiments.bench.timing import call_times
+from experiments.cli_types import positive_int
 from experiments.som_perception_common import SCENARIOS, survey_cloud
 
 
 def main(argv: list[str] | None = None) -> float:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
-    ap.add_argument("--repeats", type=int, default=3, help="timed repeats (median)")
-    ap.add_argument("--beams", type=int, default=32, help="lidar beams")
+    ap.add_argument("--repeats", type=positive_int, default=3, help="timed repeats (median)")
+    ap.add_argument("--beams", type=positive_int, default=32, help="lidar beams (1-128)")
     a = ap.parse_args(argv)
     scene = load_outdoor_scene("outdoor_high")
     cloud = survey_cloud(scene, LidarConfig(beams=a.beams))
