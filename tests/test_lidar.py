@@ -141,3 +141,24 @@ def test_shipped_scenes_are_three_clutter_levels_of_one_scene():
     mesh, labels = high.mesh()
     assert set(np.unique(labels)) == {GROUND, *range(18)}
     assert len(labels) == len(mesh.faces)
+
+
+def test_generator_rejects_bad_sizes_and_keeps_the_name():
+    for kw, field in (
+        ({"size": -1.0}, "size"),
+        ({"gap": float("nan")}, "gap"),
+        ({"margin": 30.0}, "margin"),
+    ):
+        with pytest.raises(ValueError, match=field):
+            generate_scene(3, 0, **kw)
+    with pytest.raises(ValueError, match="kinds"):
+        generate_scene(3, 0, kinds=("sofa",))
+    assert generate_scene(2, 0, name="mine").name == "mine"
+
+
+def test_survey_of_nothing_warns():
+    mesh = trimesh.creation.box(extents=(1.0, 1.0, 1.0))
+    mesh.apply_translation((0.0, 0.0, 500.0))
+    sensor = SpinningLidar(mesh, np.zeros(len(mesh.faces)), LidarConfig(beams=2, azimuth_step=10.0))
+    with pytest.warns(RuntimeWarning, match="no points"):
+        assert len(sensor.survey([[0.0, 0.0]], seed=0)) == 0
