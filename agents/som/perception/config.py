@@ -28,9 +28,14 @@ class PerceptionConfig:
     (``None``: the number of other parts, i.e. the mean distance; 1 is [S]'s literal sum, see
     :mod:`agents.som.perception.rewards`).
     ``seed`` seeds every random choice.
+
+    ``ground_threshold`` 4 cm is twice the default lidar's range noise: at 6 cm the removed band
+    took up to 5.2 % of a table's returns (its feet) on the shipped scenes, while at 4 cm the
+    ground points it leaves form only clusters too small to keep (measured on the shipped and a
+    16-beam scan: same objects, no ground return in any object).
     """
 
-    ground_threshold: float = 0.06
+    ground_threshold: float = 0.04
     ransac_iterations: int = 100
     ransac_sample: int = 5000
     voxel: float = 0.05
