@@ -216,10 +216,10 @@ def segment(points: NDArray[np.float64], config: PerceptionConfig) -> Segmentati
             plane, is_ground, np.zeros((0, 3)), empty, empty, empty, empty, raw_object
         )
     centroids, counts, inverse = voxel_downsample(points[rest], cfg.voxel)
-    # Cluster a coarser copy (voxels of a fifth of the tolerance), which bounds the number of
-    # neighbour pairs; the grouping moves by at most one coarse voxel diagonal (0.35 tolerance
+    # Cluster a coarser copy (voxels of a quarter of the tolerance), which bounds the number of
+    # neighbour pairs; the grouping moves by at most one coarse voxel diagonal (0.43 tolerance
     # at most, in practice far less since centroids sit on the surface).
-    coarse, _, coarse_of = voxel_downsample(centroids, cfg.cluster_tolerance / 5)
+    coarse, _, coarse_of = voxel_downsample(centroids, cfg.cluster_tolerance / 4)
     cluster = euclidean_clusters(coarse, cfg.cluster_tolerance)[coarse_of]
     sizes = np.bincount(cluster, weights=counts)
     keep = np.flatnonzero(sizes >= cfg.min_object_points)
