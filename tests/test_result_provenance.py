@@ -7,6 +7,7 @@ from pathlib import Path
 
 import pytest
 
+import agents.episodes as episodes_module
 import experiments.harness as harness
 from experiments.harness import AgentSpec, RunSpec, run_all
 from experiments.provenance import ROOT, SCHEDULING_CODE, code_files, code_version
@@ -21,20 +22,6 @@ def _spec(steps: int, scheduler: str = "round_robin", **settings: object) -> Run
         0,
         {"episode_length": steps, **FAST},
     )
-
-
-@pytest.fixture
-def episodes(monkeypatch: pytest.MonkeyPatch) -> list[str]:
-    """Keys of the episodes the harness actually runs."""
-    ran: list[str] = []
-    real = harness.run_episode
-
-    def counting(spec: RunSpec) -> harness.RunResult:
-        ran.append(spec.key)
-        return real(spec)
-
-    monkeypatch.setattr(harness, "run_episode", counting)
-    return ran
 
 
 def test_same_spec_and_code_is_reused(tmp_path: Path, episodes: list[str]) -> None:
@@ -61,7 +48,7 @@ def test_other_settings_or_code_are_rerun(
     run_all([_spec(2, "kriegel", n_sampled_cameras=3)], tmp_path, progress=False)
     run_all([_spec(2, "kriegel", n_sampled_cameras=4)], tmp_path, progress=False)
     assert len(episodes) == 2
-    monkeypatch.setattr(harness, "code_version", lambda: "an edited tree")
+    monkeypatch.setattr(episodes_module, "code_version", lambda: "an edited tree")
     run_all([_spec(2, "kriegel", n_sampled_cameras=4)], tmp_path, progress=False)
     assert len(episodes) == 3
 
