@@ -26,11 +26,13 @@ _SCHEDULER_CLASSES = {
     "information_gain": "agents.ucb_entropy:InformationGainScheduler",
     "rl": "agents.rl:RLPolicyScheduler",
     "lookahead": "agents.lookahead:LookaheadScheduler",
+    "calibrated": "agents.calibrated:CalibratedScheduler",
 }
 # Public names re-exported from the submodules, resolved lazily.
 _EXPORTS = {
     "Scheduler": "agents.base:Scheduler",
     "InformationGainSettings": "agents.ucb_entropy:InformationGainSettings",
+    "CalibratedSettings": "agents.calibrated:CalibratedSettings",
     **{path.split(":")[1]: path for path in _SCHEDULER_CLASSES.values()},
 }
 

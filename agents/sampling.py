@@ -7,6 +7,7 @@
 - :class:`OrientationPrior`: a Gaussian mixture over viewing directions in the base frame
   ([P] eqs. 15–17). N_d unit directions are drawn from it; camera i's weight is
   ``Σ_k max(0, d_k · c_i)`` (its optical axis c_i in the base frame) plus a small floor.
+- :func:`sample_camera_rays`: a uniform draw of each sampled camera's pixels, as world rays.
 """
 
 from __future__ import annotations
@@ -14,10 +15,14 @@ from __future__ import annotations
 import heapq
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numba import njit
 from numpy.typing import ArrayLike, NDArray
+
+if TYPE_CHECKING:
+    from envs.scheduling.model import SchedulingModel
 
 PRIOR_NAMES = ("uniform", "ground", "bottom_front")
 WEIGHT_FLOOR = 1e-3  # share of the mean weight every camera keeps, so none is never sampled
@@ -130,3 +135,51 @@ def sample_pixel_sets(
     count = max(1, round(fraction * n_pixels))
     highs = np.arange(n_pixels - count, n_pixels) + 1  # exclusive bounds of Floyd's draws
     return _floyd_subsets(n_pixels, rng.integers(0, highs, size=(n_sets, count)))
+
+
+@dataclass(frozen=True)
+class CameraRays:
+    """Sampled pixel rays of M cameras, laid out camera after camera (R = M · per_camera).
+
+    Attributes:
+        pixels: (M, per_camera) row-major flat pixel indices.
+        origins, ends: (R, 3) world segments from each optical centre to the range limit (m).
+        directions: (R, 3) unit world directions.
+        lengths: (R,) segment lengths (m): the range limit in axial depth.
+        occluded_from: (R,) distance (m) at which the robot's body blocks each ray (inf if it
+            does not), or None when self-occlusion is off.
+    """
+
+    pixels: NDArray[np.int64]
+    origins: NDArray[np.float64]
+    ends: NDArray[np.float64]
+    directions: NDArray[np.float64]
+    lengths: NDArray[np.float64]
+    occluded_from: NDArray[np.float64] | None
+
+    @property
+    def per_camera(self) -> int:
+        return self.pixels.shape[1]
+
+
+def sample_camera_rays(
+    model: SchedulingModel,
+    cameras: NDArray[np.int64],
+    fraction: float,
+    self_occlusion: bool,
+    rng: np.random.Generator,
+) -> CameraRays:
+    """F·N_p uniformly drawn pixel rays of each of ``cameras`` at their current poses
+    (:func:`sample_pixel_sets`), with the robot's self-occlusion distances if asked."""
+    positions, rotations = model.camera_poses()
+    pixel_directions = model.pixel_directions().reshape(-1, 3)
+    pixels = sample_pixel_sets(len(pixel_directions), fraction, len(cameras), rng)
+    local = pixel_directions[pixels]  # (M, n_rays, 3)
+    directions = (local @ rotations[cameras].transpose(0, 2, 1)).reshape(-1, 3)
+    lengths = (model.intrinsics.max_range / local[:, :, 2]).reshape(-1)
+    origins = np.repeat(positions[cameras], pixels.shape[1], axis=0)
+    ends = origins + directions * lengths[:, None]
+    occluded_from = None
+    if self_occlusion:
+        occluded_from = model.robot_first_hit(origins, directions, lengths).distance
+    return CameraRays(pixels, origins, ends, directions, lengths, occluded_from)

@@ -26,7 +26,12 @@ from numpy.typing import NDArray
 
 from agents.base import Scheduler
 from agents.info_gain import METRICS, camera_scores, rays_information
-from agents.sampling import PRIOR_NAMES, OrientationPrior, a_expj_sample, sample_pixel_sets
+from agents.sampling import (
+    PRIOR_NAMES,
+    OrientationPrior,
+    a_expj_sample,
+    sample_camera_rays,
+)
 from envs.scheduling.model import SchedulingModel
 
 REALISED_GAIN_MEMORY = 0.7  # weight of past steps in the running realised/predicted ratio
@@ -128,21 +133,11 @@ class InformationGainScheduler(Scheduler):
     def information(self, model: SchedulingModel, cameras: NDArray[np.int64]) -> NDArray:
         """Information score of each of ``cameras`` in the current map (no UCB)."""
         s = self.settings
-        positions, rotations = model.camera_poses()
-        pixels = model.pixel_directions().reshape(-1, 3)
-        n_rays = max(1, round(s.pixel_fraction * len(pixels)))
-        local = pixels[
-            sample_pixel_sets(len(pixels), s.pixel_fraction, len(cameras), self.rng)
-        ]  # (M, n_rays, 3)
-        directions = (local @ rotations[cameras].transpose(0, 2, 1)).reshape(-1, 3)
-        lengths = (model.intrinsics.max_range / local[:, :, 2]).reshape(-1)
-        origins = np.repeat(positions[cameras], n_rays, axis=0)
-        ends = origins + directions * lengths[:, None]
-        occluded_from = None
-        if s.self_occlusion:
-            occluded_from = model.robot_first_hit(origins, directions, lengths).distance
-        sums, counts = rays_information(model.grid, origins, ends, s.metric, occluded_from)
-        return camera_scores(sums, counts, n_rays, s.metric)
+        rays = sample_camera_rays(model, cameras, s.pixel_fraction, s.self_occlusion, self.rng)
+        sums, counts = rays_information(
+            model.grid, rays.origins, rays.ends, s.metric, rays.occluded_from
+        )
+        return camera_scores(sums, counts, rays.per_camera, s.metric)
 
     def ucb_bonus(self, uses: NDArray[np.int64]) -> NDArray[np.float64]:
         """UCB1 term ``c·√(2 ln t / n)`` at this step t for cameras used ``uses`` times (n = 0
