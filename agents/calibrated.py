@@ -112,9 +112,7 @@ class CalibratedSettings:
         if self.tie_break not in TIE_BREAKS:
             raise ValueError(f"tie_break must be one of {TIE_BREAKS}, got {self.tie_break!r}")
         if self.exploration not in EXPLORATIONS:
-            raise ValueError(
-                f"exploration must be one of {EXPLORATIONS}, got {self.exploration!r}"
-            )
+            raise ValueError(f"exploration must be one of {EXPLORATIONS}, got {self.exploration!r}")
         c = self.exploration_scale
         if not (_number(c) and c >= 0):
             raise ValueError(f"exploration_scale must be a finite number >= 0, got {c!r}")
@@ -223,7 +221,8 @@ class CalibratedScheduler(Scheduler):
         bonus = np.zeros(m)
         if s.exploration == "spread" and m > 1:
             spread = float(information.max() - information.min())
-            bonus = s.exploration_scale * spread * np.sqrt(2 * math.log(self._step) / np.maximum(uses, 1))
+            counts = np.maximum(uses, 1)
+            bonus = s.exploration_scale * spread * np.sqrt(2 * math.log(self._step) / counts)
         elif s.exploration == "thompson":
             # A draw of each camera's realised/predicted ratio: log-normal around its mean log
             # ratio so far (prior 0), narrower with every acquisition.
