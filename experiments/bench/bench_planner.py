@@ -1,9 +1,15 @@
-"""Benchmark: planning time of the schedulers against one camera's render + map insertion.
+"""Benchmark: planning time of the schedulers against ours and one camera's render + insertion.
 
 In one run on LadderScan (default config, K_max = 1): the median time of our planner's ``act``
-at M = 20, F = 1 %, Kriegel's at M = 15, F = 10 %, and one camera's render + insertion, over
-the states of one round-robin episode, interleaved step by step. Prints both ratios; last line
-``planner_vs_insert_ratio=X`` (our planning time / (render + insertion)).
+at M = 20, F = 1 %, Kriegel's at M = 15, F = 10 %, the calibrated scheduler's (defaults), and
+one camera's render + insertion, over the states of one round-robin episode, interleaved step
+by step. Prints ``calibrated_vs_ours_act=X`` (target ≤ 2, issue 19) before its last line,
+``planner_vs_insert_ratio=X`` (our planning time / (render + insertion)). The latter is
+printed for information only: its former target (≤ 0.25) was withdrawn, because its
+denominator is this project's own render + insertion, already far faster than [P]'s.
+
+The calibrated scheduler learns from each step's outcome (its return model reads the map
+after the insertion), so its timed ``act`` includes that learning, as in an episode.
 
     python -m experiments.bench.bench_planner [--steps 40]
 """
@@ -16,7 +22,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from agents import KriegelScheduler, RoundRobin, UCBEntropyScheduler
+from agents import CalibratedScheduler, KriegelScheduler, RoundRobin, UCBEntropyScheduler
 from envs.scheduling import SensorSchedulingEnv
 
 
@@ -26,7 +32,11 @@ def main(argv: Sequence[str] | None = None) -> None:
     args = parser.parse_args(argv)
     env = SensorSchedulingEnv(scene="ladder_scan", episode_length=args.steps + 1)
     model = env.model
-    planners = {"ours": UCBEntropyScheduler(), "kriegel": KriegelScheduler()}
+    planners = {
+        "ours": UCBEntropyScheduler(),
+        "kriegel": KriegelScheduler(),
+        "calibrated": CalibratedScheduler(),
+    }
     driver = RoundRobin()
     try:
         observation, _ = env.reset(seed=0)
@@ -58,7 +68,9 @@ def main(argv: Sequence[str] | None = None) -> None:
     print(f"render {1e3 * median['render']:.1f} ms + insertion {1e3 * median['insert']:.1f} ms")
     print(f"ours (M=20, F=1%):     {1e3 * median['ours']:.1f} ms per act")
     print(f"kriegel (M=15, F=10%): {1e3 * median['kriegel']:.1f} ms per act")
+    print(f"calibrated (defaults): {1e3 * median['calibrated']:.1f} ms per act")
     print(f"kriegel_vs_insert_ratio={median['kriegel'] / essential:.2f}")
+    print(f"calibrated_vs_ours_act={median['calibrated'] / median['ours']:.2f}")
     print(f"planner_vs_insert_ratio={median['ours'] / essential:.2f}")
 
 
