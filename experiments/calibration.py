@@ -177,6 +177,7 @@ def main(argv: Sequence[str] | None = None) -> None:
     conditions = [Condition(AGENTS[name]) for name in args.agents]
     results, rows = run_conditions(conditions, env_ids, seeds, env_kwargs, out, args.backend)
     add_comparisons(rows, results)
+    write_csv(out / "summary.csv", rows, list(rows[0]))  # with the comparisons
     write_report(
         out,
         "Calibrated scheduler",
