@@ -56,6 +56,10 @@ class CalibratedSettings:
     Attributes:
         n_sampled_cameras: M, cameras scored per step (capped at K; all by default).
         pixel_fraction: F in (0, 1], share of each sampled camera's pixels cast per step.
+        min_rays: at least this many rays per camera (or every pixel), >= 1: at low image
+            resolutions F alone leaves too few rays to rank the cameras (at image scale 0.25,
+            F = 1 % is 24 rays). At full resolution F = 1 % is 383 rays, so the default
+            changes nothing there.
         self_occlusion: the robot's body ends the rays it blocks.
         visibility: visibility-weighted expected loss (else [P] eq. 13 summed to the first
             voxel believed occupied).
@@ -80,6 +84,7 @@ class CalibratedSettings:
 
     n_sampled_cameras: int = 20
     pixel_fraction: float = 0.01
+    min_rays: int = 120
     self_occlusion: bool = True
     visibility: bool = True
     footprint: bool = True
@@ -101,6 +106,9 @@ class CalibratedSettings:
         f = self.pixel_fraction
         if not (_number(f) and 0 < f <= 1):
             raise ValueError(f"pixel_fraction must be in (0, 1], got {f!r}")
+        r = self.min_rays
+        if not (isinstance(r, int) and not isinstance(r, bool) and r >= 1):
+            raise ValueError(f"min_rays must be an integer >= 1, got {r!r}")
         for name in ("self_occlusion", "visibility", "footprint", "return_model", "unused_first"):
             if not isinstance(getattr(self, name), bool):
                 raise ValueError(f"{name} must be true or false, got {getattr(self, name)!r}")
@@ -193,7 +201,8 @@ class CalibratedScheduler(Scheduler):
     ) -> tuple[NDArray[np.float64], Any]:
         """Predicted gain (bits) of each of ``cameras`` now, and the rays it was computed on."""
         s = self.settings
-        rays = sample_camera_rays(model, cameras, s.pixel_fraction, s.self_occlusion, self.rng)
+        fraction = min(1.0, max(s.pixel_fraction, s.min_rays / self._n_pixels))
+        rays = sample_camera_rays(model, cameras, fraction, s.self_occlusion, self.rng)
         intrinsics = model.intrinsics
         gains, _ = ray_gains(
             model.grid,

@@ -228,6 +228,7 @@ def test_k_max_and_seeded_determinism() -> None:
         ({"visibility": 1}, "visibility must be true or false"),
         ({"pixel_fraction": 0}, "pixel_fraction must be in (0, 1]"),
         ({"probe_near": -0.1}, "probe_near must be"),
+        ({"min_rays": 0}, "min_rays must be an integer >= 1"),
     ],
 )
 def test_settings_are_validated(settings: dict, message: str) -> None:
