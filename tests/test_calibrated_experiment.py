@@ -30,6 +30,7 @@ def test_realised_gains_are_the_entropy_drops() -> None:
     result = RunResult(
         agent="a",
         env_id="e",
+        scene="s",
         seed=0,
         ig_per_step=float(np.mean(entropy)),
         entropy_reduction_per_step=initial - float(np.mean(entropy)),
