@@ -50,6 +50,18 @@ def _update_loss(log_odds: float, increment: float, tables: LossTables) -> float
 
 
 @njit(cache=True, inline="always")
+def _centre_distance(
+    index: tuple[int, int, int], start: np.ndarray, grid_origin: np.ndarray, resolution: float
+) -> float:
+    """Distance (m) from ``start`` (3,) to the centre of voxel ``index`` (i, j, k)."""
+    i, j, k = index
+    dx = grid_origin[0] + (i + 0.5) * resolution - start[0]
+    dy = grid_origin[1] + (j + 0.5) * resolution - start[1]
+    dz = grid_origin[2] + (k + 0.5) * resolution - start[2]
+    return math.sqrt(dx * dx + dy * dy + dz * dz)
+
+
+@njit(cache=True, inline="always")
 def _walk_footprint(start: np.ndarray, end: np.ndarray, footprint: float) -> float:
     """``footprint`` (ω / δ², 1/m²) per voxel the walk visits: a walk visits ``L1 / δ`` voxels
     per metre along a unit direction of L1 norm ``L1`` where the ray's cone holds
@@ -93,11 +105,7 @@ def _visibility_ray(
     hit_total = 0.0  # Σ_j h_j·p_vis(j)·ΔH_hit(j)
     for _ in range(count):
         value = np.float64(touched_value(log_odds, blocks, block_shape, flat, index))
-        i, j, k = index
-        dx = grid_origin[0] + (i + 0.5) * resolution - start[0]
-        dy = grid_origin[1] + (j + 0.5) * resolution - start[1]
-        dz = grid_origin[2] + (k + 0.5) * resolution - start[2]
-        distance = math.sqrt(dx * dx + dy * dy + dz * dz)
+        distance = _centre_distance(index, start, grid_origin, resolution)
         if distance > occluded_from:
             hazard = 1.0
         elif value == 0.0:
@@ -151,11 +159,7 @@ def _stopping_ray_sum(
         value = touched_value(log_odds, blocks, block_shape, flat, index)
         loss = voxel_loss(value, index, start, grid_origin, resolution, occluded_from, tables)
         if footprint < math.inf:
-            i, j, k = index
-            dx = grid_origin[0] + (i + 0.5) * resolution - start[0]
-            dy = grid_origin[1] + (j + 0.5) * resolution - start[1]
-            dz = grid_origin[2] + (k + 0.5) * resolution - start[2]
-            loss *= _share(footprint, math.sqrt(dx * dx + dy * dy + dz * dz))
+            loss *= _share(footprint, _centre_distance(index, start, grid_origin, resolution))
         total += loss
         if value >= threshold32:
             break
@@ -291,11 +295,7 @@ def _fingerprint_ray(
     total = 0.0
     for _ in range(count):
         value = touched_value(log_odds, blocks, block_shape, flat, index)
-        i, j, k = index
-        dx = grid_origin[0] + (i + 0.5) * resolution - start[0]
-        dy = grid_origin[1] + (j + 0.5) * resolution - start[1]
-        dz = grid_origin[2] + (k + 0.5) * resolution - start[2]
-        if dx * dx + dy * dy + dz * dz >= near * near:
+        if _centre_distance(index, start, grid_origin, resolution) >= near:
             total += np.float64(value)
             if value >= threshold32:
                 return total, True
