@@ -44,3 +44,9 @@ register(
     entry_point="envs.scheduling.env:SensorSchedulingEnv",
     kwargs={"scene": None},
 )
+
+# Procedural scenes, a new one per reset (envs.scheduling.procedural).
+register(
+    id="ManySensor/Procedural-v0",
+    entry_point="envs.scheduling.procedural:ProceduralSchedulingEnv",
+)
