@@ -80,3 +80,22 @@ def test_model_of_another_algorithm_is_named(tmp_path: Path, model: str, config_
     shutil.copy(MODELS_DIR / config_of / "config.yaml", folder / "config.yaml")
     with pytest.raises(ValueError, match=r"config\.yaml names the wrong 'algo'"):
         ActingPolicy.load(folder)
+
+
+def test_train_rl_design_and_scene_join_the_entrys_env_kwargs(
+    monkeypatch: pytest.MonkeyPatch, tmp_path: Path
+) -> None:
+    import experiments.train_rl as train_rl
+    from envs.rig import default_design_path
+    from envs.scenes import scene_path
+
+    trained: list[TrainingConfig] = []
+    monkeypatch.setattr(train_rl, "train", lambda config, *args, **kwargs: trained.append(config))
+    yaml_kwargs = load_hyperparams("ppo", ENV_ID).env_kwargs
+    design, scene = default_design_path(), scene_path("ladder_scan")
+    argv = ["--algo", "ppo", "--env", ENV_ID, "--out", str(tmp_path / "run")]
+    train_rl.main([*argv, "--design", str(design), "--scene", str(scene)])
+    (config,) = trained
+    assert config.env_kwargs == {**yaml_kwargs, "design": str(design), "scene": str(scene)}
+    with pytest.raises(SystemExit):
+        train_rl.main(["--resume", "--out", str(tmp_path / "run"), "--design", str(design)])
