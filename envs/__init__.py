@@ -35,3 +35,6 @@ for _name, _scene in SCHEDULING_SCENES.items():
         entry_point="envs.scheduling.env:SensorSchedulingEnv",
         kwargs={"scene": _scene},
     )
+
+# Online multi-robot exploration ([S] §7); needs a registered region model (import agents.team).
+register(id="ManySensor/TeamExploration-v0", entry_point="envs.team.wrapper:CentralisedTeamEnv")
