@@ -167,7 +167,7 @@ class TeamWorld:
         cfg = self.config
         if not (0 <= w[0] <= cfg.width and 0 <= w[1] <= cfg.height):
             raise ValueError(
-                f"robot {i}: waypoint {tuple(w)} lies outside the world [0, {cfg.width}] x "
+                f"robot {i}: waypoint ({w[0]:g}, {w[1]:g}) lies outside the world [0, {cfg.width}] x "
                 f"[0, {cfg.height}]"
             )
         if not self.alive[i]:
