@@ -1,0 +1,84 @@
+"""Team agents on the tiny world: the SOM re-planner (adapt, restart, horizons), the greedy
+baseline and the offline full-information reference."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from agents.team import PipelineRegionModel
+from agents.team.episode import run_episode
+from agents.team.greedy import GreedyTeamAgent
+from agents.team.planner_agent import SOMTeamAgent, TeamPlannerConfig
+from envs.team import TeamExplorationEnv, TeamWorld
+
+FAST = dict(delta=0.02, replan_every=3)
+
+
+@pytest.mark.parametrize(
+    "cfg",
+    [
+        TeamPlannerConfig(**FAST),
+        TeamPlannerConfig(horizon=5.0, **FAST),
+        TeamPlannerConfig(adapt=False, **FAST),
+        TeamPlannerConfig(full_information=True, **FAST),
+    ],
+    ids=["adapt", "horizon5", "restart", "offline"],
+)
+def test_som_agent_plans_within_budgets_and_collects(tiny, cfg):
+    env = TeamExplorationEnv(tiny)
+    agent = SOMTeamAgent(cfg)
+    res = run_episode(env, agent)
+    assert max(res.travelled) <= tiny.budget + 1e-9
+    assert res.primary > 0 and res.goals > 0
+    expected_plans = 1 if cfg.full_information else None
+    if expected_plans:
+        assert len(agent.records) == 1
+    else:
+        assert len(agent.records) >= 2
+        assert all(r.step % cfg.replan_every == 0 for r in agent.records)
+    horizon = cfg.horizon or tiny.budget
+    for rec in agent.records:
+        for path in rec.paths:
+            assert np.sum(np.hypot(*np.diff(path, axis=0).T)) <= horizon + 1e-9
+
+
+def test_replan_starts_at_the_robots_and_adapts_previous_paths(tiny):
+    world = TeamWorld(tiny)
+    agent = SOMTeamAgent(TeamPlannerConfig(**FAST))
+    for _ in range(3):
+        world.step(agent.act(world))
+    remaining = agent.remaining_paths(world)
+    rec = agent.plan(world)
+    for path, pos in zip(rec.paths, world.positions, strict=True):
+        assert np.array_equal(path[0], pos)
+    assert all(np.array_equal(r[0], p) for r, p in zip(remaining, world.positions, strict=True))
+
+
+def test_greedy_agent_is_deterministic(tiny):
+    a = run_episode(TeamExplorationEnv(tiny), GreedyTeamAgent())
+    b = run_episode(TeamExplorationEnv(tiny), GreedyTeamAgent())
+    assert a.primary == b.primary and a.goals == b.goals
+    assert all(np.array_equal(x, y) for x, y in zip(a.trails, b.trails, strict=True))
+    assert a.primary > 0
+
+
+def test_planner_config_validation():
+    with pytest.raises(ValueError, match="horizon"):
+        TeamPlannerConfig(horizon=-1.0)
+    with pytest.raises(ValueError, match="SOMConfig.delta"):
+        TeamPlannerConfig(delta=2.0)
+
+
+@pytest.mark.slow
+def test_pipeline_region_model_on_the_tiny_world(tiny):
+    model = PipelineRegionModel(seed=0)
+    world = TeamWorld(replace(tiny, region_model="pipeline"), model)
+    assert len(world.truth) >= 5  # 5 parts per object found (4 beams see few points)
+    again = model.regions(world.layout.cloud.points)  # served from the per-object cache
+    assert [r.reward for r in again] == [r.reward for r in world.truth]
+    res = run_episode(TeamExplorationEnv(replace(tiny, region_model="pipeline"), model),
+                      SOMTeamAgent(TeamPlannerConfig(**FAST)))
+    assert res.primary > 0
