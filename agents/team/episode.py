@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Protocol
 
@@ -39,19 +40,29 @@ class EpisodeResult:
     plan_epochs: tuple[int, ...]
 
 
-def run_episode(env: TeamExplorationEnv, agent: TeamAgent) -> EpisodeResult:
-    """Reset ``env`` and ``agent`` and step until every agent is done."""
+def run_episode(
+    env: TeamExplorationEnv,
+    agent: TeamAgent,
+    on_step: Callable[[TeamWorld, TeamAgent], None] | None = None,
+) -> EpisodeResult:
+    """Reset ``env`` and ``agent`` and step until every agent is done or no robot moves any
+    more (a static world then stays as it is). ``on_step(world, agent)`` runs after each
+    agent decision (before the step it asks for) and once at the end."""
     env.reset()
     agent.reset()
     world = env.world
     total = 0.0
     while env.agents:
         moves = agent.act(world)
-        if not moves:  # nobody wants to move again: the rest of the episode changes nothing
+        if on_step:
+            on_step(world, agent)
+        if not moves:
             break
         actions = {f"robot_{i}": w for i, w in moves.items()}
         _, rewards, _, _, _ = env.step(actions)
         total += sum(rewards.values())
+    if on_step:
+        on_step(world, agent)
     records = getattr(agent, "records", [])
     return EpisodeResult(
         primary=world.primary_reward,

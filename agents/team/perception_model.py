@@ -16,6 +16,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from agents.som.perception import PerceptionConfig, esf_descriptor, part_rewards, segment
+from agents.som.perception.segmentation import kmeans
 from agents.som.perception.pipeline import part_view
 from envs.team.regions import PRIMARY, Region, register_region_model
 
@@ -25,17 +26,22 @@ _Parts = tuple[tuple[NDArray[np.float64], ...], tuple[NDArray[np.float64], ...]]
 
 
 class PipelineRegionModel:
-    """Regions of the parts found by :func:`agents.som.perception.segment` in a cloud."""
+    """Regions of the parts of the objects found by :func:`agents.som.perception.segment` in a
+    cloud (N, 3); rewards as :func:`agents.som.perception.part_rewards`."""
 
     def __init__(self, seed: int = 0, config: PerceptionConfig | None = None) -> None:
         self.config = config or PerceptionConfig(seed=seed)
         self._cache: dict[bytes, _Parts] = {}
 
-    def _object_parts(self, points: NDArray, part_of: NDArray) -> _Parts:
-        """Region polygons (V, 2) and descriptors (D,) of one object's parts, cached on its content."""
+    def _object_parts(self, points: NDArray) -> _Parts:
+        """Region polygons (V, 2) and descriptors (D,) of one object's parts (voxel centroids
+        (K, 3)), cached on its content. The k-means split is seeded by the config alone (not
+        by the object's index, as in :func:`segment`), so the result depends only on the
+        points and a cached answer equals a recomputed one."""
         key = hashlib.blake2b(points.tobytes(), digest_size=16).digest()
         if key not in self._cache:
             cfg = self.config
+            part_of = kmeans(points, cfg.n_parts, seed=cfg.seed)
             centre = points.mean(axis=0)[:2]
             polys, descs = [], []
             for p in np.unique(part_of):
@@ -61,8 +67,7 @@ class PipelineRegionModel:
             seg = segment(pts, self.config)
         polys, descs, owner = [], [], []
         for obj in range(seg.n_objects):
-            sel = seg.object_of == obj
-            o_polys, o_descs = self._object_parts(seg.points[sel], seg.part_of[sel])
+            o_polys, o_descs = self._object_parts(seg.points[seg.object_of == obj])
             polys += o_polys
             descs += o_descs
             owner += [obj] * len(o_polys)

@@ -75,10 +75,15 @@ def test_planner_config_validation():
 @pytest.mark.slow
 def test_pipeline_region_model_on_the_tiny_world(tiny):
     model = PipelineRegionModel(seed=0)
-    world = TeamWorld(replace(tiny, region_model="pipeline"), model)
+    cfg = replace(tiny, region_model="pipeline", budget=25.0)
+    world = TeamWorld(cfg, model)
     assert len(world.truth) >= 5  # 5 parts per object found (4 beams see few points)
-    again = model.regions(world.layout.cloud.points)  # served from the per-object cache
-    assert [r.reward for r in again] == [r.reward for r in world.truth]
-    res = run_episode(TeamExplorationEnv(replace(tiny, region_model="pipeline"), model),
-                      SOMTeamAgent(TeamPlannerConfig(**FAST)))
+    # Served from the per-object cache after a partial view, and computed afresh: the same.
+    pts = world.layout.cloud.points
+    model.regions(pts[: len(pts) // 2])
+    again = model.regions(pts)
+    fresh = PipelineRegionModel(seed=0).regions(pts)
+    assert [r.reward for r in again] == [r.reward for r in fresh] == [r.reward for r in world.truth]
+    assert all(np.array_equal(a.polygon, b.polygon) for a, b in zip(again, fresh, strict=True))
+    res = run_episode(TeamExplorationEnv(cfg, model), SOMTeamAgent(TeamPlannerConfig(**FAST)))
     assert res.primary > 0

@@ -1,0 +1,75 @@
+"""Re-planning cost of the SOM team agent ([S] §7.2.4): adapting the previous paths vs
+planning from scratch, on the same mid-episode state of the team world.
+
+The default world (three scenes, five robots, medium exploration density) is run with the
+SOM agent (full horizon, sigma0 = 4 for the first plan) for ``--steps`` steps; at that state
+the next re-plan is timed twice per repeat, alternating: adapting the paths still ahead of
+the robots (sigma0 = 2, [S]'s default) and restarting from the planner's arbitrary initial
+paths (same sigma0 and delta, same seed). Both use delta = 0.002 and run to the planner's
+convergence test. Kernels are warm (the episode's own plans compiled them).
+
+    python -m experiments.bench.bench_team [--steps 30] [--repeats 3] [--delta 0.002]
+
+Prints the median wall time of both, their planned rewards, the simulated walking time the
+re-plan covers (``replan_every`` m at 1 m/s), and last ``replan_vs_restart_time=X``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import time
+
+import agents.team  # noqa: F401  (registers the pipeline region model)
+from agents.som import Plan, SOMConfig, SOMPlanner
+from agents.team.planner_agent import SOMTeamAgent, TeamPlannerConfig
+from envs.team import TeamConfig, TeamWorld
+from experiments.cli_types import positive_float, positive_int
+
+
+def main(argv: list[str] | None = None) -> None:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
+    ap.add_argument("--steps", type=positive_int, default=30, help="steps before the timed re-plan")
+    ap.add_argument("--repeats", type=positive_int, default=3)
+    ap.add_argument("--sigma0", type=positive_float, default=2.0)
+    ap.add_argument("--delta", type=positive_float, default=0.002)
+    ap.add_argument("--seed", type=int, default=0)
+    args = ap.parse_args(argv)
+    t0 = time.perf_counter()
+    world = TeamWorld(TeamConfig())
+    print(f"world built in {time.perf_counter() - t0:.1f}s: {len(world.truth)} parts")
+    agent = SOMTeamAgent(TeamPlannerConfig(delta=args.delta, seed=args.seed))
+    t0 = time.perf_counter()
+    for _ in range(args.steps):
+        world.step(agent.act(world))
+    print(
+        f"{args.steps} steps in {time.perf_counter() - t0:.1f}s, plans "
+        + ", ".join(f"{r.wall_time:.2f}s/{r.epochs} epochs" for r in agent.records)
+    )
+    world.update_regions()
+    problem = agent.problem(world)
+    previous = Plan.evaluate(problem, agent.remaining_paths(world))
+    print(
+        f"state: {problem.n_nodes} regions (total reward {problem.total_reward:g}), previous "
+        f"paths still ahead collect {previous.reward:g}"
+    )
+    cfg = SOMConfig(sigma0=args.sigma0, delta=args.delta, seed=args.seed)
+    results: dict[str, list] = {"adapt": [], "restart": []}
+    for _ in range(args.repeats):
+        results["adapt"].append(SOMPlanner(cfg).replan(problem, previous, args.sigma0))
+        results["restart"].append(SOMPlanner(cfg).plan(problem))
+    med = {}
+    for name, runs in results.items():
+        med[name] = statistics.median(r.wall_time for r in runs)
+        print(
+            f"{name:8s} replan_time={med[name]:.3f}s epochs={runs[0].epochs} "
+            f"reward={runs[0].plan.reward:g} stop={runs[0].stop_reason}"
+        )
+    walk = agent.config.replan_every * world.config.step
+    print(f"simulated travel per re-plan: {walk:g} m = {walk:g} s at 1 m/s; adapt re-plan "
+          f"{med['adapt']:.3f}s = {med['adapt'] / walk:.3f} of it")
+    print(f"replan_vs_restart_time={med['adapt'] / med['restart']:.3f}")
+
+
+if __name__ == "__main__":
+    main()
