@@ -118,15 +118,20 @@ def task_digest(task: Task, code: str) -> str:
 
 
 def run_tasks(
-    csv_path: Path, tasks: list[Task], fn: Callable[[Task], list[Row]], backend: str = "local"
+    csv_path: Path,
+    tasks: list[Task],
+    fn: Callable[[Task], list[Row]],
+    backend: str = "local",
+    code_paths: tuple[str, ...] = SOM_CODE,
 ) -> list[Row]:
-    """Run the tasks that have no rows in the CSV from the same parameters and code; returns the
-    rows of all the tasks (old and new) as read back from the CSV, i.e. with string values.
+    """Run the tasks that have no rows in the CSV from the same parameters and code (the files
+    under ``code_paths``); returns the rows of all the tasks (old and new) as read back from the
+    CSV, i.e. with string values.
 
     Rows of a task's key made from other parameters or by other code are dropped and the task
     rerun (the count is printed); rows of keys not in ``tasks`` are kept.
     """
-    code = code_version(SOM_CODE)
+    code = code_version(code_paths)
     digests = {t["key"]: task_digest(t, code) for t in tasks}
     stored = read_rows(csv_path)
     rows = [

@@ -45,18 +45,21 @@ def run_episode(
     agent: TeamAgent,
     on_step: Callable[[TeamWorld, TeamAgent], None] | None = None,
 ) -> EpisodeResult:
-    """Reset ``env`` and ``agent`` and step until every agent is done or no robot moves any
-    more (a static world then stays as it is). ``on_step(world, agent)`` runs after each
-    agent decision (before the step it asks for) and once at the end."""
+    """Reset ``env`` and ``agent`` and step until every agent is done or no robot has moved for
+    ``perception_interval + 1`` steps (time enough for a perception update and a re-plan on
+    it; after that nothing changes any more). ``on_step(world, agent)`` runs after each agent
+    decision (before the step it asks for) and once at the end."""
     env.reset()
     agent.reset()
     world = env.world
     total = 0.0
+    idle = 0
     while env.agents:
         moves = agent.act(world)
         if on_step:
             on_step(world, agent)
-        if not moves:
+        idle = 0 if moves else idle + 1
+        if idle > env.config.perception_interval:
             break
         actions = {f"robot_{i}": w for i, w in moves.items()}
         _, rewards, _, _, _ = env.step(actions)
