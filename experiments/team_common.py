@@ -27,11 +27,16 @@ from agents.team.planner_agent import SOMTeamAgent, TeamPlannerConfig
 from envs.team import TeamConfig, TeamExplorationEnv
 from experiments.backends import BACKENDS
 from experiments.cli_types import positive_int
+from experiments.results import markdown_table, write_text
 from experiments.som_common import Row, Task, run_tasks
 from experiments.team_plots import Recorder, strip
 
 TEAM_CODE = (
-    "envs/team", "agents/team", "agents/som", "experiments/team_common.py", "experiments/team_plots.py"
+    "envs/team",
+    "agents/team",
+    "agents/som",
+    "experiments/team_common.py",
+    "experiments/team_plots.py",
 )
 FULL = 0.0  # horizon value of "the whole remaining budget" in tasks and rows
 
@@ -57,12 +62,28 @@ class TeamOptions:
         return cls(a.quick, a.backend, out, a.runs or (2 if a.quick else 10))
 
 
-def task(method: str, run: int, density: str = "medium", horizon: float = FULL, adapt: bool = True,
-         sigma0: float = 2.0, delta: float = 0.002) -> Task:
+def task(
+    method: str,
+    run: int,
+    density: str = "medium",
+    horizon: float = FULL,
+    adapt: bool = True,
+    sigma0: float = 2.0,
+    delta: float = 0.002,
+) -> Task:
     """One episode's parameters with a unique key."""
-    key = f"{method}_{density}_h{horizon:g}_{'adapt' if adapt else 'restart'}_s{sigma0:g}_d{delta:g}_r{run}"
-    return {"key": key, "method": method, "run": run, "density": density, "horizon": horizon,
-            "adapt": adapt, "sigma0": sigma0, "delta": delta}
+    mode = "adapt" if adapt else "restart"
+    key = f"{method}_{density}_h{horizon:g}_{mode}_s{sigma0:g}_d{delta:g}_r{run}"
+    return {
+        "key": key,
+        "method": method,
+        "run": run,
+        "density": density,
+        "horizon": horizon,
+        "adapt": adapt,
+        "sigma0": sigma0,
+        "delta": delta,
+    }
 
 
 @functools.lru_cache(maxsize=4)
@@ -88,7 +109,10 @@ def make_agent(t: Task) -> SOMTeamAgent | GreedyTeamAgent:
 def row(t: Task, res: EpisodeResult, wall: float) -> Row:
     times = res.plan_times[1:]  # re-plans only: the first plan has no previous solution
     return {
-        **{k: t[k] for k in ("key", "method", "run", "density", "horizon", "adapt", "sigma0", "delta")},
+        **{
+            k: t[k]
+            for k in ("key", "method", "run", "density", "horizon", "adapt", "sigma0", "delta")
+        },
         "primary": res.primary,
         "primary_total": res.primary_total,
         "goals": res.goals,
@@ -110,9 +134,11 @@ def run_task(t: Task) -> list[Row]:
     env = team_env(t["density"])
     recorder = Recorder(STRIP_STEPS) if t.get("strip") else None
     t0 = time.perf_counter()
-    res = run_episode(env, make_agent(t), recorder)
+    agent = make_agent(t)
+    res = run_episode(env, agent, recorder)
     wall = time.perf_counter() - t0
     if recorder is not None:
+        recorder.snap(env.world, agent)
         strip(env.world, recorder.snapshots, Path(t["strip"]), t["key"])
     return [row(t, res, wall)]
 
@@ -138,3 +164,43 @@ def greater(a: np.ndarray, b: np.ndarray) -> float:
     if np.ptp(a) == 0 and np.ptp(b) == 0:
         return 0.0 if a.mean() > b.mean() else 1.0
     return float(stats.ttest_ind(a, b, equal_var=False, alternative="greater").pvalue)
+
+
+def settings_table(rows: list[Row], settings: dict[str, dict[str, Any]]) -> list[Row]:
+    """Per named setting (``values`` matches): runs, primary reward statistics, exploration
+    goals and mean re-plan time."""
+    out = []
+    for name, match in settings.items():
+        v = values(rows, **match)
+        times = values(rows, "replan_mean_s", **match)
+        out.append(
+            {
+                "setting": name,
+                "runs": len(v),
+                "mean_primary": float(v.mean()),
+                "std": float(v.std(ddof=1)) if len(v) > 1 else float("nan"),
+                "min": float(v.min()),
+                "max": float(v.max()),
+                "mean_goals": float(values(rows, "goals", **match).mean()),
+                "mean_replan_s": float(np.nanmean(times)) if np.isfinite(times).any() else np.nan,
+            }
+        )
+    return out
+
+
+def tests_table(groups: dict[str, np.ndarray], pairs: list[tuple[str, str]]) -> list[Row]:
+    """One-sided Welch tests ``a > b`` for the pairs whose groups exist."""
+    return [
+        {"claim": f"{a} > {b}", "p_one_sided": greater(groups[a], groups[b])}
+        for a, b in pairs
+        if a in groups and b in groups
+    ]
+
+
+def report(opt: TeamOptions, title: str, intro: str, parts: list[str | list[Row]]) -> str:
+    """Write summary.md (title, intro, then Markdown text or tables) and print it."""
+    body = [p if isinstance(p, str) else markdown_table(p) for p in parts]
+    text = f"# {title}\n\n{intro}\n\n" + "\n\n".join(body) + "\n"
+    write_text(opt.out / "summary.md", text)
+    print(text)
+    return text

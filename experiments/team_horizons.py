@@ -12,10 +12,16 @@ over the 15 m horizon ([S]: 332 / 267 = 1.24 in its example runs).
 
 from __future__ import annotations
 
-import numpy as np
-
-from experiments.results import markdown_table, write_text
-from experiments.team_common import FULL, TeamOptions, greater, run_all, task, values
+from experiments.team_common import (
+    FULL,
+    TeamOptions,
+    report,
+    run_all,
+    settings_table,
+    task,
+    tests_table,
+    values,
+)
 from experiments.team_plots import box
 
 NAME = "team_horizons"
@@ -38,44 +44,33 @@ def main(argv: list[str] | None = None) -> float:
     # The greedy baseline draws nothing at random: one run is all its runs.
     tasks.append({**task("greedy", 0), "strip": str(opt.out / "strip_greedy.png")})
     rows = run_all(opt, tasks)
-    groups = {label(h): values(rows, method="som", horizon=h) for h in horizons}
-    groups["greedy"] = values(rows, method="greedy")
+    settings = {label(h): {"method": "som", "horizon": h} for h in horizons}
+    settings["greedy"] = {"method": "greedy"}
+    groups = {name: values(rows, **match) for name, match in settings.items()}
     total = float(rows[0]["primary_total"])
-    box(groups, opt.out / "fig14.png", "weighted primary parts observed",
-        f"[S] Fig. 14: planning horizons, medium density, total {total:g}")
-    summary = []
-    for name, v in groups.items():
-        times = values(rows, "replan_mean_s", **({"method": "greedy"} if name == "greedy" else
-                                                 {"method": "som", "horizon": _h(name, horizons)}))
-        goals = values(rows, "goals", **({"method": "greedy"} if name == "greedy" else
-                                         {"method": "som", "horizon": _h(name, horizons)}))
-        summary.append({
-            "setting": name, "runs": len(v), "mean_primary": float(v.mean()),
-            "std": float(v.std(ddof=1)) if len(v) > 1 else float("nan"),
-            "min": float(v.min()), "max": float(v.max()), "mean_goals": float(goals.mean()),
-            "mean_replan_s": float(np.nanmean(times)) if np.isfinite(times).any() else float("nan"),
-        })
-    tests = [
-        {"claim": f"{a} > {b}", "p_one_sided": greater(groups[a], groups[b])}
-        for a, b in [("budget", "15 m"), ("budget", "45 m"), ("45 m", "15 m"), ("budget", "greedy")]
-        if a in groups and b in groups
-    ]
-    ratio = float(groups["budget"].mean() / groups["15 m"].mean())
-    text = (
-        "# Online planning horizons ([S] Figs. 13-14)\n\n"
-        f"Default team world (140 x 50 m, 5 robots, 100 m budget), medium exploration density, "
-        f"{opt.runs} runs per horizon; total weighted primary parts {total:g}.\n\n"
-        "![fig14](fig14.png)\n\n" + markdown_table(summary) + "\n\nOne-sided Welch t-tests:\n\n"
-        + markdown_table(tests) + f"\n\nfull_vs_short_horizon = {ratio:.3f} ([S]: 1.24)\n"
+    box(
+        groups,
+        opt.out / "fig14.png",
+        "weighted primary parts observed",
+        f"[S] Fig. 14: planning horizons, medium density, total {total:g}",
     )
-    write_text(opt.out / "summary.md", text)
-    print(text)
+    pairs = [("budget", "15 m"), ("budget", "45 m"), ("45 m", "15 m"), ("budget", "greedy")]
+    ratio = float(groups["budget"].mean() / groups["15 m"].mean())
+    report(
+        opt,
+        "Online planning horizons ([S] Figs. 13-14)",
+        f"Default team world (140 x 50 m, 5 robots, 100 m budget), medium exploration density, "
+        f"{opt.runs} runs per horizon; total weighted primary parts {total:g}.",
+        [
+            "![fig14](fig14.png)",
+            settings_table(rows, settings),
+            "One-sided Welch t-tests:",
+            tests_table(groups, pairs),
+            f"full_vs_short_horizon = {ratio:.3f} ([S]: 1.24)",
+        ],
+    )
     print(f"full_vs_short_horizon={ratio:.3f}")
     return ratio
-
-
-def _h(name: str, horizons: tuple[float, ...]) -> float:
-    return next(h for h in horizons if label(h) == name)
 
 
 if __name__ == "__main__":

@@ -13,6 +13,7 @@ matplotlib.use("Agg")
 
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from matplotlib.colors import ListedColormap  # noqa: E402
 from numpy.typing import NDArray  # noqa: E402
 from scipy.spatial import cKDTree  # noqa: E402
 
@@ -48,25 +49,30 @@ class Snapshot:
 
 
 class Recorder:
-    """``on_step`` hook of :func:`agents.team.episode.run_episode` keeping snapshots at the
-    given steps (and at the end of the episode)."""
+    """``on_step`` hook of :func:`agents.team.episode.run_episode` keeping a snapshot at each
+    of the given steps (call :meth:`snap` for the final state)."""
 
     def __init__(self, steps: tuple[int, ...]) -> None:
         self.steps = set(steps)
         self.snapshots: list[Snapshot] = []
 
     def __call__(self, world: TeamWorld, agent) -> None:
-        if world.steps in self.steps or not world.alive.any() or world.done:
-            planned = agent.remaining_paths(world) if hasattr(agent, "remaining_paths") else []
-            snap = Snapshot(
-                world.steps, world.explored_map().copy(), tuple(np.array(t) for t in world.trails),
-                tuple(planned), world.revealed.copy(), world.observation_points(),
+        if world.steps in self.steps and all(s.step != world.steps for s in self.snapshots):
+            self.snap(world, agent)
+
+    def snap(self, world: TeamWorld, agent) -> None:
+        planned = agent.remaining_paths(world) if hasattr(agent, "remaining_paths") else []
+        self.snapshots.append(
+            Snapshot(
+                world.steps,
+                world.explored_map().copy(),
+                tuple(np.array(t) for t in world.trails),
+                tuple(planned),
+                world.revealed.copy(),
+                world.observation_points(),
                 world.primary_reward,
             )
-            if not self.snapshots or self.snapshots[-1].step != snap.step:
-                self.snapshots.append(snap)
-            else:
-                self.snapshots[-1] = snap
+        )
 
 
 def strip(world: TeamWorld, snaps: list[Snapshot], path: Path, title: str) -> None:
@@ -77,8 +83,14 @@ def strip(world: TeamWorld, snaps: list[Snapshot], path: Path, title: str) -> No
     fig, axes = plt.subplots(len(snaps), 1, figsize=(11, 4.1 * len(snaps)), squeeze=False)
     total = float(world.truth_rewards.sum())
     for ax, s in zip(axes[:, 0], snaps, strict=True):
-        ax.imshow(s.explored, origin="lower", extent=(0, cfg.width, 0, cfg.height),
-                  cmap="YlOrBr", vmin=0, vmax=3, alpha=0.6)
+        ax.imshow(
+            s.explored,
+            origin="lower",
+            extent=(0, cfg.width, 0, cfg.height),
+            cmap=ListedColormap(["white", "khaki"]),
+            vmin=0,
+            vmax=1,
+        )
         ax.scatter(*cloud.points[~s.revealed & is_obj][::7, :2].T, s=0.2, c="0.75")
         seen = s.revealed & is_obj
         near = np.zeros(len(cloud), dtype=bool)
@@ -99,7 +111,8 @@ def strip(world: TeamWorld, snaps: list[Snapshot], path: Path, title: str) -> No
         ax.set_aspect("equal")
         ax.set_title(
             f"step {s.step} ({s.step * cfg.step:g} m): observed {s.primary:g}/{total:g} weighted "
-            "primary parts", fontsize=9,
+            "primary parts",
+            fontsize=9,
         )
     fig.suptitle(title, fontsize=10)
     fig.tight_layout()

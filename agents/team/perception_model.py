@@ -14,10 +14,11 @@ import warnings
 
 import numpy as np
 from numpy.typing import NDArray
+from threadpoolctl import threadpool_limits
 
 from agents.som.perception import PerceptionConfig, esf_descriptor, part_rewards, segment
-from agents.som.perception.segmentation import kmeans
 from agents.som.perception.pipeline import part_view
+from agents.som.perception.segmentation import kmeans
 from envs.team.regions import PRIMARY, Region, register_region_model
 
 __all__ = ["PipelineRegionModel"]
@@ -51,8 +52,12 @@ class PipelineRegionModel:
                 polys.append(poly)
                 descs.append(
                     esf_descriptor(
-                        np.resize(pts, (max(3, len(pts)), 3)), cfg.esf_samples, cfg.esf_bins,
-                        cfg.esf_max_distance, cfg.esf_voxel, cfg.seed,
+                        np.resize(pts, (max(3, len(pts)), 3)),
+                        cfg.esf_samples,
+                        cfg.esf_bins,
+                        cfg.esf_max_distance,
+                        cfg.esf_voxel,
+                        cfg.seed,
                     )
                 )
             self._cache[key] = (tuple(polys), tuple(descs))
@@ -73,10 +78,15 @@ class PipelineRegionModel:
             owner += [obj] * len(o_polys)
         if not polys:
             return ()
-        _, rewards = part_rewards(
-            np.array(descs), np.array(owner), self.config.reward_per_object,
-            self.config.reward_temperature,
-        )
+        # One BLAS thread: the metric's SVD of a (P, 320) matrix ran 10-40x slower on two
+        # OpenBLAS threads than on one while the machine was loaded (measured, 2 cores).
+        with threadpool_limits(1):
+            _, rewards = part_rewards(
+                np.array(descs),
+                np.array(owner),
+                self.config.reward_per_object,
+                self.config.reward_temperature,
+            )
         return tuple(Region(p, float(w), PRIMARY) for p, w in zip(polys, rewards, strict=True))
 
 

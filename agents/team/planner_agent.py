@@ -47,9 +47,13 @@ class TeamPlannerConfig:
 
     def __post_init__(self) -> None:
         if self.horizon is not None and not (math.isfinite(self.horizon) and self.horizon > 0):
-            raise ValueError(f"TeamPlannerConfig.horizon must be None or finite and > 0, got {self.horizon!r}")
+            raise ValueError(
+                f"TeamPlannerConfig.horizon must be None or finite and > 0, got {self.horizon!r}"
+            )
         if not isinstance(self.replan_every, int) or self.replan_every < 1:
-            raise ValueError(f"TeamPlannerConfig.replan_every must be an integer >= 1, got {self.replan_every!r}")
+            raise ValueError(
+                f"TeamPlannerConfig.replan_every must be an integer >= 1, got {self.replan_every!r}"
+            )
         # SOMConfig validates sigma0 and delta; build one now so errors surface at construction.
         SOMConfig(sigma0=self.first_sigma0, delta=self.delta)
         SOMConfig(sigma0=self.sigma0, delta=self.delta)
@@ -99,10 +103,14 @@ class SOMTeamAgent:
             Robot(1.0, max(min(horizon, float(b)), 1e-6), PathMode.FIXED_START, tuple(p))
             for p, b in zip(world.positions, world.budgets, strict=True)
         )
-        return Problem(robots, tuple(Node(r.polygon, r.reward) for r in regions), world.config.bounds)
+        return Problem(
+            robots, tuple(Node(r.polygon, r.reward) for r in regions), world.config.bounds
+        )
 
     def _som(self, sigma0: float, k: int) -> SOMPlanner:
-        return SOMPlanner(SOMConfig(sigma0=sigma0, delta=self.config.delta, seed=self.config.seed * 1000 + k))
+        return SOMPlanner(
+            SOMConfig(sigma0=sigma0, delta=self.config.delta, seed=self.config.seed * 1000 + k)
+        )
 
     def plan(self, world: TeamWorld) -> PlanRecord | None:
         """Plan (or re-plan) from the world's state and start walking the new paths."""

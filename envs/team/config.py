@@ -94,8 +94,16 @@ class TeamConfig:
         object.__setattr__(self, "layout", tuple(self.layout))
         object.__setattr__(self, "starts", tuple(tuple(float(v) for v in s) for s in self.starts))
         positive = (
-            "width", "height", "budget", "step", "long_range", "close_range", "map_cell",
-            "survey_azimuth_step", "ground_spacing", "exploration_reward",
+            "width",
+            "height",
+            "budget",
+            "step",
+            "long_range",
+            "close_range",
+            "map_cell",
+            "survey_azimuth_step",
+            "ground_spacing",
+            "exploration_reward",
         )
         for name in positive:
             value = getattr(self, name)
@@ -113,9 +121,14 @@ class TeamConfig:
                 )
         allowed = {*DENSITIES, "none"}
         if self.density not in allowed:
-            raise ValueError(f"TeamConfig.density must be one of {sorted(allowed)}, got {self.density!r}")
+            raise ValueError(
+                f"TeamConfig.density must be one of {sorted(allowed)}, got {self.density!r}"
+            )
         ints = {
-            "goal_vertices": 3, "perception_interval": 1, "max_regions": 1, "max_vertices": 3,
+            "goal_vertices": 3,
+            "perception_interval": 1,
+            "max_regions": 1,
+            "max_vertices": 3,
             "survey_beams": 1,
         }
         for name, low in ints.items():
@@ -127,11 +140,16 @@ class TeamConfig:
                 f"TeamConfig.goal_vertices ({self.goal_vertices}) must be <= max_vertices "
                 f"({self.max_vertices})"
             )
-        if self.max_steps is not None and (not isinstance(self.max_steps, int) or self.max_steps < 1):
-            raise ValueError(f"TeamConfig.max_steps must be None or an integer >= 1, got {self.max_steps!r}")
+        if self.max_steps is not None and (
+            not isinstance(self.max_steps, int) or self.max_steps < 1
+        ):
+            raise ValueError(
+                f"TeamConfig.max_steps must be None or an integer >= 1, got {self.max_steps!r}"
+            )
         if self.close_range > self.long_range:
             raise ValueError(
-                f"TeamConfig.close_range ({self.close_range}) must be <= long_range ({self.long_range})"
+                f"TeamConfig.close_range ({self.close_range}) must be <= long_range "
+                f"({self.long_range})"
             )
         if not math.isfinite(self.sensor_height):
             raise ValueError(f"TeamConfig.sensor_height must be finite, got {self.sensor_height!r}")

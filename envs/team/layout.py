@@ -41,7 +41,11 @@ class Layout:
 
 
 def _scene_cloud(
-    scene: OutdoorScene, mesh: trimesh.Trimesh, labels: NDArray[np.int64], lidar: LidarConfig, seed: int
+    scene: OutdoorScene,
+    mesh: trimesh.Trimesh,
+    labels: NDArray[np.int64],
+    lidar: LidarConfig,
+    seed: int,
 ) -> PointCloud:
     """The scene's survey cloud without its ground returns."""
     cloud = SpinningLidar(mesh, labels, lidar).survey(scene.survey, seed)
@@ -76,7 +80,9 @@ def build_layout(config: TeamConfig) -> Layout:
         base = len(names)
         clouds.append(PointCloud(cloud.points + shift, cloud.labels + base, np.full(len(cloud), s)))
         # Only the objects' faces: the ground slab would hide points of the neighbouring scenes.
-        meshes.append(trimesh.Trimesh(mesh.vertices + shift, mesh.faces[labels != GROUND], process=False))
+        meshes.append(
+            trimesh.Trimesh(mesh.vertices + shift, mesh.faces[labels != GROUND], process=False)
+        )
         names += [f"{place.scene}/{o.name}" for o in scene.objects]
         xy += [np.asarray(o.position) + shift[:2] for o in scene.objects]
     flat = goal_grid(config.width, config.height, config.ground_spacing)

@@ -129,8 +129,12 @@ class TeamWorld:
         """Circular regions (radius ``close_range``) of the goals not yet explored."""
         cfg = self.config
         return [
-            Region(circle_polygon(self.goals[g], cfg.close_range, cfg.goal_vertices),
-                   cfg.exploration_reward, EXPLORATION, int(g))
+            Region(
+                circle_polygon(self.goals[g], cfg.close_range, cfg.goal_vertices),
+                cfg.exploration_reward,
+                EXPLORATION,
+                int(g),
+            )
             for g in np.flatnonzero(~self.goal_explored)
         ]
 
@@ -163,12 +167,14 @@ class TeamWorld:
         not two finite numbers inside the world or the robot is dead."""
         w = np.asarray(waypoint, dtype=np.float64)
         if w.shape != (2,) or not np.all(np.isfinite(w)):
-            raise ValueError(f"robot {i}: waypoint must be two finite numbers (x, y), got {waypoint!r}")
+            raise ValueError(
+                f"robot {i}: waypoint must be two finite numbers (x, y), got {waypoint!r}"
+            )
         cfg = self.config
         if not (0 <= w[0] <= cfg.width and 0 <= w[1] <= cfg.height):
             raise ValueError(
-                f"robot {i}: waypoint ({w[0]:g}, {w[1]:g}) lies outside the world [0, {cfg.width}] x "
-                f"[0, {cfg.height}]"
+                f"robot {i}: waypoint ({w[0]:g}, {w[1]:g}) lies outside the world "
+                f"[0, {cfg.width}] x [0, {cfg.height}]"
             )
         if not self.alive[i]:
             raise ValueError(f"robot {i} has no budget left (dead) and cannot act")

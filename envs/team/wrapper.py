@@ -35,7 +35,8 @@ class CentralisedTeamEnv(gym.Env):
         cfg = self.team.config
         n = cfg.n_robots
         self.action_space = spaces.Box(
-            np.zeros((n, 2), np.float32), np.tile(np.array([cfg.width, cfg.height], np.float32), (n, 1))
+            np.zeros((n, 2), np.float32),
+            np.tile(np.array([cfg.width, cfg.height], np.float32), (n, 1)),
         )
         self.observation_space = spaces.Dict(
             {"poses": pose_space(self.world, n), **shared_spaces(self.world)}

@@ -66,8 +66,10 @@ def main(argv: list[str] | None = None) -> None:
             f"reward={runs[0].plan.reward:g} stop={runs[0].stop_reason}"
         )
     walk = agent.config.replan_every * world.config.step
-    print(f"simulated travel per re-plan: {walk:g} m = {walk:g} s at 1 m/s; adapt re-plan "
-          f"{med['adapt']:.3f}s = {med['adapt'] / walk:.3f} of it")
+    print(
+        f"simulated travel per re-plan: {walk:g} m = {walk:g} s at 1 m/s; adapt re-plan "
+        f"{med['adapt']:.3f}s = {med['adapt'] / walk:.3f} of it"
+    )
     print(f"replan_vs_restart_time={med['adapt'] / med['restart']:.3f}")
 
 

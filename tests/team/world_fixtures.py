@@ -18,7 +18,9 @@ class BoxRegions:
         obj = points[points[:, 2] > 0.2]
         if len(obj) == 0:
             return ()
-        cells, counts = np.unique(np.floor(obj[:, :2] / 3.0).astype(int), axis=0, return_counts=True)
+        cells, counts = np.unique(
+            np.floor(obj[:, :2] / 3.0).astype(int), axis=0, return_counts=True
+        )
         out = []
         for (cx, cy), n in zip(cells, counts, strict=True):
             if n < 20:

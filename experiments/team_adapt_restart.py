@@ -1,0 +1,84 @@
+"""[S] Fig. 16: adapting the previous solution vs restarting when re-planning, over
+(sigma0, delta) in {1, 2, 4} x {0.002, 0.004}. The SOM team agent with the full horizon at
+medium density; every first plan uses sigma0 = 4 with the setting's delta, every re-plan the
+setting's sigma0, either from the previous paths (adapt) or from fresh initial paths
+(restart); ``--runs`` runs each.
+
+    python -m experiments.team_adapt_restart [--quick] [--runs N] [--backend ray] [--out DIR]
+
+Writes rows.csv, fig16.png (primary parts observed per setting), fig16_time.png (mean wall time
+per re-plan) and summary.md with, per setting, the one-sided Welch t-test adapt > restart, and
+restart (2, 0.004) > restart (1, 0.004) ([S] reports p < 0.001 for both).
+"""
+
+from __future__ import annotations
+
+from experiments.team_common import (
+    TeamOptions,
+    report,
+    run_all,
+    settings_table,
+    task,
+    tests_table,
+    values,
+)
+from experiments.team_plots import box
+
+NAME = "team_adapt_restart"
+
+
+def main(argv: list[str] | None = None) -> list[dict]:
+    opt = TeamOptions.parse(NAME, __doc__, argv)
+    grid = (
+        ((1.0, 0.004), (2.0, 0.004))
+        if opt.quick
+        else tuple((s, d) for d in (0.002, 0.004) for s in (1.0, 2.0, 4.0))
+    )
+    tasks = [
+        task("som", r, adapt=a, sigma0=s, delta=d)
+        for s, d in grid
+        for a in (True, False)
+        for r in range(opt.runs)
+    ]
+    rows = run_all(opt, tasks)
+    settings = {
+        f"{'adapt' if a else 'restart'} {s:g}/{d:g}": {
+            "method": "som",
+            "sigma0": s,
+            "delta": d,
+            "adapt": a,
+        }
+        for s, d in grid
+        for a in (True, False)
+    }
+    groups = {name: values(rows, **match) for name, match in settings.items()}
+    times = {name: values(rows, "replan_mean_s", **match) for name, match in settings.items()}
+    total = float(rows[0]["primary_total"])
+    box(
+        groups,
+        opt.out / "fig16.png",
+        "weighted primary parts observed",
+        f"[S] Fig. 16: adapt vs restart (sigma0/delta), total {total:g}",
+    )
+    box(times, opt.out / "fig16_time.png", "mean wall time per re-plan (s)", "re-plan runtime")
+    pairs = [(f"adapt {s:g}/{d:g}", f"restart {s:g}/{d:g}") for s, d in grid]
+    pairs.append(("restart 2/0.004", "restart 1/0.004"))
+    table = settings_table(rows, settings)
+    report(
+        opt,
+        "Adapting vs restarting when re-planning ([S] Fig. 16)",
+        f"Default team world, full horizon, medium density, {opt.runs} runs per setting; total "
+        f"weighted primary parts {total:g}. Settings are sigma0/delta.",
+        [
+            "![fig16](fig16.png)",
+            "![time](fig16_time.png)",
+            table,
+            "One-sided Welch t-tests ([S]: p < 0.001 for each):",
+            tests_table(groups, pairs),
+        ],
+    )
+    return table
+
+
+if __name__ == "__main__":
+    main()

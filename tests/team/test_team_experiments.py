@@ -1,0 +1,44 @@
+"""Command lines of the team experiments and their statistics helper."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from scipy import stats
+
+from experiments.team_common import TeamOptions, greater, task
+
+
+@pytest.mark.parametrize("args", [["--runs", "0"], ["--backend", "dask"], ["--nope"]])
+def test_bad_options_are_argparse_errors(args):
+    with pytest.raises(SystemExit):
+        TeamOptions.parse("team_horizons", "", args)
+
+
+def test_quick_defaults_and_out(tmp_path):
+    opt = TeamOptions.parse("team_horizons", "", ["--quick"])
+    assert opt.runs == 2 and opt.out.name == "team_horizons_quick"
+    assert TeamOptions.parse("x", "", ["--out", str(tmp_path), "--runs", "3"]).runs == 3
+
+
+def test_task_keys_are_unique_per_setting():
+    keys = {
+        task(m, r, d, h, a, s, dl)["key"]
+        for m in ("som", "greedy")
+        for r in range(2)
+        for d in ("low", "high")
+        for h in (15.0, 0.0)
+        for a in (True, False)
+        for s in (1.0, 2.0)
+        for dl in (0.002, 0.004)
+    }
+    assert len(keys) == 2 * 2 * 2 * 2 * 2 * 2 * 2
+
+
+def test_greater_is_scipys_one_sided_welch_test():
+    a, b = np.array([3.0, 4.0, 5.0, 6.0]), np.array([1.0, 2.0, 2.5, 4.0])
+    want = stats.ttest_ind(a, b, equal_var=False).pvalue / 2  # a's mean is the larger
+    assert greater(a, b) == pytest.approx(want)
+    assert greater(b, a) == pytest.approx(1 - want)
+    assert np.isnan(greater(a[:1], b))
+    assert greater(np.full(3, 2.0), np.full(3, 1.0)) == 0.0
