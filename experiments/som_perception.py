@@ -27,7 +27,7 @@ from agents.som.io import problem_from_dict, save_problem  # noqa: E402
 from agents.som.perception.plotting import draw_cloud, part_region_figure  # noqa: E402
 from agents.som.plotting import draw_plan  # noqa: E402
 from experiments.results import markdown_table, save_figure, write_text  # noqa: E402
-from experiments.som_common import RunOptions, Row, Task, run_tasks  # noqa: E402
+from experiments.som_common import Row, RunOptions, Task, run_tasks  # noqa: E402
 from experiments.som_perception_common import (  # noqa: E402
     SCENARIOS,
     PerceivedScene,
@@ -66,9 +66,13 @@ def _example_part(per: PerceivedScene) -> int:
     for k, part in enumerate(per.perception.parts):
         centre = part.centroid[:2]
         for obj in per.scene.objects:
-            if obj.kind == "table" and np.hypot(*(centre - obj.position)) < obj.radius:
-                if np.sum(seg.object_of == part.object) > len(part.points):
-                    return k
+            near = np.hypot(*(centre - obj.position)) < obj.radius
+            if (
+                obj.kind == "table"
+                and near
+                and np.sum(seg.object_of == part.object) > len(part.points)
+            ):
+                return k
     return 0
 
 
