@@ -80,7 +80,7 @@ class PipelineRegionModel:
             return ()
         # One BLAS thread: the metric's SVD of a (P, 320) matrix ran 10-40x slower on two
         # OpenBLAS threads than on one while the machine was loaded (measured, 2 cores).
-        with threadpool_limits(1):
+        with threadpool_limits(limits=1, user_api="blas"):
             _, rewards = part_rewards(
                 np.array(descs),
                 np.array(owner),
