@@ -118,3 +118,25 @@ def test_config_validation_names_fields():
         TeamConfig(starts=((-1.0, 0.0),))
     with pytest.raises(ValueError, match="TeamConfig.budget must be finite and > 0"):
         TeamConfig(budget=float("nan"))
+
+
+def test_observation_arrays_hold_the_known_regions(tiny):
+    from dataclasses import replace
+
+    env = TeamExplorationEnv(tiny)
+    obs, _ = env.reset()
+    regions = env.world.regions()
+    o = obs["robot_1"]
+    valid = o["region_info"][:, 2] == 1
+    assert valid.sum() == len(regions) > 0
+    assert sorted(o["region_info"][valid, 0]) == sorted(np.float32(r.reward) for r in regions)
+    assert np.array_equal(o["self"][0, :2], env.world.positions[1].astype(np.float32))
+    assert np.array_equal(o["others"][:, :2], env.world.positions[[0, 2]].astype(np.float32))
+    assert o["explored"].sum() == env.world.explored.sum() > 0
+    # Too small a pad keeps the highest rewards and counts the rest as left out.
+    small = TeamExplorationEnv(replace(tiny, max_regions=3))
+    obs, infos = small.reset()
+    kept = obs["robot_0"]["region_info"][:, 0]
+    rewards = sorted((r.reward for r in small.world.regions()), reverse=True)
+    assert sorted(kept, reverse=True) == rewards[:3]
+    assert infos["robot_0"]["regions_left_out"] == len(rewards) - 3
