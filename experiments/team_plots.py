@@ -75,6 +75,10 @@ class Recorder:
         )
 
 
+def _length(path: NDArray[np.float64]) -> float:
+    return float(np.sum(np.hypot(*np.diff(path, axis=0).T))) if len(path) > 1 else 0.0
+
+
 def strip(world: TeamWorld, snaps: list[Snapshot], path: Path, title: str) -> None:
     """One panel per snapshot, stacked vertically (the world is wide)."""
     cfg = world.config
@@ -110,8 +114,8 @@ def strip(world: TeamWorld, snaps: list[Snapshot], path: Path, title: str) -> No
         ax.set_ylim(0, cfg.height)
         ax.set_aspect("equal")
         ax.set_title(
-            f"step {s.step} ({s.step * cfg.step:g} m): observed {s.primary:g}/{total:g} weighted "
-            "primary parts",
+            f"step {s.step} (mean travel {np.mean([_length(t) for t in s.trails]):.0f} m): "
+            f"observed {s.primary:g}/{total:g} weighted primary parts",
             fontsize=9,
         )
     fig.suptitle(title, fontsize=10)

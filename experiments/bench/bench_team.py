@@ -10,13 +10,16 @@ convergence test. Kernels are warm (the episode's own plans compiled them).
 
     python -m experiments.bench.bench_team [--steps 30] [--repeats 3] [--delta 0.002]
 
-Prints the median wall time of both, their planned rewards, the simulated walking time the
-re-plan covers (``replan_every`` m at 1 m/s), and last ``replan_vs_restart_time=X``.
+Prints the median wall time of both, their planned rewards and epochs, the epoch at which the
+neighbourhood freezes (a floor on any run to convergence, set by delta far more than by sigma0,
+which bounds what adapting can save), the simulated walking time the re-plan covers
+(``replan_every`` m at 1 m/s), and last ``replan_vs_restart_time=X``.
 """
 
 from __future__ import annotations
 
 import argparse
+import math
 import statistics
 import time
 
@@ -25,6 +28,15 @@ from agents.som import Plan, SOMConfig, SOMPlanner
 from agents.team.planner_agent import SOMTeamAgent, TeamPlannerConfig
 from envs.team import TeamConfig, TeamWorld
 from experiments.cli_types import positive_float, positive_int
+
+
+def freeze_epoch(sigma0: float, delta: float) -> int:
+    """First epoch after which sigma <- (1 - i delta) sigma has made exp(-1 / sigma^2) zero."""
+    sigma, epoch = sigma0, 0
+    while sigma * sigma > 0 and math.exp(-1.0 / (sigma * sigma)) > 0:
+        epoch += 1
+        sigma *= 1.0 - epoch * delta
+    return epoch
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -65,6 +77,11 @@ def main(argv: list[str] | None = None) -> None:
             f"{name:8s} replan_time={med[name]:.3f}s epochs={runs[0].epochs} "
             f"reward={runs[0].plan.reward:g} stop={runs[0].stop_reason}"
         )
+    print(
+        f"epochs before the neighbourhood freezes (f(sigma, 1) = 0), the least any run to "
+        f"convergence takes: {freeze_epoch(args.sigma0, args.delta)} at sigma0 = "
+        f"{args.sigma0:g}, {freeze_epoch(4.0, args.delta)} at sigma0 = 4"
+    )
     walk = agent.config.replan_every * world.config.step
     print(
         f"simulated travel per re-plan: {walk:g} m = {walk:g} s at 1 m/s; adapt re-plan "
