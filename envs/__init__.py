@@ -50,3 +50,6 @@ register(
     id="ManySensor/Procedural-v0",
     entry_point="envs.scheduling.procedural:ProceduralSchedulingEnv",
 )
+
+# Online multi-robot exploration ([S] §7); needs a registered region model (import agents.team).
+register(id="ManySensor/TeamExploration-v0", entry_point="envs.team.wrapper:CentralisedTeamEnv")
