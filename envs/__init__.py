@@ -36,12 +36,20 @@ for _name, _scene in SCHEDULING_SCENES.items():
         kwargs={"scene": _scene},
     )
 
+# Any scene file: gym.make(SCENE_FILE_ENV_ID, scene="my_scene.json") (README "Your own scene").
+SCENE_FILE_ENV_ID = "ManySensor/Scene-v0"
+# No default scene: without scene= the config refuses to build rather than fall back to one.
+register(
+    id=SCENE_FILE_ENV_ID,
+    entry_point="envs.scheduling.env:SensorSchedulingEnv",
+    kwargs={"scene": None},
+)
+
 # Procedural scenes, a new one per reset (envs.scheduling.procedural).
 register(
     id="ManySensor/Procedural-v0",
     entry_point="envs.scheduling.procedural:ProceduralSchedulingEnv",
 )
 
-# Any scene file: gym.make(SCENE_FILE_ENV_ID, scene="my_scene.json") (README "Your own scene").
-SCENE_FILE_ENV_ID = "ManySensor/Scene-v0"
-register(id=SCENE_FILE_ENV_ID, entry_point="envs.scheduling.env:SensorSchedulingEnv")
+# Online multi-robot exploration ([S] §7); needs a registered region model (import agents.team).
+register(id="ManySensor/TeamExploration-v0", entry_point="envs.team.wrapper:CentralisedTeamEnv")

@@ -16,11 +16,11 @@ from experiments.placement_common import (
     evaluate,
     output_dir,
     parser,
+    robot_arg,
     run_folder,
     settings,
 )
 from experiments.results import markdown_table, save_figure, write_csv, write_text
-from placement.config import load_config
 from placement.plotting import front_figure
 from placement.runs import RunSpec
 
@@ -28,7 +28,7 @@ from placement.runs import RunSpec
 def main(argv: list[str] | None = None) -> None:
     args = parser(__doc__.splitlines()[0]).parse_args(argv)
     out = output_dir(args.out, "placement_pareto", args.quick)
-    spec = RunSpec(settings(args))
+    spec = RunSpec(settings(args), robot=robot_arg(args))
     info, populations = ensure_run(run_folder(out, "symmetric", spec.settings), spec)
     pipeline = spec.pipeline()
     try:
@@ -36,10 +36,12 @@ def main(argv: list[str] | None = None) -> None:
         final = _count_coverage(pipeline, populations["x"])
     finally:
         pipeline.close()
-    front = _best_per_count(final[final[:, 2] == 1.0])
+    # NaN task coverage (tasks without task points) meets the task constraint vacuously.
+    front = _best_per_count(final[~(final[:, 2] < 1.0)])
     any_front = _best_per_count(final)
-    designs = baselines()
-    results = evaluate(designs, load_config().optimisation_tasks)
+    config = spec.config()
+    designs = baselines(config)
+    results = evaluate(designs, config.optimisation_tasks, config) if designs else []
     rows = []
     for design, result in zip(designs, results, strict=True):
         n, sphere = design.n_sensors, float(result.sphere[0])
@@ -55,7 +57,8 @@ def main(argv: list[str] | None = None) -> None:
                 "ours_task100_at_least_as_high": bool(feasible >= sphere),
             }
         )
-    write_csv(out / "baselines.csv", rows, list(rows[0]))
+    if rows:
+        write_csv(out / "baselines.csv", rows, list(rows[0]))
     write_csv(
         out / "front.csv",
         [{"n_sensors": int(n), "sphere_%": round(100 * s, 3)} for n, s in front],
@@ -89,7 +92,7 @@ def main(argv: list[str] | None = None) -> None:
             ["n_sensors", "sphere_%"],
         ),
         "\nBaselines (all tasks' expectation) against our front at the same or fewer sensors:\n",
-        markdown_table(rows),
+        markdown_table(rows) if rows else "(none: the baselines exist for the shipped robot only)",
     ]
     write_text(out / "summary.md", "\n".join(text))
     print("\n".join(text))
@@ -108,9 +111,10 @@ def _best_at_most(front: np.ndarray, count: int) -> float:
 
 
 def _count_coverage(pipeline, x: np.ndarray) -> np.ndarray:
-    """(N, 3): sensor count, sphere coverage and task coverage of variables (N, n_var)."""
+    """(N, 3): sensor count, sphere coverage and task coverage (NaN: no task points) of
+    variables (N, n_var)."""
     counts, result = pipeline.problem.coverage(x)
-    return np.column_stack([counts, result.sphere, np.nan_to_num(result.task)])
+    return np.column_stack([counts, result.sphere, result.task])
 
 
 if __name__ == "__main__":

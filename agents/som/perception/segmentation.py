@@ -1,0 +1,246 @@
+"""Ground removal, voxel downsampling, Euclidean clustering and k-means parts ([S] §6.1).
+
+Input clouds are world-frame points (N, 3) in metres with z up. The ground is the dominant
+near-horizontal plane (RANSAC); objects are the connected components of the non-ground voxel
+centroids under a distance threshold (region growing on a k-d tree); each object is
+over-segmented into parts by k-means on its voxel centroids, so that dense near-sensor returns do
+not pull the parts towards the robot's path.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+from numpy.typing import NDArray
+from scipy.spatial import cKDTree
+
+from agents.som.perception.config import PerceptionConfig
+
+__all__ = [
+    "Segmentation",
+    "euclidean_clusters",
+    "fit_ground_plane",
+    "kmeans",
+    "segment",
+    "voxel_downsample",
+]
+
+
+def fit_ground_plane(
+    points: NDArray[np.float64], threshold: float, iterations: int, sample: int, seed: int
+) -> NDArray[np.float64]:
+    """RANSAC plane (a, b, c, d) with unit normal, c > 0, a x + b y + c z + d = 0: the
+    near-horizontal (normal within 30° of z) hypothesis with the most inliers within
+    ``threshold`` among ``sample`` random points, refined by least squares on its inliers."""
+    if len(points) < 3:
+        raise ValueError(f"ground fitting needs at least 3 points, got {len(points)}")
+    rng = np.random.default_rng(seed)
+    # Drawn with replacement: a permutation of a million-point cloud costs more than the fit.
+    sub = points[rng.integers(len(points), size=min(sample, len(points)))]
+    tri = sub[rng.integers(len(sub), size=(iterations, 3))]
+    normal = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+    norm = np.linalg.norm(normal, axis=1)
+    ok = norm > 1e-12
+    normal[ok] /= norm[ok, None]
+    normal *= np.where(normal[:, 2:] < 0, -1.0, 1.0)
+    ok &= normal[:, 2] > np.cos(np.radians(30))
+    if not ok.any():
+        raise ValueError("RANSAC found no near-horizontal ground plane")
+    d = -np.einsum("ij,ij->i", normal, tri[:, 0])
+    counts = (np.abs(sub @ normal[ok].T + d[ok]) < threshold).sum(axis=0)
+    best = np.flatnonzero(ok)[int(np.argmax(counts))]
+    inliers = sub[np.abs(sub @ normal[best] + d[best]) < threshold]
+    centre = inliers.mean(axis=0)
+    n = np.linalg.svd(inliers - centre, full_matrices=False)[2][-1]
+    n = n if n[2] > 0 else -n
+    return np.array([*n, -float(n @ centre)])
+
+
+def voxel_downsample(
+    points: NDArray[np.float64], voxel: float
+) -> tuple[NDArray[np.float64], NDArray[np.int64], NDArray[np.int64]]:
+    """Centroids (M, 3) of the occupied voxels of side ``voxel``, the raw-point count of each
+    (M,) and each raw point's voxel index (N,)."""
+    keys = np.floor(points / voxel).astype(np.int64)
+    keys -= keys.min(axis=0)
+    span = keys.max(axis=0) + 1
+    flat = (keys[:, 0] * span[1] + keys[:, 1]) * span[2] + keys[:, 2]
+    _, inverse, counts = np.unique(flat, return_inverse=True, return_counts=True)
+    centroids = (
+        np.stack([np.bincount(inverse, weights=points[:, k]) for k in range(3)], axis=1)
+        / counts[:, None]
+    )
+    return centroids, counts, inverse
+
+
+@njit(cache=True, nogil=True)
+def _components(n: int, pairs: NDArray) -> NDArray:
+    """Connected components of n vertices joined by ``pairs`` (E, 2) (union-find), numbered
+    from 0 in order of each component's first vertex."""
+    parent = np.arange(n)
+    for e in range(len(pairs)):
+        a, b = pairs[e, 0], pairs[e, 1]
+        while parent[a] != a:
+            parent[a] = parent[parent[a]]
+            a = parent[a]
+        while parent[b] != b:
+            parent[b] = parent[parent[b]]
+            b = parent[b]
+        if a != b:
+            parent[max(a, b)] = min(a, b)
+    label = np.full(n, -1, dtype=np.int64)
+    count = 0
+    for i in range(n):
+        root = i
+        while parent[root] != root:
+            root = parent[root]
+        if label[root] < 0:
+            label[root] = count
+            count += 1
+        label[i] = label[root]
+    return label
+
+
+def euclidean_clusters(points: NDArray[np.float64], tolerance: float) -> NDArray[np.int64]:
+    """Connected components of ``points`` (M, 3) joined when closer than ``tolerance`` (region
+    growing over a k-d tree): component index per point (M,), numbered from 0 in order of
+    first appearance."""
+    pairs = cKDTree(points).query_pairs(tolerance, output_type="ndarray")
+    return _components(len(points), pairs.astype(np.int64).reshape(-1, 2))
+
+
+@njit(cache=True, nogil=True)
+def _lloyd(points: NDArray, centres: NDArray, iterations: int) -> NDArray:
+    """Lloyd iterations from ``centres`` (k, 3) (updated in place) until no label changes."""
+    n, k = len(points), len(centres)
+    labels = np.full(n, -1, dtype=np.int64)
+    for _ in range(iterations):
+        changed = False
+        worst, worst_d = 0, -1.0
+        for i in range(n):
+            best, best_d = 0, np.inf
+            for j in range(k):
+                d = 0.0
+                for a in range(3):
+                    d += (points[i, a] - centres[j, a]) ** 2
+                if d < best_d:
+                    best, best_d = j, d
+            if best != labels[i]:
+                labels[i] = best
+                changed = True
+            if best_d > worst_d:
+                worst, worst_d = i, best_d
+        if not changed:
+            break
+        sums = np.zeros((k, 3))
+        size = np.zeros(k)
+        for i in range(n):
+            size[labels[i]] += 1.0
+            for a in range(3):
+                sums[labels[i], a] += points[i, a]
+        for j in range(k):
+            if size[j] > 0:
+                for a in range(3):
+                    centres[j, a] = sums[j, a] / size[j]
+            else:  # an emptied cluster restarts at the worst-fit point
+                for a in range(3):
+                    centres[j, a] = points[worst, a]
+    return labels
+
+
+def kmeans(
+    points: NDArray[np.float64], k: int, seed: int, iterations: int = 100
+) -> NDArray[np.int64]:
+    """Seeded k-means (greedy k-means++ start, Lloyd iterations to convergence): the cluster
+    of each point (M,). With at most ``k`` points each point is its own cluster."""
+    n = len(points)
+    if n <= k:
+        return np.arange(n, dtype=np.int64)
+    rng = np.random.default_rng(seed)
+    c = np.empty((k, 3))
+    c[0] = points[rng.integers(n)]
+    d2 = np.sum((points - c[0]) ** 2, axis=1)
+    tries = 2 + int(np.log(k))  # greedy k-means++: the best of a few D^2-weighted draws
+    for j in range(1, k):
+        total = d2.sum()
+        picks = rng.choice(n, size=tries, p=d2 / total) if total > 0 else rng.integers(n, size=1)
+        options = np.minimum(d2[None], ((points[None] - points[picks][:, None]) ** 2).sum(axis=2))
+        best = int(np.argmin(options.sum(axis=1)))
+        c[j], d2 = points[picks[best]], options[best]
+    return _lloyd(np.ascontiguousarray(points, dtype=np.float64), c, iterations)
+
+
+@dataclass(frozen=True)
+class Segmentation:
+    """Segmented cloud.
+
+    ``plane``: ground plane (a, b, c, d) (:func:`fit_ground_plane`); ``is_ground`` (N,) per raw
+    point; ``points`` (M, 3) voxel centroids of the non-ground points with raw ``counts`` (M,);
+    ``object_of`` (M,) object index or -1 (a dropped small cluster); ``part_of`` (M,) global part
+    index or -1; ``part_object`` (P,) the object of each part; ``raw_object`` (N,) each raw
+    point's object (-1 for ground and dropped points).
+    """
+
+    plane: NDArray[np.float64]
+    is_ground: NDArray[np.bool_]
+    points: NDArray[np.float64]
+    counts: NDArray[np.int64]
+    object_of: NDArray[np.int64]
+    part_of: NDArray[np.int64]
+    part_object: NDArray[np.int64]
+    raw_object: NDArray[np.int64]
+
+    @property
+    def n_objects(self) -> int:
+        return int(self.object_of.max()) + 1 if len(self.object_of) else 0
+
+    @property
+    def n_parts(self) -> int:
+        return len(self.part_object)
+
+
+def segment(points: NDArray[np.float64], config: PerceptionConfig) -> Segmentation:
+    """Ground removal, downsampling, clustering and part split of a world cloud (N, 3)."""
+    cfg = config
+    plane = fit_ground_plane(
+        points, cfg.ground_threshold, cfg.ransac_iterations, cfg.ransac_sample, cfg.seed
+    )
+    is_ground = points @ plane[:3] + plane[3] < cfg.ground_threshold
+    rest = np.flatnonzero(~is_ground)
+    raw_object = np.full(len(points), -1, dtype=np.int64)
+    if len(rest) == 0:
+        empty = np.zeros(0, dtype=np.int64)
+        return Segmentation(
+            plane, is_ground, np.zeros((0, 3)), empty, empty, empty, empty, raw_object
+        )
+    centroids, counts, inverse = voxel_downsample(points[rest], cfg.voxel)
+    # Cluster a coarser copy (voxels of a quarter of the tolerance), which bounds the number of
+    # neighbour pairs; the grouping moves by at most one coarse voxel diagonal (0.43 tolerance
+    # at most, in practice far less since centroids sit on the surface).
+    coarse, _, coarse_of = voxel_downsample(centroids, cfg.cluster_tolerance / 4)
+    cluster = euclidean_clusters(coarse, cfg.cluster_tolerance)[coarse_of]
+    sizes = np.bincount(cluster, weights=counts)
+    keep = np.flatnonzero(sizes >= cfg.min_object_points)
+    remap = np.full(len(sizes), -1, dtype=np.int64)
+    remap[keep] = np.arange(len(keep))
+    object_of = remap[cluster]
+    part_of = np.full(len(centroids), -1, dtype=np.int64)
+    part_object = []
+    for obj in range(len(keep)):
+        members = np.flatnonzero(object_of == obj)
+        labels = kmeans(centroids[members], cfg.n_parts, seed=cfg.seed + obj)
+        part_of[members] = len(part_object) + labels
+        part_object += [obj] * (int(labels.max()) + 1)
+    raw_object[rest] = object_of[inverse]
+    return Segmentation(
+        plane,
+        is_ground,
+        centroids,
+        counts,
+        object_of,
+        part_of,
+        np.array(part_object, dtype=np.int64),
+        raw_object,
+    )
