@@ -41,10 +41,10 @@ from experiments.harness import AgentSpec, RunResult, RunSpec, run_all
 from experiments.results import markdown_table, results_dir, write_csv, write_text
 from experiments.scheduling_plots import plot_curves
 
-DEFAULT_AGENTS = ("round_robin", "random", "ours", "kriegel", "greedy_oracle")
+DEFAULT_AGENTS = ("round_robin", "random", "ours", "calibrated", "kriegel", "greedy_oracle")
 REFERENCE, ORACLE = "round_robin", "greedy_oracle"
 LEARNED = ("rl",)
-HEADROOM_AGENTS = ("round_robin", "random", "ours")
+HEADROOM_AGENTS = ("round_robin", "random", "ours", "calibrated")
 CARRIER_ENV = envs.SCENE_FILE_ENV_ID  # the environment of any scene file
 QUICK = {"scenes": 2, "seeds": 1, "episode_length": 40, "resolution": 0.1, "image_scale": 0.25}
 
