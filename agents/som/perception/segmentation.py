@@ -113,18 +113,25 @@ def euclidean_clusters(points: NDArray[np.float64], tolerance: float) -> NDArray
 
 @njit(cache=True, nogil=True)
 def _lloyd(points: NDArray, centres: NDArray, iterations: int) -> NDArray:
-    """Lloyd iterations from ``centres`` (k, 3) (updated in place) until no label changes."""
+    """Lloyd iterations from ``centres`` (k, 3) (updated in place) until no label changes.
+
+    One pass per iteration both assigns the points and sums the new clusters (in point order,
+    so the centres are those of a separate summing pass)."""
     n, k = len(points), len(centres)
+    x, y, z = points[:, 0].copy(), points[:, 1].copy(), points[:, 2].copy()
     labels = np.full(n, -1, dtype=np.int64)
+    sums = np.zeros((k, 3))
+    size = np.zeros(k)
     for _ in range(iterations):
         changed = False
         worst, worst_d = 0, -1.0
+        sums[:] = 0.0
+        size[:] = 0.0
         for i in range(n):
             best, best_d = 0, np.inf
             for j in range(k):
-                d = 0.0
-                for a in range(3):
-                    d += (points[i, a] - centres[j, a]) ** 2
+                dx, dy, dz = x[i] - centres[j, 0], y[i] - centres[j, 1], z[i] - centres[j, 2]
+                d = dx * dx + dy * dy + dz * dz
                 if d < best_d:
                     best, best_d = j, d
             if best != labels[i]:
@@ -132,14 +139,12 @@ def _lloyd(points: NDArray, centres: NDArray, iterations: int) -> NDArray:
                 changed = True
             if best_d > worst_d:
                 worst, worst_d = i, best_d
+            size[best] += 1.0
+            sums[best, 0] += x[i]
+            sums[best, 1] += y[i]
+            sums[best, 2] += z[i]
         if not changed:
             break
-        sums = np.zeros((k, 3))
-        size = np.zeros(k)
-        for i in range(n):
-            size[labels[i]] += 1.0
-            for a in range(3):
-                sums[labels[i], a] += points[i, a]
         for j in range(k):
             if size[j] > 0:
                 for a in range(3):
@@ -150,6 +155,19 @@ def _lloyd(points: NDArray, centres: NDArray, iterations: int) -> NDArray:
     return labels
 
 
+@njit(cache=True, nogil=True)
+def _seed_distances(points: NDArray, picks: NDArray, d2: NDArray) -> NDArray:
+    """min(d2, squared distance to each pick) (len(picks), n), summed x, y, z in that order as
+    numpy's ``((a - b) ** 2).sum(axis=-1)`` does, without its (picks, n, 3) temporaries."""
+    out = np.empty((len(picks), len(points)))
+    for t in range(len(picks)):
+        c = points[picks[t]]
+        for i in range(len(points)):
+            dx, dy, dz = points[i, 0] - c[0], points[i, 1] - c[1], points[i, 2] - c[2]
+            out[t, i] = min(d2[i], dx * dx + dy * dy + dz * dz)
+    return out
+
+
 def kmeans(
     points: NDArray[np.float64], k: int, seed: int, iterations: int = 100
 ) -> NDArray[np.int64]:
@@ -158,6 +176,7 @@ def kmeans(
     n = len(points)
     if n <= k:
         return np.arange(n, dtype=np.int64)
+    points = np.ascontiguousarray(points, dtype=np.float64)
     rng = np.random.default_rng(seed)
     c = np.empty((k, 3))
     c[0] = points[rng.integers(n)]
@@ -166,10 +185,10 @@ def kmeans(
     for j in range(1, k):
         total = d2.sum()
         picks = rng.choice(n, size=tries, p=d2 / total) if total > 0 else rng.integers(n, size=1)
-        options = np.minimum(d2[None], ((points[None] - points[picks][:, None]) ** 2).sum(axis=2))
+        options = _seed_distances(points, picks, d2)
         best = int(np.argmin(options.sum(axis=1)))
         c[j], d2 = points[picks[best]], options[best]
-    return _lloyd(np.ascontiguousarray(points, dtype=np.float64), c, iterations)
+    return _lloyd(points, c, iterations)
 
 
 @dataclass(frozen=True)
