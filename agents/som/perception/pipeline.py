@@ -129,8 +129,10 @@ def _perceive(points: NDArray[np.float64], cfg: PerceptionConfig) -> Perception:
     views: list = [None] * seg.n_parts
     descriptors = np.zeros((seg.n_parts, 10 * cfg.esf_bins))
 
-    def work(lo: int, hi: int) -> None:
-        for p in range(lo, hi):
+    def work(first: int, step: int) -> None:
+        # Interleaved, not contiguous: part costs follow object size, and one object's parts
+        # are adjacent, so contiguous chunks leave one thread with the big objects.
+        for p in range(first, seg.n_parts, step):
             obj = int(seg.part_object[p])
             pts = seg.points[members[p]]
             others = obj_pts[obj][obj_part[obj] != p]
@@ -146,7 +148,8 @@ def _perceive(points: NDArray[np.float64], cfg: PerceptionConfig) -> Perception:
                 cfg.seed,
             )
 
-    run_chunks(work, chunk_bounds(seg.n_parts, available_cores(), 1))
+    threads = len(chunk_bounds(seg.n_parts, available_cores(), 1))
+    run_chunks(work, [(t, threads) for t in range(threads)])
     t2 = time.perf_counter()
     raw, rounded = part_rewards(
         descriptors, seg.part_object, cfg.reward_per_object, cfg.reward_temperature
