@@ -65,11 +65,22 @@ def viewing_window(angles: NDArray[np.float64], fraction: float = 0.1) -> tuple[
     m = math.ceil(fraction * n) - 1  # most angles a window may hold
     if m + 1 >= n:  # the window may hold all but one angle: start just after it, all the way round
         m = n - 1
-    idx = np.arange(n)
-    end = idx + m + 1
-    width = a[end % n] - a + TWO_PI * (end >= n)
-    best = int(np.argmax(width))
-    return float(a[best]), float(width[best])
+    best, width = _widest(a, m)
+    return float(a[best]), width
+
+
+@njit(cache=True, nogil=True)
+def _widest(a: NDArray, m: int) -> tuple[int, float]:
+    """Index and width of the widest span from a sorted angle a[i] to a[i + m + 1] (cyclic,
+    + 2π past the end); the first on ties."""
+    n = len(a)
+    best, best_w = 0, -np.inf
+    for i in range(n):
+        end = i + m + 1
+        w = a[end - n] - a[i] + TWO_PI if end >= n else a[end] - a[i]
+        if w > best_w:
+            best, best_w = i, w
+    return best, best_w
 
 
 def viewing_range(angles: NDArray[np.float64], fraction: float = 0.1) -> tuple[float, float]:
