@@ -17,6 +17,7 @@ from numpy.typing import NDArray
 from scipy.spatial import cKDTree
 
 from agents.som.perception.config import PerceptionConfig
+from envs.threads import available_cores, chunk_bounds, run_chunks
 
 __all__ = [
     "Segmentation",
@@ -246,12 +247,19 @@ def segment(points: NDArray[np.float64], config: PerceptionConfig) -> Segmentati
     remap[keep] = np.arange(len(keep))
     object_of = remap[cluster]
     part_of = np.full(len(centroids), -1, dtype=np.int64)
+    members = [np.flatnonzero(object_of == obj) for obj in range(len(keep))]
+    labels: list = [None] * len(keep)
+
+    def split(first: int, step: int) -> None:  # objects are independent (seeded each)
+        for obj in range(first, len(keep), step):
+            labels[obj] = kmeans(centroids[members[obj]], cfg.n_parts, seed=cfg.seed + obj)
+
+    threads = len(chunk_bounds(len(keep), available_cores(), 2))
+    run_chunks(split, [(t, threads) for t in range(threads)])
     part_object = []
     for obj in range(len(keep)):
-        members = np.flatnonzero(object_of == obj)
-        labels = kmeans(centroids[members], cfg.n_parts, seed=cfg.seed + obj)
-        part_of[members] = len(part_object) + labels
-        part_object += [obj] * (int(labels.max()) + 1)
+        part_of[members[obj]] = len(part_object) + labels[obj]
+        part_object += [obj] * (int(labels[obj].max()) + 1)
     raw_object[rest] = object_of[inverse]
     return Segmentation(
         plane,
