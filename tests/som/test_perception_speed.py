@@ -12,6 +12,7 @@ import pytest
 import agents.som.perception.pipeline as pipeline
 import agents.som.perception.segmentation as segmentation
 from agents.som.perception import PerceptionConfig, perceive
+from agents.som.perception.descriptor import _occupancy
 from agents.som.perception.regions import viewing_window
 from agents.som.perception.segmentation import kmeans
 from tests.som.perception_scene import small_scene
@@ -103,3 +104,15 @@ def test_threads_do_not_change_the_perception(monkeypatch):
         np.testing.assert_array_equal(a.polygon, b.polygon)
         np.testing.assert_array_equal(a.descriptor, b.descriptor)
         assert (a.view, a.raw_reward, a.reward) == (b.view, b.raw_reward, b.reward)
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_occupancy_grid_equals_the_numpy_formulation(seed):
+    pts = np.random.default_rng(seed).normal(0.0, 0.4, size=(300, 3))
+    grid, origin = _occupancy(pts, 0.1)
+    ref_origin = pts.min(axis=0) - 0.05
+    cells = np.floor((pts - ref_origin) / 0.1).astype(np.int64)
+    ref = np.zeros(tuple(cells.max(axis=0) + 1), dtype=np.bool_)
+    ref[cells[:, 0], cells[:, 1], cells[:, 2]] = True
+    np.testing.assert_array_equal(origin, ref_origin)
+    np.testing.assert_array_equal(grid, ref)

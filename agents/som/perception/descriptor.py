@@ -130,14 +130,38 @@ def esf_descriptor(
     pts = canonical_frame(np.asarray(points, dtype=np.float64))
     if len(pts) < 3:
         raise ValueError(f"a descriptor needs at least 3 points, got {len(pts)}")
-    origin = pts.min(axis=0) - voxel / 2
-    cells = np.floor((pts - origin) / voxel).astype(np.int64)
-    grid = np.zeros(tuple(cells.max(axis=0) + 1), dtype=np.bool_)
-    grid[cells[:, 0], cells[:, 1], cells[:, 2]] = True
+    pts = np.ascontiguousarray(pts)
+    grid, origin = _occupancy(pts, voxel)
     triples = np.random.default_rng(seed).integers(len(pts), size=(samples, 3))
-    h = _esf(np.ascontiguousarray(pts), triples, grid, origin, voxel, max_distance, bins)
-    for group in (slice(0, 3), slice(3, 4), slice(4, 7), slice(7, 10)):
-        total = h[group].sum()
-        if total > 0:
-            h[group] /= total
+    h = _esf(pts, triples, grid, origin, voxel, max_distance, bins)
+    _normalise_groups(h)
     return h.ravel()
+
+
+@njit(cache=True, nogil=True)
+def _occupancy(pts: NDArray, voxel: float) -> tuple[NDArray, NDArray]:
+    """Occupancy grid (nx, ny, nz) of voxels of side ``voxel`` over ``pts`` (n, 3), and the
+    grid's origin (3,): half a voxel below the points' minimum."""
+    origin = np.empty(3)
+    for a in range(3):
+        origin[a] = pts[:, a].min() - voxel / 2
+    cells = np.empty((len(pts), 3), dtype=np.int64)
+    size = np.zeros(3, dtype=np.int64)
+    for i in range(len(pts)):
+        for a in range(3):
+            cells[i, a] = int(math.floor((pts[i, a] - origin[a]) / voxel))
+            size[a] = max(size[a], cells[i, a] + 1)
+    grid = np.zeros((size[0], size[1], size[2]), dtype=np.bool_)
+    for i in range(len(pts)):
+        grid[cells[i, 0], cells[i, 1], cells[i, 2]] = True
+    return grid, origin
+
+
+@njit(cache=True, nogil=True)
+def _normalise_groups(h: NDArray) -> None:
+    """Each shape function's histograms (rows 0-2, 3, 4-6, 7-9 of ``h``) scaled in place to
+    sum 1; the counts are integers, so the sums are exact in any order."""
+    for lo, hi in ((0, 3), (3, 4), (4, 7), (7, 10)):
+        total = h[lo:hi].sum()
+        if total > 0:
+            h[lo:hi] /= total
