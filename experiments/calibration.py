@@ -31,9 +31,9 @@ from scipy import stats
 from agents import make_scheduler
 from agents.base import Scheduler
 from agents.info_gain import METRICS, STOPPING_METRICS
+from envs.result_files import markdown_table, write_csv, write_text
 from envs.scheduling.model import SchedulingModel
 from experiments.harness import AgentSpec, RunResult, RunSpec, run_episode
-from experiments.results import markdown_table, write_csv, write_text
 from experiments.scheduling_common import (
     SCENE_NAMES,
     Condition,

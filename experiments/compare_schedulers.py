@@ -19,12 +19,12 @@ from pathlib import Path
 from typing import Any
 
 from agents import SCHEDULERS
+from envs.cli_types import existing_file, positive_int
 from envs.design import load_design
+from envs.result_files import markdown_table, results_dir, write_text
 from envs.rig import default_design_path
 from experiments.backends import BACKENDS
-from experiments.cli_types import existing_file, positive_int
 from experiments.harness import AgentSpec
-from experiments.results import markdown_table, results_dir, write_text
 from experiments.scheduling_common import (
     Condition,
     SceneTarget,

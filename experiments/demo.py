@@ -23,14 +23,14 @@ import numpy as np
 from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
 from envs.camera import DepthFrame
+from envs.cli_types import non_negative_int
 from envs.occupancy import OccupancyMap
 from envs.octomap_io import write_bt
 from envs.raycast import RayScene
+from envs.result_files import markdown_table, results_dir, save_figure, write_csv, write_text
 from envs.rig import CameraRig
 from envs.scenes import load_scene
 from envs.sensor_model import SensorModel
-from experiments.cli_types import non_negative_int
-from experiments.results import markdown_table, results_dir, save_figure, write_csv, write_text
 
 COLUMNS = ("camera", "link", "valid_pixels", "free_updates", "hit_updates", "entropy_change_bits")
 MAX_PLOTTED_VOXELS = 40_000

@@ -24,10 +24,10 @@ from typing import Any
 
 from agents.rl.common.plots import plot_training
 from agents.rl.common.policy import read_run_config, resolve_model_folder
+from envs.result_files import results_dir, write_text
 from experiments.backends import BACKENDS
 from experiments.compare_schedulers import QUICK, run
 from experiments.harness import AgentSpec
-from experiments.results import results_dir, write_text
 from experiments.scheduling_common import SCENE_HELP, SceneTarget, scene_targets
 
 DEFAULT_AGENTS = ("ours", "round_robin", "random")

@@ -5,7 +5,7 @@ paper's metrics and per-step curves) is written atomically to ``<out>/runs/<key>
 the specification and code version that made it, so an interrupted sweep resumes where it
 stopped, a stored run is reused only for the same agent settings, environment overrides, design
 and scene file contents (content digests, not paths) and code
-(:func:`experiments.provenance.code_version`), and runs can be fanned out over a Ray
+(:func:`envs.provenance.code_version`), and runs can be fanned out over a Ray
 cluster (``backend="ray"``). The same seeds give identical results.
 
 Metrics per run: IG/S (mean map entropy per step, bits; lower is better), the entropy reduction
@@ -25,8 +25,8 @@ import numpy as np
 from tqdm import tqdm
 
 from agents.episodes import AgentSpec, RunResult, RunSpec, design_digest, run_episode
+from envs.result_files import write_text
 from experiments.backends import map_tasks
-from experiments.results import write_text
 
 __all__ = [
     "AgentSpec",

@@ -18,7 +18,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from experiments.cli_types import positive_float
+from envs.cli_types import positive_float
 from experiments.harness import AgentSpec, RunResult
 from experiments.scheduling_common import (
     Condition,

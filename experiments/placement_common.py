@@ -18,12 +18,12 @@ from pathlib import Path
 
 import numpy as np
 
+from envs.cli_types import existing_file, non_negative_int, positive_int
 from envs.design import Design
+from envs.provenance import PLACEMENT_CODE, code_version
+from envs.result_files import results_dir
 from envs.robot import Robot
 from experiments.backends import BACKENDS
-from experiments.cli_types import existing_file, non_negative_int, positive_int
-from experiments.provenance import PLACEMENT_CODE, code_version
-from experiments.results import results_dir
 from placement.baselines import BASELINES, baseline_design, evaluate_designs
 from placement.config import PlacementConfig, load_config
 from placement.coverage import CoverageResult

@@ -16,13 +16,13 @@ from pathlib import Path
 
 import numpy as np
 
+from envs.cli_types import existing_file
 from envs.design import load_design
+from envs.result_files import markdown_table, save_figure, write_csv, write_text
 from envs.rig import default_design_path
 from envs.robot import Robot
 from envs.robots.posing import standing_pose
-from experiments.cli_types import existing_file
 from experiments.placement_common import baselines, coverage_table, evaluate, output_dir
-from experiments.results import markdown_table, save_figure, write_csv, write_text
 from placement.config import load_config
 from placement.plotting import sensors_figure, world_poses
 

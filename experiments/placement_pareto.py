@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from envs.result_files import markdown_table, save_figure, write_csv, write_text
 from experiments.placement_common import (
     baselines,
     ensure_run,
@@ -20,7 +21,6 @@ from experiments.placement_common import (
     run_folder,
     settings,
 )
-from experiments.results import markdown_table, save_figure, write_csv, write_text
 from placement.plotting import front_figure
 from placement.runs import RunSpec
 

@@ -15,6 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
+from envs.result_files import markdown_table, save_figure, write_csv, write_text
 from experiments.backends import map_tasks
 from experiments.placement_common import (
     chosen_design,
@@ -27,7 +28,6 @@ from experiments.placement_common import (
     run_folder,
     settings,
 )
-from experiments.results import markdown_table, save_figure, write_csv, write_text
 from placement.config import load_config
 from placement.plotting import coverage_bars_figure
 from placement.runs import RunSpec

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from envs.result_files import markdown_table, save_figure, write_csv, write_text
 from experiments.placement_common import (
     ensure_run,
     output_dir,
@@ -19,7 +20,6 @@ from experiments.placement_common import (
     run_folder,
     settings,
 )
-from experiments.results import markdown_table, save_figure, write_csv, write_text
 from placement.plotting import populations_figure
 from placement.runs import RunSpec
 

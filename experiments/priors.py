@@ -15,7 +15,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 from agents.sampling import PRIOR_NAMES
-from experiments.cli_types import positive_int
+from envs.cli_types import positive_int
 from experiments.harness import AgentSpec
 from experiments.scheduling_common import (
     Condition,

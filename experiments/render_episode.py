@@ -19,8 +19,8 @@ from PIL import Image
 
 import envs  # registers the environments
 from envs.atomic_files import atomic_path
-from experiments.cli_types import existing_file, non_negative_int, positive_int
-from experiments.results import results_dir
+from envs.cli_types import existing_file, non_negative_int, positive_int
+from envs.result_files import results_dir
 from experiments.scheduling_common import SceneTarget, scene_targets
 
 

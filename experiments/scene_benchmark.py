@@ -34,11 +34,11 @@ from scipy import stats
 
 import envs
 from agents import SCHEDULERS
+from envs.cli_types import positive_float, positive_int, unit_fraction
+from envs.result_files import markdown_table, results_dir, write_csv, write_text
 from envs.scenes.procedural import FAMILIES, scene_file
 from experiments.backends import BACKENDS
-from experiments.cli_types import positive_float, positive_int, unit_fraction
 from experiments.harness import AgentSpec, RunResult, RunSpec, run_all
-from experiments.results import markdown_table, results_dir, write_csv, write_text
 from experiments.scheduling_plots import plot_curves
 
 DEFAULT_AGENTS = ("round_robin", "random", "ours", "calibrated", "kriegel", "greedy_oracle")

@@ -16,11 +16,11 @@ from pathlib import Path
 from typing import Any
 
 import envs
+from envs.cli_types import existing_file, positive_int, unit_fraction
+from envs.result_files import markdown_table, results_dir, write_csv, write_text
 from envs.scenes import load_scene
 from experiments.backends import BACKENDS
-from experiments.cli_types import existing_file, positive_int, unit_fraction
 from experiments.harness import AgentSpec, RunResult, RunSpec, run_all, summarise
-from experiments.results import markdown_table, results_dir, write_csv, write_text
 from experiments.scheduling_plots import curve_rows, plot_curves
 
 QUICK_SEEDS = 2

@@ -2,7 +2,7 @@
 
 Every function takes harness results (:class:`~experiments.harness.RunResult`) or summary rows
 (:func:`~experiments.harness.summarise`) and writes through the atomic writers of
-:mod:`experiments.results`.
+:mod:`envs.result_files`.
 """
 
 from __future__ import annotations
@@ -18,8 +18,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 from numpy.typing import NDArray
 
+from envs.result_files import save_figure
 from experiments.harness import RunResult
-from experiments.results import save_figure
 
 
 def plot_curves(

@@ -33,10 +33,10 @@ from agents.som.generator import EnvConfig, random_environment  # noqa: E402
 from agents.som.plan import Plan  # noqa: E402
 from agents.som.planner import SOMConfig  # noqa: E402
 from agents.som.problem import Problem  # noqa: E402
+from envs.cli_types import positive_float, positive_int  # noqa: E402
+from envs.provenance import ROOT, code_version  # noqa: E402
+from envs.result_files import markdown_table, save_figure, write_csv, write_text  # noqa: E402
 from experiments.backends import BACKENDS, map_tasks  # noqa: E402
-from experiments.cli_types import positive_float, positive_int  # noqa: E402
-from experiments.provenance import ROOT, code_version  # noqa: E402
-from experiments.results import markdown_table, save_figure, write_csv, write_text  # noqa: E402
 
 Row = dict[str, Any]
 Task = dict[str, Any]

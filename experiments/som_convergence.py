@@ -18,7 +18,7 @@ import numpy as np  # noqa: E402
 
 from agents.som.generator import random_environment  # noqa: E402
 from agents.som.planner import SOMConfig, SOMPlanner  # noqa: E402
-from experiments.results import markdown_table, save_figure, write_text  # noqa: E402
+from envs.result_files import markdown_table, save_figure, write_text  # noqa: E402
 from experiments.som_common import (  # noqa: E402
     Row,
     RunOptions,

@@ -23,7 +23,7 @@ from agents.som.io import save_plan, save_problem  # noqa: E402
 from agents.som.plan import Plan  # noqa: E402
 from agents.som.planner import SOMConfig, SOMPlanner  # noqa: E402
 from agents.som.plotting import draw_plan, save_plan_figure  # noqa: E402
-from experiments.results import save_figure  # noqa: E402
+from envs.result_files import save_figure  # noqa: E402
 
 
 def plan_and_draw(seed: int = 0, out: str | Path = "results/som_example") -> Plan:

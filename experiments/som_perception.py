@@ -26,7 +26,7 @@ from agents.som import SOMConfig, SOMPlanner  # noqa: E402
 from agents.som.io import problem_from_dict, save_problem  # noqa: E402
 from agents.som.perception.plotting import draw_cloud, part_region_figure  # noqa: E402
 from agents.som.plotting import draw_plan  # noqa: E402
-from experiments.results import markdown_table, save_figure, write_text  # noqa: E402
+from envs.result_files import markdown_table, save_figure, write_text  # noqa: E402
 from experiments.som_common import Row, RunOptions, Task, run_tasks  # noqa: E402
 from experiments.som_perception_common import (  # noqa: E402
     SCENARIOS,

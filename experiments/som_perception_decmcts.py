@@ -14,7 +14,7 @@ import numpy as np
 
 from agents.som import PathMode, Robot
 from agents.som.io import save_problem
-from experiments.results import markdown_table, write_text
+from envs.result_files import markdown_table, write_text
 from experiments.som_common import Row, RunOptions, run_tasks
 from experiments.som_perception_common import perceive_scene, problem_data
 from experiments.som_vs_decmcts import make_tasks, run_task, summarise

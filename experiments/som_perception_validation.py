@@ -26,7 +26,7 @@ from agents.som.perception.recogniser import (  # noqa: E402
     build_database,
     path_samples,
 )
-from experiments.results import markdown_table, save_figure, write_text  # noqa: E402
+from envs.result_files import markdown_table, save_figure, write_text  # noqa: E402
 from experiments.som_common import Row, RunOptions, Task, run_tasks  # noqa: E402
 from experiments.som_perception_common import perceive_scene, problem_data  # noqa: E402
 

@@ -19,7 +19,7 @@ from agents.som.io import problem_from_dict
 from agents.som.planner import SOMConfig, SOMPlanner
 from agents.som.prm import build_roadmap
 from agents.som.problem import PathMode, Problem, Robot
-from experiments.results import markdown_table, write_text
+from envs.result_files import markdown_table, write_text
 from experiments.som_common import (
     Row,
     RunOptions,

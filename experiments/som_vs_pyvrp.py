@@ -31,7 +31,7 @@ from agents.som.generator import EnvConfig, random_environment
 from agents.som.plan import Plan
 from agents.som.planner import SOMPlanner
 from agents.som.problem import PathMode, Problem, Robot
-from experiments.results import markdown_table, save_figure, write_text
+from envs.result_files import markdown_table, save_figure, write_text
 from experiments.som_common import Row, RunOptions, Task, run_tasks
 from experiments.som_references import milp_optimum, point_instance, pyvrp_plan
 

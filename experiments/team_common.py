@@ -24,10 +24,10 @@ import agents.team  # noqa: F401  (registers the pipeline region model)
 from agents.team.episode import EpisodeResult, run_episode
 from agents.team.greedy import GreedyTeamAgent
 from agents.team.planner_agent import SOMTeamAgent, TeamPlannerConfig
+from envs.cli_types import positive_int
+from envs.result_files import markdown_table, write_text
 from envs.team import TeamConfig, TeamExplorationEnv
 from experiments.backends import BACKENDS
-from experiments.cli_types import positive_int
-from experiments.results import markdown_table, write_text
 from experiments.som_common import Row, Task, run_tasks
 from experiments.team_plots import Recorder, strip
 

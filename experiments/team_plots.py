@@ -18,8 +18,8 @@ from numpy.typing import NDArray  # noqa: E402
 from scipy.spatial import cKDTree  # noqa: E402
 
 from envs.outdoor import GROUND  # noqa: E402
+from envs.result_files import save_figure  # noqa: E402
 from envs.team import TeamWorld  # noqa: E402
-from experiments.results import save_figure  # noqa: E402
 
 
 def box(groups: dict[str, NDArray], path: Path, ylabel: str, title: str) -> None:

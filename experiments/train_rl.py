@@ -27,8 +27,8 @@ from agents.rl.algorithms import ALGORITHMS
 from agents.rl.common.config import load_hyperparams, parse_override
 from agents.rl.common.policy import read_run_config
 from agents.rl.common.trainer import periods, train
-from experiments.cli_types import existing_file
-from experiments.results import RESULTS_ROOT
+from envs.cli_types import existing_file
+from envs.result_files import RESULTS_ROOT
 
 
 def default_run_dir(algo: str, env_id: str, seed: int) -> Path:

@@ -32,7 +32,7 @@ import numpy as np
 
 import envs  # noqa: F401  (registers the environments)
 from agents import make_scheduler
-from experiments.results import markdown_table, write_csv, write_text
+from envs.result_files import markdown_table, write_csv, write_text
 from experiments.scheduling_common import (
     SceneTarget,
     add_scenes_option,

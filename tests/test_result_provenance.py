@@ -9,8 +9,8 @@ import pytest
 
 import agents.episodes as episodes_module
 import experiments.harness as harness
+from envs.provenance import ROOT, SCHEDULING_CODE, code_files, code_version
 from experiments.harness import AgentSpec, RunSpec, run_all
-from experiments.provenance import ROOT, SCHEDULING_CODE, code_files, code_version
 
 FAST = {"image_scale": 0.4, "resolution": 0.1}
 

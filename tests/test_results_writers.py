@@ -1,4 +1,4 @@
-"""The atomic writers (``envs.atomic_files``, ``experiments.results``): complete files or the old
+"""The atomic writers (``envs.atomic_files``, ``envs.result_files``): complete files or the old
 ones, never halves."""
 
 from __future__ import annotations
@@ -13,7 +13,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import pytest  # noqa: E402
 
 from envs.atomic_files import atomic_path, write_bytes_atomic, write_text_atomic  # noqa: E402
-from experiments.results import markdown_table, save_figure, write_csv, write_text  # noqa: E402
+from envs.result_files import markdown_table, save_figure, write_csv, write_text  # noqa: E402
 
 
 def test_writers_replace_whole_files(tmp_path):

@@ -19,10 +19,10 @@ import statistics
 
 from agents.som import SOMConfig, SOMPlanner
 from agents.som.perception import PerceptionConfig, perceive
+from envs.cli_types import positive_int
 from envs.lidar import LidarConfig
 from envs.outdoor import load_outdoor_scene
 from experiments.bench.timing import call_times
-from experiments.cli_types import positive_int
 from experiments.som_perception_common import SCENARIOS, survey_cloud
 
 

@@ -21,10 +21,10 @@ import gymnasium as gym
 import numpy as np
 
 import envs  # noqa: F401  (registers the environments)
+from envs.cli_types import positive_int
 from envs.raycast import RayScene
 from envs.scenes.procedural import FAMILIES, draw_scene
 from envs.scenes.procedural.collision import shared_checker
-from experiments.cli_types import positive_int
 
 EPISODE_STEPS = 100
 FIRST_SEED = 100_000  # train seeds no test or cache has used

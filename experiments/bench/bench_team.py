@@ -26,8 +26,8 @@ import time
 import agents.team  # noqa: F401  (registers the pipeline region model)
 from agents.som import Plan, SOMConfig, SOMPlanner
 from agents.team.planner_agent import SOMTeamAgent, TeamPlannerConfig
+from envs.cli_types import positive_float, positive_int
 from envs.team import TeamConfig, TeamWorld
-from experiments.cli_types import positive_float, positive_int
 
 
 def freeze_epoch(sigma0: float, delta: float) -> int:
