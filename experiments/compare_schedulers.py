@@ -33,7 +33,7 @@ from experiments.scheduling_common import (
     scene_targets,
 )
 
-DEFAULT_AGENTS = ("ours", "round_robin", "kriegel", "random")
+DEFAULT_AGENTS = ("ours", "calibrated", "round_robin", "kriegel", "random")
 DISPLAY_COLUMNS = (
     "agent",
     "scene",
