@@ -9,8 +9,11 @@ by default) from the algorithm's hyperparameter entry (the fast config of ``hype
    caster's pose cache, as in every training episode after the first);
 2. raw stepping: ``--steps`` env steps (all envs together) of random valid actions, each
    selecting exactly ``k_max`` cameras (the most expensive legal action);
-3. training: ``model.learn`` of the trainer's ``build_model`` for the same number of env steps
-   (whole rollouts), timed with the share spent collecting rollouts vs in gradient updates.
+3. training: ``model.learn`` of the trainer's ``build_model`` for the same number of env steps,
+   timed with the share spent collecting rollouts vs in gradient updates.
+
+Phases 2 and 3 alternate one rollout at a time (both run ``--steps`` rounded up to whole
+rollouts), so load from other jobs on the machine hits both alike.
 
 Prints env-steps/s of both, the policy's mean cameras per step in training (a step acquiring
 none is cheaper), and last ``rl_train_vs_env_throughput=X`` (training ÷ raw env-steps/s).
@@ -22,20 +25,22 @@ none is cheaper), and last ``rl_train_vs_env_throughput=X`` (training ÷ raw env
 from __future__ import annotations
 
 import argparse
+import math
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import torch as th
 from stable_baselines3.common.callbacks import BaseCallback
-from stable_baselines3.common.vec_env import VecEnv
+from stable_baselines3.common.vec_env import VecEnv, VecNormalize
 
 from agents.rl.actor_critic import ALGORITHMS as NATIVE_ALGORITHMS
 from agents.rl.algorithms import ALGORITHMS
 from agents.rl.common.config import VEC_ENVS, TrainingConfig, load_hyperparams, parse_override
 from agents.rl.common.envs import make_vec_env, normalise
-from agents.rl.common.trainer import _algo_value, build_model
+from agents.rl.common.trainer import _algo_value, build_model, periods
 from envs.scheduling.config import resolve_config
 
 
@@ -87,9 +92,7 @@ class _RolloutTimer(BaseCallback):
         return True
 
 
-def _random_masks(
-    rng: np.random.Generator, n_envs: int, n_cameras: int, k_max: int
-) -> np.ndarray:
+def _random_masks(rng: np.random.Generator, n_envs: int, n_cameras: int, k_max: int) -> np.ndarray:
     """(n_envs, n_cameras) int8 masks with exactly ``k_max`` ones per row."""
     masks = np.zeros((n_envs, n_cameras), dtype=np.int8)
     for row in masks:
@@ -97,43 +100,62 @@ def _random_masks(
     return masks
 
 
-def _step_randomly(venv: VecEnv, steps: int, rng: np.random.Generator, k_max: int) -> int:
-    """Step ``venv`` for at least ``steps`` env steps (whole vector steps); returns the count."""
+def _step_randomly(
+    venv: VecEnv, steps: int, rng: np.random.Generator, k_max: int
+) -> tuple[int, Any, np.ndarray]:
+    """Step ``venv`` for at least ``steps`` env steps (whole vector steps).
+
+    Returns the step count and the last observations and done flags (after auto-reset).
+    """
     n_cameras = int(venv.action_space.shape[0])
     done = 0
+    obs, dones = None, np.zeros(venv.num_envs, dtype=bool)
     while done < steps:
-        venv.step(_random_masks(rng, venv.num_envs, n_cameras, k_max))
+        obs, _, dones, _ = venv.step(_random_masks(rng, venv.num_envs, n_cameras, k_max))
         done += venv.num_envs
-    return done
+    return done, obs, dones
 
 
 def measure(config: TrainingConfig, steps: int) -> Throughput:
-    """Warm up, then time raw random stepping and training of ``config`` for ``steps`` steps.
+    """Warm up, then time raw random stepping and training of ``config``, ``steps`` each.
 
-    Raises ``ValueError`` for an algorithm whose policy does not act on the native mask.
+    The two phases alternate one rollout (``n_steps`` × ``n_envs`` env steps) at a time, so a
+    change of the shared machine's load hits both alike; training continues each round from
+    the observations the raw stepping left (as if it had acted those steps itself). Raises
+    ``ValueError`` for an algorithm whose policy does not act on the native mask.
     """
     if config.algo not in NATIVE_ALGORITHMS:
         raise ValueError(f"algo must be one of {sorted(NATIVE_ALGORITHMS)}, got {config.algo!r}")
     th.set_num_threads(config.torch_threads)
     resolved = resolve_config(config.env_kwargs)
+    k_max = resolved["k_max"]
+    rollout = periods(config)["rollout"]
     spec = ALGORITHMS[config.algo]
     venv = make_vec_env(
         config.env_id, config.env_kwargs, spec.actions, config.seed, config.n_envs, config.vec_env
     )
     venv = normalise(venv, config.normalize, float(_algo_value(config, "gamma")))
     rng = np.random.default_rng(config.seed)
+    raw_steps, raw_s, train_s = 0, 0.0, 0.0
+    timer = _RolloutTimer()
     try:
         venv.seed(config.seed)
         venv.reset()
-        _step_randomly(venv, resolved["episode_length"] * config.n_envs, rng, resolved["k_max"])
-        start = time.perf_counter()
-        raw_steps = _step_randomly(venv, steps, rng, resolved["k_max"])
-        raw_s = time.perf_counter() - start
-        model = build_model(config, venv)  # resets the envs: training starts fresh episodes
-        timer = _RolloutTimer()
-        start = time.perf_counter()
-        model.learn(total_timesteps=steps, callback=timer)
-        train_s = time.perf_counter() - start
+        _step_randomly(venv, resolved["episode_length"] * config.n_envs, rng, k_max)
+        model = build_model(config, venv)
+        for round_ in range(max(1, math.ceil(steps / rollout))):
+            start = time.perf_counter()
+            count, obs, dones = _step_randomly(venv, rollout, rng, k_max)
+            raw_s += time.perf_counter() - start
+            raw_steps += count
+            if round_ > 0:  # the first learn() resets the envs itself
+                model._last_obs = obs
+                model._last_episode_starts = dones
+                if isinstance(venv, VecNormalize):
+                    model._last_original_obs = venv.get_original_obs()
+            start = time.perf_counter()
+            model.learn(total_timesteps=rollout, callback=timer, reset_num_timesteps=round_ == 0)
+            train_s += time.perf_counter() - start
     finally:
         venv.close()
     return Throughput(
@@ -142,7 +164,7 @@ def measure(config: TrainingConfig, steps: int) -> Throughput:
         train_steps=int(model.num_timesteps),
         train_s=train_s,
         rollout_s=timer.rollout_s,
-        raw_cameras_per_step=float(resolved["k_max"]),
+        raw_cameras_per_step=float(k_max),
         train_cameras_per_step=timer.cameras / max(timer.steps, 1),
     )
 
