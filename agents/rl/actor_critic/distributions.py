@@ -73,7 +73,28 @@ class CappedBernoulliDistribution(BernoulliDistribution):
         return self._log_z - (self.logits * self.marginals()).sum(dim=1)
 
     def sample(self) -> th.Tensor:
-        """(B, K) exact samples (uses torch's global generator)."""
+        """(B, K) exact samples (uses torch's global generator: one (B, K) uniform draw)."""
+        if self.k_max == 1:
+            return self._sample_one()
+        return self._sample_sequential()
+
+    def _sample_one(self) -> th.Tensor:
+        """k = 1 in closed form, the same draws as :meth:`_sample_sequential` (vectorised).
+
+        Bit i is taken when u_i < exp(ℓ_i) / (1 + Σ_{j≥i} exp ℓ_j) and no earlier bit was: the
+        sequential rule for a budget of one, so a seeded policy samples the same actions as
+        before (~10x fewer torch calls per rollout step with 20 cameras; bench_rl).
+        """
+        logits = self.logits.detach()
+        tail = th.logcumsumexp(logits.flip(1), dim=1).flip(1)  # log Σ_{j≥i} exp ℓ_j
+        log_take = logits - th.nn.functional.softplus(tail)  # softplus(x) = log(1 + e^x)
+        hits = th.rand(logits.shape, device=logits.device) < log_take.exp()
+        first = hits.to(th.uint8).argmax(dim=1, keepdim=True)
+        chosen = hits.any(dim=1, keepdim=True).to(logits.dtype)
+        return th.zeros_like(logits).scatter(1, first, chosen)
+
+    def _sample_sequential(self) -> th.Tensor:
+        """Any k: bit by bit, from the suffix sums of the recursion of :func:`log_elementary`."""
         logits = self.logits.detach()
         batch, n = logits.shape
         suffix = [logits.new_zeros(batch, self.k_max + 1)]  # suffix[j]: items n-j … n-1
