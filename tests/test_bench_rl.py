@@ -35,6 +35,7 @@ def test_measure_counts_the_steps_of_both_phases() -> None:
     assert result.raw_cameras_per_step == 2.0
     assert 0.0 <= result.train_cameras_per_step <= 2.0
     assert 0.0 < result.rollout_s < result.train_s
+    assert len(result.round_ratios) == 2 and min(result.round_ratios) > 0
     assert result.ratio == pytest.approx(
         (result.train_steps / result.train_s) / (result.raw_steps / result.raw_s)
     )

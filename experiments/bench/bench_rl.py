@@ -55,6 +55,8 @@ class Throughput:
     rollout_s: float
     raw_cameras_per_step: float
     train_cameras_per_step: float
+    #: training ÷ raw env-steps/s of each round (one rollout each), in order.
+    round_ratios: tuple[float, ...] = ()
 
     @property
     def raw_rate(self) -> float:
@@ -137,6 +139,7 @@ def measure(config: TrainingConfig, steps: int) -> Throughput:
     venv = normalise(venv, config.normalize, float(_algo_value(config, "gamma")))
     rng = np.random.default_rng(config.seed)
     raw_steps, raw_s, train_s = 0, 0.0, 0.0
+    round_ratios = []
     timer = _RolloutTimer()
     try:
         venv.seed(config.seed)
@@ -146,7 +149,8 @@ def measure(config: TrainingConfig, steps: int) -> Throughput:
         for round_ in range(max(1, math.ceil(steps / rollout))):
             start = time.perf_counter()
             count, obs, dones = _step_randomly(venv, rollout, rng, k_max)
-            raw_s += time.perf_counter() - start
+            raw_round = time.perf_counter() - start
+            raw_s += raw_round
             raw_steps += count
             if round_ > 0:  # the first learn() resets the envs itself
                 model._last_obs = obs
@@ -154,8 +158,11 @@ def measure(config: TrainingConfig, steps: int) -> Throughput:
                 if isinstance(venv, VecNormalize):
                     model._last_original_obs = venv.get_original_obs()
             start = time.perf_counter()
+            before = model.num_timesteps
             model.learn(total_timesteps=rollout, callback=timer, reset_num_timesteps=round_ == 0)
-            train_s += time.perf_counter() - start
+            train_round = time.perf_counter() - start
+            train_s += train_round
+            round_ratios.append((model.num_timesteps - before) / train_round / (count / raw_round))
     finally:
         venv.close()
     return Throughput(
@@ -166,6 +173,7 @@ def measure(config: TrainingConfig, steps: int) -> Throughput:
         rollout_s=timer.rollout_s,
         raw_cameras_per_step=float(k_max),
         train_cameras_per_step=timer.cameras / max(timer.steps, 1),
+        round_ratios=tuple(round_ratios),
     )
 
 
@@ -213,6 +221,7 @@ def main(argv: Sequence[str] | None = None) -> None:
         f"gradient updates and the rest {update_s:.1f} s "
         f"({100 * update_s / result.train_s:.0f} %)"
     )
+    print("ratio per round: " + ", ".join(f"{r:.2f}" for r in result.round_ratios))
     print(f"rl_train_vs_env_throughput={result.ratio:.3f}")
 
 
