@@ -124,6 +124,10 @@ def test_tensorboard_events_of_a_resumed_run_have_no_duplicates(
     with pytest.raises(KeyboardInterrupt):
         train(config, tmp_path, progress=False)
     monkeypatch.undo()
+    # TensorBoard reads a folder's event files in name order, and a name is the second, host,
+    # pid and a per-process writer counter: within one second and one process the counter's
+    # 9 -> 10 sorts the resumed file first. A real resume is a later process, a later second.
+    time.sleep(1.1)
     train(config, tmp_path, resume=True, progress=False)
     events = EventAccumulator(str(tmp_path / "tb"))
     events.Reload()
