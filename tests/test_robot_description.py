@@ -70,7 +70,7 @@ def test_shipped_contact_points_touch_the_ground_when_standing():
         (lambda d: d.update(contact_tolerance=float("inf")), "contact_tolerance"),
         (lambda d: d.update(candidate_spacing=0), "candidate_spacing must be > 0"),
         (lambda d: d.update(urdf="missing.urdf"), "urdf: no such file"),
-        (lambda d: d.pop("limbs"), "limbs: missing"),
+        (lambda d: d.pop("limbs"), "missing field 'limbs'"),
     ],
 )
 def test_bad_descriptions_name_the_field(edit, message):

@@ -42,6 +42,7 @@ import pybullet_data  # installed with pybullet: its robots are loaded in place,
 import yaml
 from numpy.typing import NDArray
 
+from envs.json_files import check_keys, require_object
 from envs.robots import fields
 from envs.robots.urdf_tree import UrdfTree, read_urdf_tree
 
@@ -215,7 +216,8 @@ def _limbs(data: Any, tree: UrdfTree) -> tuple[Limb, ...]:
     owner: dict[str, str] = {}
     for i, entry in enumerate(data):
         where = f"limbs[{i}]"
-        fields.check_keys(entry, where, ("name", "joints", "end_effector", "contact_point"))
+        limb_keys = ("name", "joints", "end_effector", "contact_point")
+        check_keys(require_object(entry, where), limb_keys, where, limb_keys)
         name = fields.string(entry["name"], f"{where}.name")
         if name in (limb.name for limb in limbs):
             raise ValueError(f"{where}.name {name!r} repeats an earlier limb")
@@ -279,7 +281,7 @@ def _postures(data: Any, tree: UrdfTree) -> Mapping[str, Mapping[str, float]]:
 
 def description_from_dict(data: Any, folder: Path, source: Path | None = None) -> RobotDescription:
     """Validated description from parsed content; relative URDF paths resolve in ``folder``."""
-    fields.check_keys(data, "", REQUIRED, OPTIONAL)
+    check_keys(require_object(data, "the description"), (*REQUIRED, *OPTIONAL), "", REQUIRED)
     spec = fields.string(data["urdf"], "urdf")
     urdf = resolve_urdf(spec, folder)
     tree = read_urdf_tree(urdf)

@@ -5,31 +5,10 @@ Paths look like ``limbs[2].contact_point``; values come from parsed JSON or YAML
 
 from __future__ import annotations
 
-import math
-from collections.abc import Iterable, Mapping
+from collections.abc import Iterable
 from typing import Any
 
-
-def is_number(value: Any) -> bool:
-    """A finite number; ``true``/``false`` are not numbers (bool subclasses int)."""
-    return isinstance(value, int | float) and not isinstance(value, bool) and math.isfinite(value)
-
-
-def check_keys(
-    data: Any, where: str, required: Iterable[str], optional: Iterable[str] = ()
-) -> Mapping[str, Any]:
-    """``data`` as a mapping with all ``required`` keys and nothing beyond ``optional``."""
-    if not isinstance(data, Mapping):
-        raise ValueError(f"{where or 'the file'} must be a mapping, got {type(data).__name__}")
-    allowed = set(required) | set(optional)
-    prefix = f"{where}." if where else ""
-    for key in data:
-        if key not in allowed:
-            raise ValueError(f"{prefix}{key}: unknown key; allowed: {sorted(allowed)}")
-    for key in required:
-        if key not in data:
-            raise ValueError(f"{prefix}{key}: missing")
-    return data
+from envs.json_files import is_number
 
 
 def string(value: Any, where: str) -> str:

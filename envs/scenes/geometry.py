@@ -23,7 +23,8 @@ import trimesh
 from numpy.typing import NDArray
 from scipy.spatial.transform import Rotation
 
-from envs.scenes.validation import check_keys, positive, require_object, vector
+from envs.json_files import check_keys, require_object
+from envs.scenes.validation import positive, vector
 
 PRIMITIVE_KINDS = ("box", "cylinder")
 # Fields each kind accepts (any other key is an error naming its path).

@@ -38,19 +38,13 @@ import numpy as np
 import trimesh
 from numpy.typing import NDArray
 
-from envs.json_files import read_validated
+from envs.json_files import check_keys, read_validated, require_object
 from envs.robot import Robot
 from envs.robots.description import shipped_description
 from envs.scenes.geometry import Primitive, parse_geometry, scene_mesh
 from envs.scenes.scene_motion import SceneMotion
 from envs.scenes.trajectory import Configuration, Trajectory
-from envs.scenes.validation import (
-    base_orientation,
-    check_keys,
-    posture_angles,
-    require_object,
-    vector,
-)
+from envs.scenes.validation import base_orientation, posture_angles, vector
 
 SCHEMA_VERSION = 1
 SCENE_KEYS = (

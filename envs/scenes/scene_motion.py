@@ -31,6 +31,7 @@ from typing import Any
 import numpy as np
 from scipy.spatial.transform import Rotation
 
+from envs.json_files import check_keys, is_number, require_object
 from envs.motion.gait import GAITS, GaitSpec, Motion, generate
 from envs.motion.keyframes import build_keyframes
 from envs.motion.model import MotionModel
@@ -40,7 +41,7 @@ from envs.robot import Robot
 from envs.robots.description import RobotDescription
 from envs.scenes.geometry import Primitive, scene_mesh
 from envs.scenes.trajectory import Trajectory
-from envs.scenes.validation import check_keys, is_number, number, require_object, vector
+from envs.scenes.validation import number, vector
 
 GAIT_KEYS = tuple(f.name for f in fields(GaitSpec) if f.name != "gait")
 MOTION_KEYS = (

@@ -33,13 +33,12 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from envs.json_files import check_keys, require_object
 from envs.scenes.validation import (
     UNIT_NORM_TOLERANCE,
     base_orientation,
-    check_keys,
     number,
     posture_angles,
-    require_object,
     vector,
 )
 

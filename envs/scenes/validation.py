@@ -6,40 +6,16 @@ such as ``yaw`` for ``base_yaw`` must not be ignored silently).
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Mapping
+from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
+from envs.json_files import is_number
 from envs.robot import POSTURES
 
 UNIT_NORM_TOLERANCE = 1e-6  # |‖q‖ − 1| accepted for a base quaternion (files round to 9 digits)
-
-
-def require_object(entry: Any, where: str) -> Mapping[str, Any]:
-    """``entry`` if it is a JSON object, else an error naming ``where``."""
-    if not isinstance(entry, Mapping):
-        raise ValueError(f"{where} must be an object, got {type(entry).__name__}")
-    return entry
-
-
-def check_keys(
-    entry: Mapping[str, Any], allowed: Iterable[str], where: str, required: Iterable[str] = ()
-) -> None:
-    """Reject keys of ``entry`` outside ``allowed`` and missing ``required`` ones."""
-    allowed = tuple(allowed)
-    for key in entry:
-        if key not in allowed:
-            raise ValueError(f"{where}.{key}: unknown key; allowed keys: {', '.join(allowed)}")
-    for key in required:
-        if key not in entry:
-            raise ValueError(f"{where}: missing field '{key}'")
-
-
-def is_number(value: Any) -> bool:
-    """A finite int or float (JSON booleans are not numbers here)."""
-    return isinstance(value, int | float) and not isinstance(value, bool) and np.isfinite(value)
 
 
 def number(entry: Mapping[str, Any], key: str, where: str, unit: str) -> float:
