@@ -39,9 +39,9 @@ from envs.assets.warec_like import POSTURES, Posture
 from envs.geometry import (
     as_finite_array,
     matrix_to_quaternion,
-    quaternion_to_matrix,
     quaternions_to_matrices,
 )
+from envs.robot_meshes import read_collision_meshes, transform
 from envs.robots.description import (
     RobotDescription,
     load_description,
@@ -52,38 +52,10 @@ __all__ = ["POSTURES", "Posture", "Robot", "default_urdf_path"]
 
 DESCRIPTION_SUFFIXES = (".yaml", ".yml", ".json")
 
-CYLINDER_SECTIONS = 32  # divisible by 4 so tessellated cylinders keep the mirror symmetries
-SPHERE_SUBDIVISIONS = 3
-
 
 def default_urdf_path() -> Path:
     """Path of the shipped ``warec_like.urdf``."""
     return Path(str(importlib.resources.files("envs.assets") / "warec_like.urdf"))
-
-
-def _shape_mesh(
-    geometry_type: int, dimensions: tuple[float, ...], filename: bytes
-) -> trimesh.Trimesh:
-    """Triangle mesh of one PyBullet collision shape in its own shape frame."""
-    if geometry_type == pybullet.GEOM_BOX:
-        return trimesh.creation.box(extents=dimensions)
-    if geometry_type == pybullet.GEOM_SPHERE:
-        return trimesh.creation.icosphere(SPHERE_SUBDIVISIONS, radius=dimensions[0])
-    if geometry_type == pybullet.GEOM_CYLINDER:
-        return trimesh.creation.cylinder(
-            radius=dimensions[1], height=dimensions[0], sections=CYLINDER_SECTIONS
-        )
-    if geometry_type == pybullet.GEOM_CAPSULE:
-        return trimesh.creation.capsule(height=dimensions[0], radius=dimensions[1])
-    if geometry_type == pybullet.GEOM_MESH:
-        path = filename.decode()
-        if not Path(path).is_file():
-            raise ValueError(f"collision mesh file {path!r} cannot be read")
-        # The file's own triangles (PyBullet collides with their convex hull on moving bodies).
-        mesh = trimesh.load(path, force="mesh", process=False)
-        mesh.apply_scale(dimensions)
-        return mesh
-    raise ValueError(f"unsupported PyBullet collision geometry type {geometry_type}")
 
 
 def _joint_value(value: object, name: str) -> float:
@@ -93,13 +65,6 @@ def _joint_value(value: object, name: str) -> float:
     except (TypeError, ValueError):
         raise ValueError(f"joint_angles[{name!r}] must be a number, got {value!r}") from None
     return float(as_finite_array(array, (), f"joint_angles[{name!r}]"))
-
-
-def _transform(position: ArrayLike, quaternion: ArrayLike) -> NDArray[np.float64]:
-    matrix = np.eye(4)
-    matrix[:3, :3] = quaternion_to_matrix(quaternion)
-    matrix[:3, 3] = position
-    return matrix
 
 
 class Robot:
@@ -188,10 +153,15 @@ class Robot:
         self._joint_limits = limits
         # PyBullet places the base and collision shapes relative to each link's inertial frame.
         self._inertial = [
-            _transform(*pybullet.getDynamicsInfo(body, i, physicsClientId=client)[3:5])
+            transform(*pybullet.getDynamicsInfo(body, i, physicsClientId=client)[3:5])
             for i in range(-1, len(links) - 1)
         ]
-        self._read_meshes()
+        meshes = read_collision_meshes(client, body, self._inertial)
+        self._link_meshes = meshes.link_meshes
+        self._local_vertices = meshes.local_vertices
+        self._faces = meshes.faces
+        self._face_link = meshes.face_link
+        self._vertex_link = meshes.vertex_link
 
     def _check_description(self) -> None:
         """The description's postures name exactly the joints PyBullet found (a second reader)."""
@@ -203,30 +173,6 @@ class Robot:
                 f"robot description {self._description.source}: its joints "
                 f"{sorted(named)} differ from the URDF's movable joints {list(self._joint_names)}"
             )
-
-    def _read_meshes(self) -> None:
-        vertices, faces, face_link = [], [], []
-        offset = 0
-        self._link_meshes: list[trimesh.Trimesh] = []
-        for k in range(len(self._link_names)):
-            parts = []
-            for shape in pybullet.getCollisionShapeData(
-                self._body, k - 1, physicsClientId=self._client
-            ):
-                mesh = _shape_mesh(shape[2], shape[3], shape[4])
-                mesh.apply_transform(self._inertial[k] @ _transform(shape[5], shape[6]))
-                parts.append(mesh)
-            link_mesh = trimesh.util.concatenate(parts) if parts else trimesh.Trimesh()
-            self._link_meshes.append(link_mesh)
-            vertices.append(np.asarray(link_mesh.vertices, dtype=np.float64).reshape(-1, 3))
-            faces.append(np.asarray(link_mesh.faces, dtype=np.int64).reshape(-1, 3) + offset)
-            face_link.append(np.full(len(faces[-1]), k))
-            offset += len(vertices[-1])
-        self._local_vertices = np.concatenate(vertices)
-        self._faces = np.concatenate(faces)
-        self._face_link = np.concatenate(face_link)
-        # Posing gathers each vertex's link pose: one batched product instead of a loop per link.
-        self._vertex_link = np.repeat(np.arange(len(vertices)), [len(v) for v in vertices])
 
     # ----------------------------------------------------------------- model description
     @property
@@ -345,7 +291,7 @@ class Robot:
             angles[[self._joint_lookup[name] for name in joint_angles]] = values
         elif joint_angles is not None:
             angles = as_finite_array(joint_angles, (len(self._joint_names),), "joint_angles")
-        link_from_world = _transform(position, orientation)
+        link_from_world = transform(position, orientation)
         com = link_from_world @ self._inertial[0]
         pybullet.resetBasePositionAndOrientation(
             self._body, com[:3, 3], matrix_to_quaternion(com[:3, :3]), physicsClientId=self._client
