@@ -1,10 +1,10 @@
 """Figures of the online team experiments: box plots per setting ([S] Figs. 14-16) and a strip
-of snapshots of one episode ([S] Figs. 12-13): explored area (yellow), executed paths
-(dotted), planned paths (solid), long-range points (pink) and close-range points (brown)."""
+of snapshots of one episode ([S] Figs. 12-13), each panel drawn by
+:func:`envs.team.render.draw_frame` (explored area, executed and planned paths, known regions
+by reward, exploration goals, sensor circles, long- and close-range points)."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from pathlib import Path
 
 import matplotlib
@@ -13,13 +13,11 @@ matplotlib.use("Agg")
 
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-from matplotlib.colors import ListedColormap  # noqa: E402
 from numpy.typing import NDArray  # noqa: E402
-from scipy.spatial import cKDTree  # noqa: E402
 
-from envs.outdoor import GROUND  # noqa: E402
 from envs.result_files import save_figure  # noqa: E402
 from envs.team import TeamWorld  # noqa: E402
+from envs.team.render import Frame, draw_frame  # noqa: E402
 
 
 def box(groups: dict[str, NDArray], path: Path, ylabel: str, title: str) -> None:
@@ -37,24 +35,14 @@ def box(groups: dict[str, NDArray], path: Path, ylabel: str, title: str) -> None
     plt.close(fig)
 
 
-@dataclass(frozen=True)
-class Snapshot:
-    step: int
-    explored: NDArray[np.bool_]
-    trails: tuple[NDArray[np.float64], ...]
-    planned: tuple[NDArray[np.float64], ...]
-    revealed: NDArray[np.bool_]
-    observations: NDArray[np.float64]
-    primary: float
-
-
 class Recorder:
-    """``on_step`` hook of :func:`agents.team.episode.run_episode` keeping a snapshot at each
-    of the given steps (call :meth:`snap` for the final state)."""
+    """``on_step`` hook of :func:`agents.team.episode.run_episode` keeping a
+    :class:`envs.team.render.Frame` (with the agent's planned paths) at each of the given steps
+    (call :meth:`snap` for the final state)."""
 
     def __init__(self, steps: tuple[int, ...]) -> None:
         self.steps = set(steps)
-        self.snapshots: list[Snapshot] = []
+        self.snapshots: list[Frame] = []
 
     def __call__(self, world: TeamWorld, agent) -> None:
         if world.steps in self.steps and all(s.step != world.steps for s in self.snapshots):
@@ -62,62 +50,15 @@ class Recorder:
 
     def snap(self, world: TeamWorld, agent) -> None:
         planned = agent.remaining_paths(world) if hasattr(agent, "remaining_paths") else []
-        self.snapshots.append(
-            Snapshot(
-                world.steps,
-                world.explored_map().copy(),
-                tuple(np.array(t) for t in world.trails),
-                tuple(planned),
-                world.revealed.copy(),
-                world.observation_points(),
-                world.primary_reward,
-            )
-        )
+        self.snapshots.append(Frame.of(world, tuple(planned)))
 
 
-def _length(path: NDArray[np.float64]) -> float:
-    return float(np.sum(np.hypot(*np.diff(path, axis=0).T))) if len(path) > 1 else 0.0
-
-
-def strip(world: TeamWorld, snaps: list[Snapshot], path: Path, title: str) -> None:
-    """One panel per snapshot, stacked vertically (the world is wide)."""
-    cfg = world.config
-    cloud = world.layout.cloud
-    is_obj = cloud.labels != GROUND
+def strip(world: TeamWorld, snaps: list[Frame], path: Path, title: str) -> None:
+    """One panel per snapshot (:func:`envs.team.render.draw_frame`), stacked vertically (the
+    world is wide)."""
     fig, axes = plt.subplots(len(snaps), 1, figsize=(11, 4.1 * len(snaps)), squeeze=False)
-    total = float(world.truth_rewards.sum())
     for ax, s in zip(axes[:, 0], snaps, strict=True):
-        ax.imshow(
-            s.explored,
-            origin="lower",
-            extent=(0, cfg.width, 0, cfg.height),
-            cmap=ListedColormap(["white", "khaki"]),
-            vmin=0,
-            vmax=1,
-        )
-        ax.scatter(*cloud.points[~s.revealed & is_obj][::7, :2].T, s=0.2, c="0.75")
-        seen = s.revealed & is_obj
-        near = np.zeros(len(cloud), dtype=bool)
-        idx = np.flatnonzero(seen)
-        if len(idx):
-            d, _ = cKDTree(s.observations).query(cloud.points[idx, :2])
-            near[idx[d <= cfg.close_range]] = True
-        ax.scatter(*cloud.points[seen & ~near][::3, :2].T, s=0.3, c="hotpink")
-        ax.scatter(*cloud.points[near][::3, :2].T, s=0.3, c="saddlebrown")
-        for i, t in enumerate(s.trails):
-            ax.plot(t[:, 0], t[:, 1], ":", color=f"C{i}", lw=1.5)
-            ax.plot(*t[0], "o", color=f"C{i}", ms=4)
-        for i, p in enumerate(s.planned):
-            if len(p) > 1:
-                ax.plot(p[:, 0], p[:, 1], "-", color=f"C{i}", lw=1.2)
-        ax.set_xlim(0, cfg.width)
-        ax.set_ylim(0, cfg.height)
-        ax.set_aspect("equal")
-        ax.set_title(
-            f"step {s.step} (mean travel {np.mean([_length(t) for t in s.trails]):.0f} m): "
-            f"observed {s.primary:g}/{total:g} weighted primary parts",
-            fontsize=9,
-        )
+        draw_frame(ax, world, s)
     fig.suptitle(title, fontsize=10)
     fig.tight_layout()
     save_figure(fig, path)

@@ -10,6 +10,8 @@ Reward: the weighted parts and exploration goals the agent observed first this s
 An agent terminates when its budget is spent; all are truncated after ``config.steps_limit``
 steps. Actions that are not two finite numbers, lie outside the world, or come from an agent
 that is not live raise ``ValueError``. ``infos[agent]`` holds the team totals so far.
+``render_mode="rgb_array"``: :meth:`render` returns an (H, W, 3) uint8 picture of the world
+(:func:`envs.team.render.render_rgb`, like [S] Fig. 12); there is no ``"human"`` window.
 """
 
 from __future__ import annotations
@@ -29,11 +31,20 @@ __all__ = ["TeamExplorationEnv"]
 
 
 class TeamExplorationEnv(ParallelEnv):
-    metadata = {"name": "team_exploration_v0", "render_modes": []}
+    metadata = {"name": "team_exploration_v0", "render_modes": ["rgb_array"], "render_fps": 4}
 
     def __init__(
-        self, config: TeamConfig | None = None, region_model: RegionModel | None = None
+        self,
+        config: TeamConfig | None = None,
+        region_model: RegionModel | None = None,
+        render_mode: str | None = None,
     ) -> None:
+        if render_mode not in (None, *self.metadata["render_modes"]):
+            raise ValueError(
+                f"render_mode must be None or one of {self.metadata['render_modes']}, "
+                f"got {render_mode!r}"
+            )
+        self.render_mode = render_mode
         self.config = config or TeamConfig()
         self.world = TeamWorld(self.config, region_model)
         n = self.config.n_robots
@@ -97,6 +108,14 @@ class TeamExplorationEnv(ParallelEnv):
         self.agents = list(self.possible_agents)
         obs = self._observations()
         return obs, self._infos()
+
+    def render(self) -> np.ndarray | None:
+        """(H, W, 3) uint8 picture in ``"rgb_array"`` mode, else ``None``."""
+        if self.render_mode != "rgb_array":
+            return None
+        from envs.team.render import render_rgb  # matplotlib only when rendering
+
+        return render_rgb(self.world)
 
     def step(self, actions: dict[str, Any]):
         for agent in actions:

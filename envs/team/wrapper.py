@@ -5,6 +5,7 @@ Action: (R, 2) waypoints, row i for robot i (rows of robots without budget are i
 a joint action always has every row). Observation: ``poses`` (R, 3) x, y, remaining budget
 per robot plus the shared arrays of :mod:`envs.team.spaces`. Reward: the team's reward of the
 step. Terminated when every budget is spent; truncated after ``config.steps_limit`` steps.
+``render_mode="rgb_array"`` renders as :class:`envs.team.env.TeamExplorationEnv` does.
 Registered as ``ManySensor/TeamExploration-v0``.
 """
 
@@ -25,12 +26,16 @@ __all__ = ["CentralisedTeamEnv"]
 
 
 class CentralisedTeamEnv(gym.Env):
-    metadata = {"render_modes": []}
+    metadata = TeamExplorationEnv.metadata
 
     def __init__(
-        self, config: TeamConfig | None = None, region_model: RegionModel | None = None
+        self,
+        config: TeamConfig | None = None,
+        region_model: RegionModel | None = None,
+        render_mode: str | None = None,
     ) -> None:
-        self.team = TeamExplorationEnv(config, region_model)
+        self.team = TeamExplorationEnv(config, region_model, render_mode)
+        self.render_mode = render_mode
         self.world = self.team.world
         cfg = self.team.config
         n = cfg.n_robots
@@ -55,6 +60,9 @@ class CentralisedTeamEnv(gym.Env):
         super().reset(seed=seed)
         obs, infos = self.team.reset(seed=seed, options=options)
         return self._obs(obs), next(iter(infos.values()))
+
+    def render(self) -> np.ndarray | None:
+        return self.team.render()
 
     def step(self, action: np.ndarray):
         act = np.asarray(action, dtype=np.float64)
