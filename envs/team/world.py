@@ -67,6 +67,7 @@ class TeamWorld:
         self.goals = (
             goal_grid(config.width, config.height, spacing) if spacing else np.zeros((0, 2))
         )
+        self._goal_regions = [self._goal_region(g) for g in range(len(self.goals))]
         nx = int(np.ceil(config.width / config.map_cell))
         ny = int(np.ceil(config.height / config.map_cell))
         cx = (np.arange(nx) + 0.5) * config.map_cell
@@ -125,18 +126,17 @@ class TeamWorld:
         self.known = [r for r, s in zip(found, seen, strict=True) if not s]
         self._known_polys = polys[~seen]
 
+    def _goal_region(self, g: int) -> Region:
+        """Goal g's circular region (radius ``close_range``), built once: its polygon is
+        read-only, since every observation and plan shares it."""
+        cfg = self.config
+        poly = circle_polygon(self.goals[g], cfg.close_range, cfg.goal_vertices)
+        poly.flags.writeable = False
+        return Region(poly, cfg.exploration_reward, EXPLORATION, g)
+
     def exploration_regions(self) -> list[Region]:
         """Circular regions (radius ``close_range``) of the goals not yet explored."""
-        cfg = self.config
-        return [
-            Region(
-                circle_polygon(self.goals[g], cfg.close_range, cfg.goal_vertices),
-                cfg.exploration_reward,
-                EXPLORATION,
-                int(g),
-            )
-            for g in np.flatnonzero(~self.goal_explored)
-        ]
+        return [self._goal_regions[g] for g in np.flatnonzero(~self.goal_explored)]
 
     def regions(self) -> list[Region]:
         """The team's known regions: primary ones, then exploration goals."""
@@ -148,8 +148,7 @@ class TeamWorld:
         """Observe from robot i's position; returns (primary, exploration) reward gained."""
         cfg = self.config
         p = self.positions[i]
-        cand = np.flatnonzero(~self.revealed)
-        self.revealed[self.sensor.visible(p, cand)] = True
+        self.revealed[self.sensor.visible(p, ~self.revealed)] = True
         r2 = cfg.long_range**2
         self.explored |= np.sum((self._cells - p) ** 2, axis=1) <= r2
         new_goals = ~self.goal_explored & (np.sum((self.goals - p) ** 2, axis=1) <= r2)

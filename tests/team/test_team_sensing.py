@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 import trimesh
+from scipy.spatial import cKDTree
 
 from envs.team.sensing import LongRangeSensor
 
@@ -53,6 +54,24 @@ def test_reveals_exactly_points_in_range_and_sight():
         assert got.tolist() == expected
         in_range = int(np.sum(np.linalg.norm(pts - o, axis=1) <= 10.0))
         assert 50 < len(expected) < in_range - 20  # both range and occlusion matter here
-    sub = np.arange(0, len(pts), 3)
+    sub = np.zeros(len(pts), dtype=bool)
+    sub[::3] = True
     got = sensor.visible(np.array([0.0, 0.0]), sub)
-    assert set(got) == set(sensor.visible(np.array([0.0, 0.0]))) & set(sub)
+    assert set(got) == set(sensor.visible(np.array([0.0, 0.0]))) & set(np.flatnonzero(sub))
+
+
+def test_range_query_equals_scipys_kd_tree():
+    """The cell grid returns exactly cKDTree.query_ball_point's points, sorted, from inside,
+    at the edge of and far outside the cloud, with and without a candidate mask."""
+    rng = np.random.default_rng(1)
+    pts = np.column_stack([rng.uniform(0, 40, (20000, 2)), rng.uniform(0, 3, 20000)])
+    sensor = LongRangeSensor(trimesh.Trimesh(), pts, max_range=7.5, height=1.0)
+    tree = cKDTree(pts)
+    among = rng.random(len(pts)) < 0.4
+    fixed = [[20.0, 20.0], [0.0, 39.0], [-6.0, 10.0], [60.0, 60.0]]
+    for pos in [*fixed, *rng.uniform(-5, 45, (20, 2))]:
+        o = np.array([*pos, 1.0])
+        ref = np.sort(np.asarray(tree.query_ball_point(o, 7.5), dtype=np.int64))
+        assert np.array_equal(sensor.in_range(np.array(pos)), ref)
+        assert np.array_equal(sensor.in_range(np.array(pos), among), ref[among[ref]])
+        assert np.array_equal(sensor.visible(np.array(pos)), ref)  # no mesh: nothing occludes
