@@ -101,13 +101,14 @@ class NumbaGeometry:
         self.regions = regions
         self.tol = tol
         # Plain Python scalars: indexing numpy arrays per query costs more than the kernel.
-        self._spans = [
+        # spans[k] = (first vertex, end, orientation) of region k, as the kernels take them.
+        self.spans = [
             (int(regions.offsets[k]), int(regions.offsets[k + 1]), float(regions.orient[k]))
             for k in range(len(regions))
         ]
 
     def winner(self, path: np.ndarray, closed: bool, k: int, eps: float) -> Winner:
-        s, e, o = self._spans[k]
+        s, e, o = self.spans[k]
         return kernels.winner_query(path, closed, self.regions.verts, s, e, o, eps, self.tol)
 
     def coverage(self, points: np.ndarray) -> np.ndarray:

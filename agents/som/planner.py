@@ -32,9 +32,10 @@ import numpy as np
 
 from agents.som import kernels
 from agents.som.config import SOMConfig
-from agents.som.geometry import GeometryBackend, Regions, Winner, make_backend
+from agents.som.geometry import GeometryBackend, NumbaGeometry, Regions, Winner, make_backend
 from agents.som.plan import Plan, path_cost
 from agents.som.postopt import post_optimise
+from agents.som.present_kernel import best_adaptation
 from agents.som.problem import Credit, PathMode, Problem, Robot
 from agents.som.restarts import best_of
 
@@ -183,6 +184,13 @@ class _Run:
         # A relative margin far above round-off keeps accepted paths within budget however the
         # cost is later re-summed.
         self._speed_limit = [(r.speed, r.budget * (1.0 - 1e-12)) for r in problem.robots]
+        # With the compiled geometry a presentation to the whole team is one kernel call.
+        self._fused = isinstance(self.geo, NumbaGeometry)
+        self._team = (
+            np.array(self.closed, dtype=bool),
+            np.array([s for s, _ in self._speed_limit], dtype=np.float64),
+            np.array([lim for _, lim in self._speed_limit], dtype=np.float64),
+        )
         self.eps = cfg.nudge if cfg.nudge is not None else 1e-4 * problem.extent
         counts = duplication_counts(self.rewards, cfg.reward_divisor)
         nodes = np.repeat(np.arange(problem.n_nodes), counts)
@@ -267,6 +275,19 @@ class _Run:
     ) -> bool:
         """Present one (possibly virtual) node; the feasible robot with the least used budget
         fraction after adaptation keeps its adapted path. Returns whether a robot took it."""
+        if pid >= 0 and self._fused:
+            s, e, o = self.geo.spans[pid]
+            best, *w = best_adaptation(
+                tuple(paths), tuple(fixed), *self._team, self.geo.regions.verts, s, e, o,
+                self.eps, self.geo.tol, sigma, self.cfg.mu,
+            )  # fmt: skip
+            if best < 0:
+                return False
+            mu = self.cfg.mu
+            paths[best], fixed[best], _ = kernels.adapt_path(
+                paths[best], fixed[best], self.closed[best], *w, sigma, mu
+            )
+            return True
         if pid < 0:
             i, end = self.virtual[-1 - pid]
             idx = 0 if end == 0 else paths[i].shape[0] - 1
