@@ -277,16 +277,13 @@ class _Run:
         fraction after adaptation keeps its adapted path. Returns whether a robot took it."""
         if pid >= 0 and self._fused:
             s, e, o = self.geo.spans[pid]
-            best, *w = best_adaptation(
+            best, path, mask = best_adaptation(
                 tuple(paths), tuple(fixed), *self._team, self.geo.regions.verts, s, e, o,
                 self.eps, self.geo.tol, sigma, self.cfg.mu,
             )  # fmt: skip
             if best < 0:
                 return False
-            mu = self.cfg.mu
-            paths[best], fixed[best], _ = kernels.adapt_path(
-                paths[best], fixed[best], self.closed[best], *w, sigma, mu
-            )
+            paths[best], fixed[best] = path, mask
             return True
         if pid < 0:
             i, end = self.virtual[-1 - pid]

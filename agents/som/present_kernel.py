@@ -5,7 +5,8 @@ query, then the adapted length) and compare the ratios in Python; with five robo
 dispatches and their argument boxing per presentation, which dominated a re-plan of the team
 experiments. :func:`best_adaptation` runs the same two kernels for every robot and the same
 comparison, in the same order and with the same floating-point operations, so the chosen robot
-and its winner are bit-identical to the Python loop's.
+and its adapted path are bit-identical to the Python loop's (which adapts the chosen path a
+second time; here the adaptation already computed for its length is returned).
 """
 
 from __future__ import annotations
@@ -33,27 +34,27 @@ def best_adaptation(
     tie: float,
     sigma: float,
     mu: float,
-) -> tuple[int, bool, int, float, float, float, float]:
+) -> tuple[int, np.ndarray, np.ndarray]:
     """Winner of region verts[s:e] on each robot's path (R paths (M_i, 2), fixed masks
-    (M_i,)), and the robot whose adapted path uses the least fraction ``length / speed / limit``
-    of its budget, among those where it is at most 1 (the first such robot on ties).
+    (M_i,)), each path adapted towards it ([S] Alg. 2), and the robot whose adapted path uses
+    the least fraction ``length / speed / limit`` of its budget, among those where it is at
+    most 1 (the first such robot on ties). closed, speed, limit: (R,) per robot.
 
-    closed, speed, limit: (R,) per robot. Returns (robot, is_edge, index, zx, zy, xx, xy); robot
-    is -1 when no robot can take the region (the winner fields are then meaningless).
+    Returns (robot, its adapted path (M', 2), its fixed mask (M',)); robot is -1, with empty
+    arrays, when no robot can take the region.
     """
     best = -1
     best_ratio = np.inf
-    w_edge, w_index = False, 0
-    w_zx, w_zy, w_xx, w_xy = 0.0, 0.0, 0.0, 0.0
+    best_path = np.zeros((0, 2))
+    best_fixed = np.zeros(0, dtype=np.bool_)
     for i in range(len(paths)):
         is_edge, index, zx, zy, xx, xy = winner_query(
             paths[i], closed[i], verts, s, e, orient, eps, tie
         )
-        length = adapt_path(
+        new, new_fixed, length = adapt_path(
             paths[i], fixed[i], closed[i], is_edge, index, zx, zy, xx, xy, sigma, mu
-        )[2]
+        )
         ratio = length / speed[i] / limit[i]
         if ratio <= 1.0 and ratio < best_ratio:
-            best, best_ratio = i, ratio
-            w_edge, w_index, w_zx, w_zy, w_xx, w_xy = is_edge, index, zx, zy, xx, xy
-    return best, w_edge, w_index, w_zx, w_zy, w_xx, w_xy
+            best, best_ratio, best_path, best_fixed = i, ratio, new, new_fixed
+    return best, best_path, best_fixed
