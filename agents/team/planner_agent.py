@@ -32,7 +32,10 @@ __all__ = ["PlanRecord", "SOMTeamAgent", "TeamPlannerConfig"]
 class TeamPlannerConfig:
     """horizon: planning horizon (m; ``None``: each robot's whole remaining budget).
     replan_every: steps between plans. first_sigma0: sigma0 of the first plan; sigma0: of the
-    later ones. delta: SOM decay. adapt: re-plans adapt the previous paths (else restart).
+    later ones. delta: SOM decay. replan_delta: decay of the re-plans (``None``: ``delta``, as
+    in [S]'s experiments); [S] §7.2.4 re-plans with delta = 0.004 in a quarter of the time of
+    0.002 and finds no significant loss when adapting. adapt: re-plans adapt the previous
+    paths (else restart).
     full_information: plan once over all ground-truth parts (the offline reference).
     seed: seeds every plan (plan k uses seed * 1000 + k)."""
 
@@ -41,6 +44,7 @@ class TeamPlannerConfig:
     first_sigma0: float = 4.0
     sigma0: float = 2.0
     delta: float = 0.002
+    replan_delta: float | None = None
     adapt: bool = True
     full_information: bool = False
     seed: int = 0
@@ -56,7 +60,11 @@ class TeamPlannerConfig:
             )
         # SOMConfig validates sigma0 and delta; build one now so errors surface at construction.
         SOMConfig(sigma0=self.first_sigma0, delta=self.delta)
-        SOMConfig(sigma0=self.sigma0, delta=self.delta)
+        SOMConfig(sigma0=self.sigma0, delta=self.delta_of_replans)
+
+    @property
+    def delta_of_replans(self) -> float:
+        return self.delta if self.replan_delta is None else self.replan_delta
 
 
 @dataclass(frozen=True)
@@ -107,10 +115,8 @@ class SOMTeamAgent:
             robots, tuple(Node(r.polygon, r.reward) for r in regions), world.config.bounds
         )
 
-    def _som(self, sigma0: float, k: int) -> SOMPlanner:
-        return SOMPlanner(
-            SOMConfig(sigma0=sigma0, delta=self.config.delta, seed=self.config.seed * 1000 + k)
-        )
+    def _som(self, sigma0: float, delta: float, k: int) -> SOMPlanner:
+        return SOMPlanner(SOMConfig(sigma0=sigma0, delta=delta, seed=self.config.seed * 1000 + k))
 
     def plan(self, world: TeamWorld) -> PlanRecord | None:
         """Plan (or re-plan) from the world's state and start walking the new paths."""
@@ -121,12 +127,14 @@ class SOMTeamAgent:
             self._ahead = [np.zeros((0, 2)) for _ in range(world.config.n_robots)]
             return None
         t0 = time.perf_counter()
-        if self._plan is None or not cfg.adapt:
-            sigma0 = cfg.first_sigma0 if self._plan is None else cfg.sigma0
-            result = self._som(sigma0, k).plan(problem)
+        if self._plan is None:
+            result = self._som(cfg.first_sigma0, cfg.delta, k).plan(problem)
+        elif not cfg.adapt:
+            result = self._som(cfg.sigma0, cfg.delta_of_replans, k).plan(problem)
         else:
             previous = Plan.evaluate(problem, self.remaining_paths(world))
-            result = self._som(cfg.sigma0, k).replan(problem, previous, cfg.sigma0)
+            som = self._som(cfg.sigma0, cfg.delta_of_replans, k)
+            result = som.replan(problem, previous, cfg.sigma0)
         wall = time.perf_counter() - t0
         self._plan, self._problem = result.plan, problem
         self._ahead = [p[1:].copy() for p in result.plan.paths]

@@ -7,8 +7,13 @@ the next re-plan is timed twice per repeat, alternating: adapting the paths stil
 the robots (sigma0 = 2, [S]'s default) and restarting from the planner's arbitrary initial
 paths (same sigma0 and delta, same seed). Both use delta = 0.002 and run to the planner's
 convergence test. Kernels are warm (the episode's own plans compiled them).
+``--adapt-delta`` gives the adapting re-plan its own delta (default: ``--delta``); [S] §7.2.4
+re-plans with delta = 0.004 and finds adapting loses nothing there, while restarting with fewer
+epochs does, so ``--adapt-delta 0.004`` times [S]'s faster re-plan against a restart at the
+default delta.
 
     python -m experiments.bench.bench_team [--steps 30] [--repeats 3] [--delta 0.002]
+        [--adapt-delta 0.004]
 
 Prints the median wall time of both, their planned rewards and epochs, the epoch at which the
 neighbourhood freezes (a floor on any run to convergence, set by delta far more than by sigma0,
@@ -45,6 +50,9 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--repeats", type=positive_int, default=3)
     ap.add_argument("--sigma0", type=positive_float, default=2.0)
     ap.add_argument("--delta", type=positive_float, default=0.002)
+    ap.add_argument(
+        "--adapt-delta", type=positive_float, default=None, help="delta of the adapting re-plan"
+    )
     ap.add_argument("--seed", type=int, default=0)
     args = ap.parse_args(argv)
     t0 = time.perf_counter()
@@ -65,10 +73,13 @@ def main(argv: list[str] | None = None) -> None:
         f"state: {problem.n_nodes} regions (total reward {problem.total_reward:g}), previous "
         f"paths still ahead collect {previous.reward:g}"
     )
+    adapt_delta = args.delta if args.adapt_delta is None else args.adapt_delta
     cfg = SOMConfig(sigma0=args.sigma0, delta=args.delta, seed=args.seed)
+    adapt_cfg = SOMConfig(sigma0=args.sigma0, delta=adapt_delta, seed=args.seed)
+    print(f"sigma0 = {args.sigma0:g}; delta: adapt {adapt_delta:g}, restart {args.delta:g}")
     results: dict[str, list] = {"adapt": [], "restart": []}
     for _ in range(args.repeats):
-        results["adapt"].append(SOMPlanner(cfg).replan(problem, previous, args.sigma0))
+        results["adapt"].append(SOMPlanner(adapt_cfg).replan(problem, previous, args.sigma0))
         results["restart"].append(SOMPlanner(cfg).plan(problem))
     med = {}
     for name, runs in results.items():
@@ -79,8 +90,8 @@ def main(argv: list[str] | None = None) -> None:
         )
     print(
         f"epochs before the neighbourhood freezes (f(sigma, 1) = 0), the least any run to "
-        f"convergence takes: {freeze_epoch(args.sigma0, args.delta)} at sigma0 = "
-        f"{args.sigma0:g}, {freeze_epoch(4.0, args.delta)} at sigma0 = 4"
+        f"convergence takes: adapt {freeze_epoch(args.sigma0, adapt_delta)}, restart "
+        f"{freeze_epoch(args.sigma0, args.delta)} (sigma0 = {args.sigma0:g})"
     )
     walk = agent.config.replan_every * world.config.step
     print(

@@ -70,6 +70,18 @@ def test_planner_config_validation():
         TeamPlannerConfig(horizon=-1.0)
     with pytest.raises(ValueError, match="SOMConfig.delta"):
         TeamPlannerConfig(delta=2.0)
+    with pytest.raises(ValueError, match="SOMConfig.delta"):
+        TeamPlannerConfig(replan_delta=2.0)
+
+
+@pytest.mark.parametrize("adapt", [True, False])
+def test_replan_delta_sets_the_decay_of_re_plans_only(tiny, adapt):
+    """delta = 0.25 stops a SOM run after at most ceil(1 / 0.25) - 1 = 3 epochs."""
+    agent = SOMTeamAgent(TeamPlannerConfig(replan_delta=0.25, adapt=adapt, **FAST))
+    run_episode(TeamExplorationEnv(tiny), agent)
+    first, *later = agent.records
+    assert later and all(r.epochs <= 3 for r in later)
+    assert first.epochs > 3
 
 
 @pytest.mark.slow
