@@ -34,8 +34,11 @@ class TeamPlannerConfig:
     replan_every: steps between plans. first_sigma0: sigma0 of the first plan; sigma0: of the
     later ones. delta: SOM decay. replan_delta: decay of the re-plans (``None``: ``delta``, as
     in [S]'s experiments); [S] §7.2.4 re-plans with delta = 0.004 in a quarter of the time of
-    0.002 and finds no significant loss when adapting. adapt: re-plans adapt the previous
-    paths (else restart).
+    0.002 and finds no significant loss when adapting. replan_max_epochs: anytime cap on the
+    epochs of a re-plan, which then returns its best plan so far (``None``: run to the SOM's
+    convergence test, the default); [S] §5 notes the SOM is anytime and that only winners move
+    once f(sigma, 1) = 0 (epoch 62 from sigma0 = 2 at delta = 0.002). adapt: re-plans adapt the
+    previous paths (else restart).
     full_information: plan once over all ground-truth parts (the offline reference).
     seed: seeds every plan (plan k uses seed * 1000 + k)."""
 
@@ -45,6 +48,7 @@ class TeamPlannerConfig:
     sigma0: float = 2.0
     delta: float = 0.002
     replan_delta: float | None = None
+    replan_max_epochs: int | None = None
     adapt: bool = True
     full_information: bool = False
     seed: int = 0
@@ -60,7 +64,9 @@ class TeamPlannerConfig:
             )
         # SOMConfig validates sigma0 and delta; build one now so errors surface at construction.
         SOMConfig(sigma0=self.first_sigma0, delta=self.delta)
-        SOMConfig(sigma0=self.sigma0, delta=self.delta_of_replans)
+        SOMConfig(
+            sigma0=self.sigma0, delta=self.delta_of_replans, max_epochs=self.replan_max_epochs
+        )
 
     @property
     def delta_of_replans(self) -> float:
@@ -115,8 +121,21 @@ class SOMTeamAgent:
             robots, tuple(Node(r.polygon, r.reward) for r in regions), world.config.bounds
         )
 
-    def _som(self, sigma0: float, delta: float, k: int) -> SOMPlanner:
-        return SOMPlanner(SOMConfig(sigma0=sigma0, delta=delta, seed=self.config.seed * 1000 + k))
+    def _som(self, first: bool, k: int) -> SOMPlanner:
+        """Plan k's SOM: the first plan at ``first_sigma0`` and ``delta``, re-plans at
+        ``sigma0``, ``delta_of_replans`` and ``replan_max_epochs``."""
+        cfg = self.config
+        seed = cfg.seed * 1000 + k
+        if first:
+            return SOMPlanner(SOMConfig(sigma0=cfg.first_sigma0, delta=cfg.delta, seed=seed))
+        return SOMPlanner(
+            SOMConfig(
+                sigma0=cfg.sigma0,
+                delta=cfg.delta_of_replans,
+                max_epochs=cfg.replan_max_epochs,
+                seed=seed,
+            )
+        )
 
     def plan(self, world: TeamWorld) -> PlanRecord | None:
         """Plan (or re-plan) from the world's state and start walking the new paths."""
@@ -127,14 +146,11 @@ class SOMTeamAgent:
             self._ahead = [np.zeros((0, 2)) for _ in range(world.config.n_robots)]
             return None
         t0 = time.perf_counter()
-        if self._plan is None:
-            result = self._som(cfg.first_sigma0, cfg.delta, k).plan(problem)
-        elif not cfg.adapt:
-            result = self._som(cfg.sigma0, cfg.delta_of_replans, k).plan(problem)
+        if self._plan is None or not cfg.adapt:
+            result = self._som(self._plan is None, k).plan(problem)
         else:
             previous = Plan.evaluate(problem, self.remaining_paths(world))
-            som = self._som(cfg.sigma0, cfg.delta_of_replans, k)
-            result = som.replan(problem, previous, cfg.sigma0)
+            result = self._som(False, k).replan(problem, previous, cfg.sigma0)
         wall = time.perf_counter() - t0
         self._plan, self._problem = result.plan, problem
         self._ahead = [p[1:].copy() for p in result.plan.paths]

@@ -10,10 +10,11 @@ convergence test. Kernels are warm (the episode's own plans compiled them).
 ``--adapt-delta`` gives the adapting re-plan its own delta (default: ``--delta``); [S] §7.2.4
 re-plans with delta = 0.004 and finds adapting loses nothing there, while restarting with fewer
 epochs does, so ``--adapt-delta 0.004`` times [S]'s faster re-plan against a restart at the
-default delta.
+default delta. ``--adapt-max-epochs N`` stops the adapting re-plan after N epochs with its best
+plan so far (the SOM is anytime, [S] §5; e.g. N = the freeze epoch printed below).
 
     python -m experiments.bench.bench_team [--steps 30] [--repeats 3] [--delta 0.002]
-        [--adapt-delta 0.004]
+        [--adapt-delta 0.004] [--adapt-max-epochs 62]
 
 Prints the median wall time of both, their planned rewards and epochs, the epoch at which the
 neighbourhood freezes (a floor on any run to convergence, set by delta far more than by sigma0,
@@ -53,6 +54,9 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument(
         "--adapt-delta", type=positive_float, default=None, help="delta of the adapting re-plan"
     )
+    ap.add_argument(
+        "--adapt-max-epochs", type=positive_int, default=None, help="anytime cap of the adapting"
+    )
     ap.add_argument("--seed", type=int, default=0)
     args = ap.parse_args(argv)
     t0 = time.perf_counter()
@@ -75,8 +79,13 @@ def main(argv: list[str] | None = None) -> None:
     )
     adapt_delta = args.delta if args.adapt_delta is None else args.adapt_delta
     cfg = SOMConfig(sigma0=args.sigma0, delta=args.delta, seed=args.seed)
-    adapt_cfg = SOMConfig(sigma0=args.sigma0, delta=adapt_delta, seed=args.seed)
-    print(f"sigma0 = {args.sigma0:g}; delta: adapt {adapt_delta:g}, restart {args.delta:g}")
+    adapt_cfg = SOMConfig(
+        sigma0=args.sigma0, delta=adapt_delta, max_epochs=args.adapt_max_epochs, seed=args.seed
+    )
+    print(
+        f"sigma0 = {args.sigma0:g}; delta: adapt {adapt_delta:g}, restart {args.delta:g}; "
+        f"adapt max epochs: {args.adapt_max_epochs}"
+    )
     results: dict[str, list] = {"adapt": [], "restart": []}
     for _ in range(args.repeats):
         results["adapt"].append(SOMPlanner(adapt_cfg).replan(problem, previous, args.sigma0))

@@ -72,12 +72,18 @@ def test_planner_config_validation():
         TeamPlannerConfig(delta=2.0)
     with pytest.raises(ValueError, match="SOMConfig.delta"):
         TeamPlannerConfig(replan_delta=2.0)
+    with pytest.raises(ValueError, match="max_epochs"):
+        TeamPlannerConfig(replan_max_epochs=0)
 
 
 @pytest.mark.parametrize("adapt", [True, False])
-def test_replan_delta_sets_the_decay_of_re_plans_only(tiny, adapt):
-    """delta = 0.25 stops a SOM run after at most ceil(1 / 0.25) - 1 = 3 epochs."""
-    agent = SOMTeamAgent(TeamPlannerConfig(replan_delta=0.25, adapt=adapt, **FAST))
+@pytest.mark.parametrize(
+    "switch", [{"replan_delta": 0.25}, {"replan_max_epochs": 3}], ids=["delta", "max_epochs"]
+)
+def test_replan_switches_apply_to_re_plans_only(tiny, adapt, switch):
+    """delta = 0.25 stops a SOM run after at most ceil(1 / 0.25) - 1 = 3 epochs, as the cap
+    does; the first plan runs as before."""
+    agent = SOMTeamAgent(TeamPlannerConfig(adapt=adapt, **switch, **FAST))
     run_episode(TeamExplorationEnv(tiny), agent)
     first, *later = agent.records
     assert later and all(r.epochs <= 3 for r in later)
