@@ -42,3 +42,24 @@ def test_greater_is_scipys_one_sided_welch_test():
     assert greater(b, a) == pytest.approx(1 - want)
     assert np.isnan(greater(a[:1], b))
     assert greater(np.full(3, 2.0), np.full(3, 1.0)) == 0.0
+
+
+def test_episode_strip_draws_one_panel_per_snapshot(tiny, tmp_path):
+    from matplotlib.image import imread
+
+    from agents.team.episode import run_episode
+    from agents.team.planner_agent import SOMTeamAgent, TeamPlannerConfig
+    from envs.team import TeamExplorationEnv
+    from experiments.team_plots import Recorder, strip
+
+    env = TeamExplorationEnv(tiny)
+    agent = SOMTeamAgent(TeamPlannerConfig(delta=0.02, replan_every=3))
+    rec = Recorder((0, 3))
+    run_episode(env, agent, rec)
+    rec.snap(env.world, agent)
+    assert [s.step for s in rec.snapshots][:2] == [0, 3] and len(rec.snapshots) == 3
+    assert all(len(s.planned) == tiny.n_robots for s in rec.snapshots)
+    strip(env.world, rec.snapshots, tmp_path / "three.png", "tiny")
+    strip(env.world, rec.snapshots[:1], tmp_path / "one.png", "tiny")
+    three, one = imread(tmp_path / "three.png"), imread(tmp_path / "one.png")
+    assert three.shape[0] > 2.5 * one.shape[0]  # panels stacked vertically
