@@ -95,9 +95,12 @@ class _CellGrid:
     """Points (N, 2) bucketed into square cells of ``cell`` m: ``order`` lists the point indices
     cell by cell (row-major: y rows, then x), ``starts[c]`` where cell c begins in it."""
 
+    MAX_CELLS = 1 << 20  # a tiny range on a large world coarsens the grid, not memory
+
     def __init__(self, xy: NDArray[np.float64], cell: float) -> None:
-        self.cell = float(cell)
         self.lo = xy.min(axis=0) if len(xy) else np.zeros(2)
+        extent = (xy.max(axis=0) - self.lo) if len(xy) else np.zeros(2)
+        self.cell = max(float(cell), float(np.sqrt(np.prod(extent + cell) / self.MAX_CELLS)))
         ij = np.floor((xy - self.lo) / self.cell).astype(np.int64)
         self.nx, self.ny = (ij.max(axis=0) + 1) if len(xy) else (1, 1)
         key = ij[:, 1] * self.nx + ij[:, 0]

@@ -75,3 +75,9 @@ def test_range_query_equals_scipys_kd_tree():
         assert np.array_equal(sensor.in_range(np.array(pos)), ref)
         assert np.array_equal(sensor.in_range(np.array(pos), among), ref[among[ref]])
         assert np.array_equal(sensor.visible(np.array(pos)), ref)  # no mesh: nothing occludes
+    # A range far below the world's size coarsens the grid (bounded memory), same answers.
+    small = LongRangeSensor(trimesh.Trimesh(), pts, max_range=1e-4, height=float(pts[5, 2]))
+    assert small._grid.nx * small._grid.ny <= 2 * small._grid.MAX_CELLS
+    got = small.in_range(pts[5, :2])
+    assert 5 in got
+    assert np.array_equal(got, np.flatnonzero(np.linalg.norm(pts - pts[5], axis=1) <= 1e-4))
