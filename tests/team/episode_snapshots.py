@@ -3,15 +3,22 @@ single bit of an episode (same seed -> same positions, rewards, regions and plan
 
 ``python -m tests.team.episode_snapshots`` rewrites tests/team/data/*.npz from the current code:
 run it only when a change is *meant* to change episodes, and say so in the commit.
+
+Bits depend on the machine as well as the code (numpy picks SIMD kernels for sin, cos and sums
+by CPU; numba compiles for the host), so each file records :func:`machine` and the test only
+compares on a machine with the same signature.
 """
 
 from __future__ import annotations
 
+import platform
 import sys
 import tempfile
 from pathlib import Path
 
+import numba
 import numpy as np
+import shapely
 from numpy.typing import NDArray
 
 import agents.team  # noqa: F401  (registers the pipeline region model)
@@ -67,11 +74,26 @@ TINY = {
 }
 
 
+def machine() -> str:
+    """CPU architecture and SIMD features numpy uses, and the numeric libraries' versions."""
+    try:
+        from numpy._core._multiarray_umath import __cpu_features__ as features
+    except ImportError:  # numpy 1.x
+        from numpy.core._multiarray_umath import __cpu_features__ as features
+    simd = ",".join(sorted(k for k, v in features.items() if v))
+    return (
+        f"{platform.machine()} numpy {np.__version__} numba {numba.__version__} "
+        f"shapely {shapely.__version__} simd {simd}"
+    )
+
+
 def differences(stored: dict[str, NDArray], fresh: dict[str, NDArray]) -> list[str]:
-    """Names of the fields that are not bit-identical (shape or any element)."""
+    """Names of the fields that are not bit-identical (shape or any element); the recorded
+    machine is not a field."""
+    keys = (set(stored) | set(fresh)) - {"machine"}
     return [
         k
-        for k in sorted(set(stored) | set(fresh))
+        for k in sorted(keys)
         if k not in stored or k not in fresh or not np.array_equal(stored[k], fresh[k])
     ]
 
@@ -84,7 +106,7 @@ def load(name: str) -> dict[str, NDArray]:
 def _save(name: str, data: dict[str, NDArray]) -> None:
     target = DATA / f"{name}.npz"
     with atomic_path(target, suffix=".npz") as tmp:
-        np.savez_compressed(tmp, **data)
+        np.savez_compressed(tmp, **data, machine=np.array(machine()))
 
 
 def main(argv: list[str]) -> None:
