@@ -26,7 +26,7 @@ __all__ = ["CentralisedTeamEnv"]
 
 
 class CentralisedTeamEnv(gym.Env):
-    metadata = TeamExplorationEnv.metadata
+    metadata = {k: TeamExplorationEnv.metadata[k] for k in ("render_modes", "render_fps")}
 
     def __init__(
         self,
