@@ -32,7 +32,13 @@ __all__ = ["PlanRecord", "SOMTeamAgent", "TeamPlannerConfig"]
 class TeamPlannerConfig:
     """horizon: planning horizon (m; ``None``: each robot's whole remaining budget).
     replan_every: steps between plans. first_sigma0: sigma0 of the first plan; sigma0: of the
-    later ones. delta: SOM decay. adapt: re-plans adapt the previous paths (else restart).
+    later ones. delta: SOM decay. replan_delta: decay of the re-plans (``None``: ``delta``, as
+    in [S]'s experiments); [S] §7.2.4 re-plans with delta = 0.004 in a quarter of the time of
+    0.002 and finds no significant loss when adapting. replan_max_epochs: anytime cap on the
+    epochs of a re-plan, which then returns its best plan so far (``None``: run to the SOM's
+    convergence test, the default); [S] §5 notes the SOM is anytime and that only winners move
+    once f(sigma, 1) = 0 (epoch 62 from sigma0 = 2 at delta = 0.002). adapt: re-plans adapt the
+    previous paths (else restart).
     full_information: plan once over all ground-truth parts (the offline reference).
     seed: seeds every plan (plan k uses seed * 1000 + k)."""
 
@@ -41,6 +47,8 @@ class TeamPlannerConfig:
     first_sigma0: float = 4.0
     sigma0: float = 2.0
     delta: float = 0.002
+    replan_delta: float | None = None
+    replan_max_epochs: int | None = None
     adapt: bool = True
     full_information: bool = False
     seed: int = 0
@@ -56,7 +64,13 @@ class TeamPlannerConfig:
             )
         # SOMConfig validates sigma0 and delta; build one now so errors surface at construction.
         SOMConfig(sigma0=self.first_sigma0, delta=self.delta)
-        SOMConfig(sigma0=self.sigma0, delta=self.delta)
+        SOMConfig(
+            sigma0=self.sigma0, delta=self.delta_of_replans, max_epochs=self.replan_max_epochs
+        )
+
+    @property
+    def delta_of_replans(self) -> float:
+        return self.delta if self.replan_delta is None else self.replan_delta
 
 
 @dataclass(frozen=True)
@@ -107,9 +121,20 @@ class SOMTeamAgent:
             robots, tuple(Node(r.polygon, r.reward) for r in regions), world.config.bounds
         )
 
-    def _som(self, sigma0: float, k: int) -> SOMPlanner:
+    def _som(self, first: bool, k: int) -> SOMPlanner:
+        """Plan k's SOM: the first plan at ``first_sigma0`` and ``delta``, re-plans at
+        ``sigma0``, ``delta_of_replans`` and ``replan_max_epochs``."""
+        cfg = self.config
+        seed = cfg.seed * 1000 + k
+        if first:
+            return SOMPlanner(SOMConfig(sigma0=cfg.first_sigma0, delta=cfg.delta, seed=seed))
         return SOMPlanner(
-            SOMConfig(sigma0=sigma0, delta=self.config.delta, seed=self.config.seed * 1000 + k)
+            SOMConfig(
+                sigma0=cfg.sigma0,
+                delta=cfg.delta_of_replans,
+                max_epochs=cfg.replan_max_epochs,
+                seed=seed,
+            )
         )
 
     def plan(self, world: TeamWorld) -> PlanRecord | None:
@@ -122,11 +147,10 @@ class SOMTeamAgent:
             return None
         t0 = time.perf_counter()
         if self._plan is None or not cfg.adapt:
-            sigma0 = cfg.first_sigma0 if self._plan is None else cfg.sigma0
-            result = self._som(sigma0, k).plan(problem)
+            result = self._som(self._plan is None, k).plan(problem)
         else:
             previous = Plan.evaluate(problem, self.remaining_paths(world))
-            result = self._som(cfg.sigma0, k).replan(problem, previous, cfg.sigma0)
+            result = self._som(False, k).replan(problem, previous, cfg.sigma0)
         wall = time.perf_counter() - t0
         self._plan, self._problem = result.plan, problem
         self._ahead = [p[1:].copy() for p in result.plan.paths]
