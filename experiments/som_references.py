@@ -14,7 +14,7 @@ import numpy as np
 import shapely
 from scipy import optimize, sparse
 
-from agents.som import kernels
+from agents.som import region_kernels
 from agents.som.plan import Plan
 from agents.som.problem import Node, PathMode, Problem, Robot
 
@@ -182,7 +182,7 @@ def _inside(node: Node, p: np.ndarray, eps: float) -> np.ndarray:
     if v.shape[0] == 1:
         return p
     orient = 1.0 if shapely.Polygon(v).exterior.is_ccw else -1.0
-    return np.array(kernels.nudge_inside(p[0], p[1], v, 0, v.shape[0], orient, eps))
+    return np.array(region_kernels.nudge_inside(p[0], p[1], v, 0, v.shape[0], orient, eps))
 
 
 def pyvrp_plan(

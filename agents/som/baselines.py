@@ -16,7 +16,7 @@ import dataclasses
 
 import numpy as np
 
-from agents.som import kernels
+from agents.som import region_kernels
 from agents.som.geometry import NumbaGeometry, Regions
 from agents.som.plan import Plan
 from agents.som.planner import SOMConfig, SOMPlanner
@@ -96,12 +96,14 @@ def plan_greedy(problem: Problem, nudge: float | None = None) -> Plan:
         i = int(np.flatnonzero(active)[np.argmin((lengths / limits)[active])])
         robot, path = problem.robots[i], paths[i]
         cur = path[-1]
-        pts, dist = kernels.nearest_in_regions(cur[0], cur[1], regions.verts, regions.offsets)
+        pts, dist = region_kernels.nearest_in_regions(
+            cur[0], cur[1], regions.verts, regions.offsets
+        )
         best, best_score, best_point = -1, 0.0, None
         for k in np.flatnonzero(~seen):
             s, e = regions.offsets[k], regions.offsets[k + 1]
             z = np.array(
-                kernels.nudge_inside(
+                region_kernels.nudge_inside(
                     pts[k, 0], pts[k, 1], regions.verts, s, e, regions.orient[k], eps
                 )
             )

@@ -2,7 +2,8 @@
 
 Tours are reordered as cycles over a distance matrix ``dist`` (n, n) with a boolean ``locked``
 (n, n) of edges that must stay (a dummy node closes open paths: free ends join it at cost 0, fixed
-ends are locked to it). Regions are packed as in ``kernels.py``; all points are world coordinates.
+ends are locked to it). Regions are packed as in ``region_kernels.py``; all points are world
+coordinates.
 """
 
 from __future__ import annotations
@@ -10,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from agents.som.kernels import nudge_inside, region_nearest, segment_region_nearest
+from agents.som.region_kernels import nudge_inside, region_nearest, segment_region_nearest
 
 
 @njit(cache=True)

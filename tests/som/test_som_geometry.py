@@ -6,7 +6,7 @@ import shapely
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from agents.som import kernels
+from agents.som import kernels, region_kernels
 from agents.som.generator import EnvConfig, random_polygon
 from agents.som.geometry import NumbaGeometry, Regions, ShapelyGeometry, make_backend
 
@@ -28,7 +28,7 @@ def polygons(draw):
 @given(polygons(), coord, coord)
 def test_region_nearest_matches_shapely(poly, x, y):
     sp = shapely.Polygon(poly)
-    qx, qy, d = kernels.region_nearest(x, y, poly, 0, poly.shape[0])
+    qx, qy, d = region_kernels.region_nearest(x, y, poly, 0, poly.shape[0])
     assert np.isclose(d, sp.distance(shapely.Point(x, y)), atol=1e-7)
     assert sp.distance(shapely.Point(qx, qy)) <= 1e-7
 
@@ -38,7 +38,7 @@ def test_region_nearest_matches_shapely(poly, x, y):
 def test_point_in_polygon_matches_shapely(poly, x, y):
     sp = shapely.Polygon(poly)
     if sp.exterior.distance(shapely.Point(x, y)) > 1e-9:  # boundary points may go either way
-        assert kernels.crossing_inside(x, y, poly, 0, poly.shape[0]) == sp.contains(
+        assert region_kernels.crossing_inside(x, y, poly, 0, poly.shape[0]) == sp.contains(
             shapely.Point(x, y)
         )
 
@@ -48,7 +48,9 @@ def test_point_in_polygon_matches_shapely(poly, x, y):
 def test_segment_region_nearest_matches_shapely(poly, ax, ay, bx, by):
     sp = shapely.Polygon(poly)
     seg = shapely.LineString([(ax, ay), (bx, by)])
-    xx, xy, zx, zy, d = kernels.segment_region_nearest(ax, ay, bx, by, poly, 0, poly.shape[0])
+    xx, xy, zx, zy, d = region_kernels.segment_region_nearest(
+        ax, ay, bx, by, poly, 0, poly.shape[0]
+    )
     assert np.isclose(d, seg.distance(sp), atol=1e-7)
     assert seg.distance(shapely.Point(xx, xy)) <= 1e-7  # x lies on the segment
     assert sp.distance(shapely.Point(zx, zy)) <= 1e-7  # z lies in the region
@@ -100,8 +102,8 @@ def test_nudged_target_is_strictly_inside(poly, x, y):
     eps = 1e-3
     n = poly.shape[0]
     orient = Regions.from_polygons([poly]).orient[0]
-    qx, qy, d = kernels.region_nearest(x, y, poly, 0, n)
-    zx, zy = kernels.nudge_inside(qx, qy, poly, 0, n, orient, eps)
+    qx, qy, d = region_kernels.region_nearest(x, y, poly, 0, n)
+    zx, zy = region_kernels.nudge_inside(qx, qy, poly, 0, n, orient, eps)
     sp = shapely.Polygon(poly)
     moved = np.hypot(zx - qx, zy - qy)
     if d == 0:  # already inside: deeper than eps it stays put, and it never leaves the region
@@ -117,9 +119,9 @@ def test_nudge_moves_points_projected_from_outside_strictly_inside():
     square = np.array([[0, 0], [10, 0], [10, 10], [0, 10]], dtype=float)
     sp = shapely.Polygon(square)
     for x, y in ((5.0, -3.0), (13.0, 4.0), (-2.0, -2.0), (12.0, 15.0)):
-        qx, qy, d = kernels.region_nearest(x, y, square, 0, 4)
+        qx, qy, d = region_kernels.region_nearest(x, y, square, 0, 4)
         assert d > 0 and not sp.contains(shapely.Point(qx, qy))
-        zx, zy = kernels.nudge_inside(qx, qy, square, 0, 4, 1.0, 1e-3)
+        zx, zy = region_kernels.nudge_inside(qx, qy, square, 0, 4, 1.0, 1e-3)
         assert sp.contains(shapely.Point(zx, zy))
         assert np.isclose(np.hypot(zx - qx, zy - qy), 1e-3)
 
@@ -132,8 +134,10 @@ def test_regions_reject_zero_length_edges():
 def test_nudge_moves_boundary_points_inward():
     square = np.array([[0, 0], [10, 0], [10, 10], [0, 10]], dtype=float)
     for poly, orient in ((square, 1.0), (square[::-1].copy(), -1.0)):
-        assert np.allclose(kernels.nudge_inside(5.0, 0.0, poly, 0, 4, orient, 0.1), (5.0, 0.1))
-        zx, zy = kernels.nudge_inside(0.0, 0.0, poly, 0, 4, orient, 0.1)  # a corner
+        assert np.allclose(
+            region_kernels.nudge_inside(5.0, 0.0, poly, 0, 4, orient, 0.1), (5.0, 0.1)
+        )
+        zx, zy = region_kernels.nudge_inside(0.0, 0.0, poly, 0, 4, orient, 0.1)  # a corner
         assert np.allclose((zx, zy), (0.1 / np.sqrt(2), 0.1 / np.sqrt(2)))
 
 

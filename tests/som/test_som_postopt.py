@@ -10,13 +10,14 @@ import shapely
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from agents.som import kernels, tour_kernels
+from agents.som import postopt, region_kernels, tour_kernels, tour_moves
 from agents.som.config import PostOptConfig, SOMConfig
 from agents.som.generator import EnvConfig, random_environment
 from agents.som.geometry import NumbaGeometry, Regions
 from agents.som.plan import Plan
 from agents.som.planner import SOMPlanner
-from agents.som.postopt import _Team, post_optimise
+from agents.som.postopt import post_optimise
+from agents.som.postopt_team import Team
 from agents.som.problem import Node, PathMode, Problem, Robot
 from tests.som.strategies import check_invariants, problems
 
@@ -39,22 +40,22 @@ def mixed_problems(draw: st.DrawFn) -> Problem:
     return Problem(base.robots, tuple(nodes), base.bounds)
 
 
-def _team(problem: Problem, seed: int) -> _Team:
+def _team(problem: Problem, seed: int) -> Team:
     plan = SOMPlanner(SOMConfig(delta=0.1, seed=seed)).plan(problem).plan
     geo = NumbaGeometry(Regions.from_polygons(problem.polygons), problem.observe_tol)
-    return _Team(problem, list(plan.paths), geo, 1e-4 * problem.extent)
+    return Team(problem, list(plan.paths), geo, 1e-4 * problem.extent)
 
 
-def _apply(team: _Team, move: str, rng: np.random.Generator) -> None:
+def _apply(team: Team, move: str, rng: np.random.Generator) -> None:
     for i in range(len(team.paths)):
         if move == "reorder":
-            team.reorder(i, True, True)
+            tour_moves.reorder(team, i, True, True)
         elif move == "reproject":
-            team.reproject(i)
+            tour_moves.reproject(team, i)
     if move in ("insert", "relocate", "replace"):
-        getattr(team, move)()
+        getattr(postopt, move)(team)
     elif move == "perturb":
-        team.perturb(rng)
+        postopt.perturb(team, rng)
 
 
 def check_moves(problem: Problem, seed: int) -> None:
@@ -175,7 +176,7 @@ def test_best_point_is_optimal_against_dense_sampling(seed):
         path, False, False, False, poly, 0, v, 1.0, 0.0
     )
     assert pos == 1 and extra == pytest.approx(cost - np.hypot(*(a - b)), abs=1e-9)
-    assert kernels.region_nearest(qx, qy, poly, 0, v)[2] <= 1e-9
+    assert region_kernels.region_nearest(qx, qy, poly, 0, v)[2] <= 1e-9
 
 
 def test_post_optimise_improves_a_tight_point_instance():
