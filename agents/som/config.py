@@ -18,6 +18,10 @@ class PostOptConfig:
     reproject: move each waypoint to the point of the region only it observes that is cheapest
         between its new neighbours, and drop waypoints that observe nothing on their own.
     insertion: insert unobserved regions while budgets allow, best reward per extra length first.
+    tight_insertion: unobserved regions per robot (best reward per extra length first) tried by
+        an insertion that then tightens the path around the new waypoint: every free waypoint
+        moved, pass after pass, to the cheapest point of the regions only it observes, so the
+        regions' extent pays for part of the detour; kept when the tightened path fits (0: off).
     exchange: move a waypoint to another robot where it costs less, and replace a waypoint by an
         unobserved region of higher reward that fits the budget.
     max_rounds: cap on rounds of all the moves (a round repeats while something improved).
@@ -30,6 +34,7 @@ class PostOptConfig:
     or_opt: bool = True
     reproject: bool = True
     insertion: bool = True
+    tight_insertion: int = 0
     exchange: bool = True
     max_rounds: int = 50
     perturbations: int = 0
@@ -38,6 +43,7 @@ class PostOptConfig:
     def __post_init__(self) -> None:
         checks = [
             ("max_rounds", self.max_rounds >= 1, ">= 1"),
+            ("tight_insertion", self.tight_insertion >= 0, ">= 0"),
             ("perturbations", self.perturbations >= 0, ">= 0"),
             ("time_limit", self.time_limit is None or 0 < self.time_limit < math.inf, "> 0"),
         ]

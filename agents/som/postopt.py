@@ -19,7 +19,7 @@ from agents.som.config import PostOptConfig
 from agents.som.geometry import GeometryBackend
 from agents.som.postopt_team import Team, improves
 from agents.som.problem import Problem
-from agents.som.tour_moves import reorder, reproject
+from agents.som.tour_moves import reorder, reproject, tighten
 
 
 def insert(team: Team) -> bool:
@@ -53,6 +53,35 @@ def insert(team: Team) -> bool:
         changed |= ok
         if not (ok and team.seen[k]):
             refused.add((i, k))
+
+
+def insert_tight(team: Team, tries: int, refused: set[tuple[int, int, int]]) -> bool:
+    """Insert unobserved regions that need the path tightened around them to fit: per robot,
+    the ``tries`` unobserved regions of best reward per extra length are each inserted at their
+    cheapest position and the path is then tightened (``tour_moves.tighten``, which keeps every
+    observed region); the best ratio that fits the budget is kept, and the search repeats.
+    ``refused`` holds (robot, region, team-state hash) of attempts that did not fit, so they
+    are not tightened again from the same team (the result would be the same)."""
+    changed = False
+    while True:
+        state = hash(tuple(p.tobytes() for p in team.paths))
+        cand = np.flatnonzero(~team.seen & (team.rewards > 0))
+        options = []
+        for i in range(len(team.paths)) if cand.size else ():
+            pos, pts, extra = team.insertions(i, cand)
+            ratio = team.rewards[cand] / np.maximum(extra, team.tol)
+            order = np.argsort(-ratio, kind="stable")
+            picked = [t for t in order if (i, int(cand[t]), state) not in refused][:tries]
+            for t in picked:
+                options.append((-ratio[t], i, int(cand[t]), int(pos[t]), pts[t]))
+        for _, i, k, pos, z in sorted(options, key=lambda o: o[:3]):
+            path = tighten(team, i, np.insert(team.paths[i], pos, z, axis=0))
+            if team.try_set(i, path):
+                changed = True
+                break
+            refused.add((i, k, state))
+        else:
+            return changed
 
 
 def relocate(team: Team) -> bool:
@@ -174,8 +203,9 @@ def perturb(team: Team, rng: np.random.Generator) -> None:
     team.refresh()
 
 
-def _local_search(team: Team, cfg: PostOptConfig) -> None:
-    """The enabled moves, round after round while the team improves."""
+def _local_search(team: Team, cfg: PostOptConfig, refused: set[tuple[int, int, int]]) -> None:
+    """The enabled moves, round after round while the team improves (``refused``: the memo of
+    ``insert_tight``)."""
     for _ in range(cfg.max_rounds):
         before = team.score()
         for i in range(len(team.paths)):
@@ -185,6 +215,8 @@ def _local_search(team: Team, cfg: PostOptConfig) -> None:
                 reproject(team, i)
         if cfg.insertion:
             insert(team)
+        if cfg.tight_insertion:
+            insert_tight(team, cfg.tight_insertion, refused)
         if cfg.exchange:
             relocate(team)
             replace(team)
@@ -206,14 +238,15 @@ def post_optimise(
     (world units). Returns the best paths found (never a lower reward, never over a budget)."""
     t0 = time.perf_counter()
     team = Team(problem, paths, geo, eps)
-    _local_search(team, cfg)
+    refused: set[tuple[int, int, int]] = set()
+    _local_search(team, cfg, refused)
     rng = np.random.default_rng(seed)
     best, best_score = [p.copy() for p in team.paths], team.score()
     for _ in range(cfg.perturbations):
         if cfg.time_limit is not None and time.perf_counter() - t0 >= cfg.time_limit:
             break
         perturb(team, rng)
-        _local_search(team, cfg)
+        _local_search(team, cfg, refused)
         if improves(team.score(), best_score, team.tol):
             best, best_score = [p.copy() for p in team.paths], team.score()
         else:

@@ -60,9 +60,10 @@ class Team:
     def score(self) -> tuple[float, float]:
         return self.reward, -sum(self.length(i) for i in range(len(self.paths)))
 
-    def is_free(self, i: int, j: int) -> bool:
-        """Whether waypoint j of robot i may move (it is not the fixed start or end)."""
-        m = self.paths[i].shape[0]
+    def is_free(self, i: int, j: int, m: int | None = None) -> bool:
+        """Whether waypoint j of robot i may move (it is not the fixed start or end) in its path
+        or in a path of ``m`` waypoints for robot i."""
+        m = self.paths[i].shape[0] if m is None else m
         return not ((self.n_fixed[i] >= 1 and j == 0) or (self.n_fixed[i] == 2 and j == m - 1))
 
     def removable(self, i: int, j: int) -> bool:
@@ -89,8 +90,12 @@ class Team:
             p, self.closed[i], fs, fe, r.verts, r.offsets, r.orient, candidates, self.eps
         )
 
-    def neighbours(self, i: int, j: int) -> tuple[np.ndarray | None, np.ndarray | None]:
-        p = self.paths[i]
+    def neighbours(
+        self, i: int, j: int, path: np.ndarray | None = None
+    ) -> tuple[np.ndarray | None, np.ndarray | None]:
+        """Waypoints before and after j on robot i's path (or ``path``); ``None`` past a free
+        end of an open path."""
+        p = self.paths[i] if path is None else path
         m = p.shape[0]
         if self.closed[i]:
             return (p[j - 1], p[(j + 1) % m]) if m > 1 else (None, None)

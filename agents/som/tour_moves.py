@@ -1,10 +1,12 @@
-"""Post-optimisation moves within one robot's tour: reordering and re-projection.
+"""Post-optimisation moves within one robot's tour: reordering, re-projection, tightening.
 
 Each move changes only robot i's path of a ``Team`` and goes through ``Team.try_set``, so it
 keeps the budget and never lowers the team's reward (see ``postopt_team``).
 """
 
 from __future__ import annotations
+
+from collections.abc import Iterator
 
 import numpy as np
 import shapely
@@ -58,10 +60,7 @@ def reproject(team: Team, i: int) -> bool:
         if a is None and b is None:
             j += 1
             continue
-        for ring in _targets(team, own, team.paths[i][j]):
-            z = cheapest_point(ring, a, b, team.eps)
-            if not team.geo.coverage(z[None, :])[0][own].all():
-                continue
+        for z in _moves_keeping(team, own, team.paths[i][j], a, b):
             cand = team.paths[i].copy()
             cand[j] = z
             if team.try_set(i, cand):
@@ -85,3 +84,67 @@ def _targets(team: Team, own: np.ndarray, here: np.ndarray) -> list[np.ndarray]:
         return rings
     piece = min(pieces, key=lambda g: g.distance(shapely.Point(here)))
     return [np.asarray(piece.exterior.coords)[:-1], *rings]
+
+
+def _moves_keeping(
+    team: Team, own: np.ndarray, here: np.ndarray, a: np.ndarray | None, b: np.ndarray | None
+) -> Iterator[np.ndarray]:
+    """Candidate new positions (2,) of a waypoint at ``here`` between neighbours a and b that
+    still observe all of the regions ``own``: the cheapest point of each ring of ``_targets``."""
+    for ring in _targets(team, own, here):
+        z = cheapest_point(ring, a, b, team.eps)
+        if team.geo.coverage(z[None, :])[0][own].all():
+            yield z
+
+
+def _detour(z: np.ndarray, a: np.ndarray | None, b: np.ndarray | None) -> float:
+    """Length of the path's edges at a waypoint z between neighbours a and b (either missing)."""
+    return sum(float(np.hypot(*(z - n))) for n in (a, b) if n is not None)
+
+
+def tighten(team: Team, i: int, path: np.ndarray, max_passes: int = 50) -> np.ndarray:
+    """Shorten ``path`` (M, 2), a candidate path for robot i, keeping every region the team
+    would observe with it: coordinate descent moving each free waypoint to the cheapest point
+    (between its neighbours) of the regions only it observes (``_moves_keeping``), deleting
+    free waypoints that observe nothing on their own, pass after pass until a pass shortens the
+    path by less than the nudge ``team.eps`` (or ``max_passes``). Every step shortens the path and
+    keeps each rewarding region observed by the team, so the returned path (M', 2) observes a
+    superset of what ``path`` would; it may still be over budget (the caller checks)."""
+    p = np.array(path, dtype=float)
+    others = sum((c.sum(axis=0) for k, c in enumerate(team.cov) if k != i), 0)
+    cov = team.geo.coverage(p)
+    counts = others + cov.sum(axis=0)
+    rewarding = team.rewards > 0
+    for _ in range(max_passes):
+        moved = False
+        start = team.length(i, p)
+        j = 0
+        while j < p.shape[0]:
+            m = p.shape[0]
+            if not team.is_free(i, j, m):
+                j += 1
+                continue
+            own = np.flatnonzero(cov[j] & (counts == 1) & rewarding)
+            if own.size == 0 and m > 1:
+                counts -= cov[j]
+                p, cov = np.delete(p, j, axis=0), np.delete(cov, j, axis=0)
+                moved = True
+                continue
+            a, b = team.neighbours(i, j, p)
+            if a is None and b is None:
+                j += 1
+                continue
+            here = _detour(p[j], a, b)
+            for z in _moves_keeping(team, own, p[j], a, b):
+                if _detour(z, a, b) < here - team.tol:
+                    counts -= cov[j]
+                    cov[j] = team.geo.coverage(z[None, :])[0]
+                    counts += cov[j]
+                    p[j] = z
+                    moved = True
+                    break
+            j += 1
+        # Positions finer than the nudge inside a region are noise: stop once a pass gains less.
+        if not moved or team.length(i, p) > start - team.eps:
+            break
+    return p

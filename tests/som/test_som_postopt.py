@@ -19,9 +19,9 @@ from agents.som.planner import SOMPlanner
 from agents.som.postopt import post_optimise
 from agents.som.postopt_team import Team
 from agents.som.problem import Node, PathMode, Problem, Robot
-from tests.som.strategies import check_invariants, problems
+from tests.som.strategies import check_invariants, problems, shapely_region
 
-MOVES = ("reorder", "reproject", "insert", "relocate", "replace", "perturb")
+MOVES = ("reorder", "reproject", "insert", "insert_tight", "relocate", "replace", "perturb")
 
 
 @st.composite
@@ -54,6 +54,8 @@ def _apply(team: Team, move: str, rng: np.random.Generator) -> None:
             tour_moves.reproject(team, i)
     if move in ("insert", "relocate", "replace"):
         getattr(postopt, move)(team)
+    elif move == "insert_tight":
+        postopt.insert_tight(team, 3, set())
     elif move == "perturb":
         postopt.perturb(team, rng)
 
@@ -97,6 +99,72 @@ def test_each_move_keeps_budgets_and_never_lowers_the_reward(problem, seed):
 @given(mixed_problems(), st.integers(0, 3))
 def test_each_move_keeps_budgets_and_never_lowers_the_reward_many(problem, seed):
     check_moves(problem, seed)
+
+
+def check_tighten(problem: Problem, seed: int) -> None:
+    """Tightening a robot's path never lengthens it, keeps its fixed ends and keeps every
+    rewarding region the team observes (checked with shapely)."""
+    team = _team(problem, seed)
+    seen = {k for k in np.flatnonzero(team.seen) if problem.rewards[k] > 0}
+    for i, robot in enumerate(problem.robots):
+        old = team.paths[i]
+        new = tour_moves.tighten(team, i, old)
+        assert team.length(i, new) <= team.length(i, old)
+        if robot.start is not None:
+            assert tuple(new[0]) == robot.start
+        if robot.end is not None:
+            assert tuple(new[-1]) == robot.end and new.shape[0] >= 2
+        paths = [new if k == i else p for k, p in enumerate(team.paths)]
+        points = shapely.MultiPoint(np.vstack(paths))
+        kept = {k for k in seen if shapely_region(problem.nodes[k]).distance(points) <= 1e-6}
+        assert kept == seen
+
+
+@settings(max_examples=30, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(mixed_problems(), st.integers(0, 3))
+def test_tighten_never_lengthens_and_keeps_every_observed_region(problem, seed):
+    check_tighten(problem, seed)
+
+
+@pytest.mark.slow
+@settings(max_examples=1500, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(mixed_problems(), st.integers(0, 3))
+def test_tighten_never_lengthens_and_keeps_every_observed_region_many(problem, seed):
+    check_tighten(problem, seed)
+
+
+def _square(x0: float, y0: float, side: float) -> np.ndarray:
+    return np.array([[x0, y0], [x0 + side, y0], [x0 + side, y0 + side], [x0, y0 + side]])
+
+
+def test_tighten_pulls_a_waypoint_to_the_near_side_of_its_region():
+    # Depot at the origin, one 10 x 10 square at x in [5, 15]: a waypoint on its far side
+    # (14, 0) is 28 of travel; the optimum touches the near side, 2 x 5 (plus the nudge).
+    depot = (0.0, 0.0)
+    robot = Robot(1.0, 100.0, PathMode.FIXED_START_END, depot, depot)
+    problem = Problem((robot,), (Node(_square(5, -5, 10), 1.0),), (-20, -20, 20, 20))
+    geo = NumbaGeometry(Regions.from_polygons(problem.polygons), problem.observe_tol)
+    eps = 1e-4 * problem.extent
+    team = Team(problem, [np.array([depot, (14.0, 0.0), depot])], geo, eps)
+    new = tour_moves.tighten(team, 0, team.paths[0])
+    assert team.length(0, new) == pytest.approx(10.0, abs=3 * eps)
+    assert geo.coverage(new[1:2])[0, 0]
+
+
+def test_insert_tight_fits_a_region_plain_insertion_cannot():
+    # Path 0 -> (14, 0) -> 0 (length 28, budget 30) observes square A; square B above it costs
+    # > 2 extra with the waypoint fixed, but once the waypoint moves to A's near corner the tour
+    # 0 -> A -> B -> 0 is about 20 long.
+    depot = (0.0, 0.0)
+    robot = Robot(1.0, 30.0, PathMode.FIXED_START_END, depot, depot)
+    nodes = (Node(_square(5, -5, 10), 1.0), Node(_square(5, 8, 10), 2.0))
+    problem = Problem((robot,), nodes, (-20, -20, 40, 40))
+    geo = NumbaGeometry(Regions.from_polygons(problem.polygons), problem.observe_tol)
+    team = Team(problem, [np.array([depot, (14.0, 0.0), depot])], geo, 1e-4 * problem.extent)
+    assert not postopt.insert(team) and not team.seen[1]
+    assert postopt.insert_tight(team, 3, set())
+    assert team.seen.all() and team.length(0) <= 30.0
+    check_invariants(problem, Plan.evaluate(problem, team.paths))
 
 
 @settings(max_examples=20, deadline=None)
