@@ -38,7 +38,8 @@ from experiments.som_references import milp_optimum, point_instance, pyvrp_plan
 
 @dataclass(frozen=True)
 class Settings:
-    """What one run covers. ``milp_max``: point counts up to which the MILP runs."""
+    """What one run covers. ``milp_max``: point counts up to which the MILP runs; ``restarts``,
+    ``perturbations`` and ``tight_insertion`` configure the SOM solver (``solver_config``)."""
 
     layouts: tuple[str, ...] = ("uniform", "clustered")
     n_points: tuple[int, ...] = (20, 50, 100, 200)
@@ -51,6 +52,7 @@ class Settings:
     densities: tuple[int, ...] = (1, 4, 16)
     restarts: int = 4
     perturbations: int = 30
+    tight_insertion: int = 0
 
 
 FULL = Settings()
@@ -68,7 +70,7 @@ QUICK = Settings(
 def solver_config(seed: int, sigma0: float, delta: float, s: Settings) -> SOMConfig:
     """The SOM as a solver: restarts (one process, so the wall time is CPU time as for PyVRP)
     and post-optimisation with an iterated local search."""
-    post = PostOptConfig(perturbations=s.perturbations)
+    post = PostOptConfig(perturbations=s.perturbations, tight_insertion=s.tight_insertion)
     return SOMConfig(
         sigma0=sigma0, delta=delta, seed=seed, restarts=s.restarts, workers=1, post_opt=post
     )

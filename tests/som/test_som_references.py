@@ -165,3 +165,19 @@ def test_experiment_cli_rejects_bad_input(capsys):
     with pytest.raises(SystemExit):
         main(["--n-envs", "0"])
     assert "--n-envs" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(
+    ("args", "flag"),
+    [
+        (["--parts", "lines"], "--parts"),
+        (["--densities", "0,4"], "--densities"),
+        (["--tight-insertion", "-1"], "--tight-insertion"),
+    ],
+)
+def test_benchmark_cli_rejects_bad_input(args, flag, capsys):
+    from experiments.bench import bench_som_vs_pyvrp
+
+    with pytest.raises(SystemExit):
+        bench_som_vs_pyvrp.main(args)
+    assert flag in capsys.readouterr().err
