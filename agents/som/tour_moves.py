@@ -125,9 +125,11 @@ def tighten(team: Team, i: int, path: np.ndarray, max_passes: int = 50) -> np.nd
                 j += 1
                 continue
             own = np.flatnonzero(cov[j] & (counts == 1) & rewarding)
-            if own.size == 0 and m > 1:
+            # Deleting never lengthens the path but for round-off (collinear waypoints): check.
+            shorter = np.delete(p, j, axis=0) if own.size == 0 and m > 1 else None
+            if shorter is not None and team.length(i, shorter) <= team.length(i, p):
                 counts -= cov[j]
-                p, cov = np.delete(p, j, axis=0), np.delete(cov, j, axis=0)
+                p, cov = shorter, np.delete(cov, j, axis=0)
                 moved = True
                 continue
             a, b = team.neighbours(i, j, p)

@@ -151,6 +151,18 @@ def test_tighten_pulls_a_waypoint_to_the_near_side_of_its_region():
     assert geo.coverage(new[1:2])[0, 0]
 
 
+def test_tighten_keeps_collinear_waypoints_that_round_off_would_lengthen():
+    # Hypothesis found it: three free waypoints on the segment start-end observe nothing, and
+    # deleting them makes the path 1 ulp longer (1.8033033317351437 > ...435): they must stay.
+    start, end = (17.5680687971729, 164.09696237545876), (19.272749209229957, 163.50877227098908)
+    robot = Robot(0.5, 10.0, PathMode.FIXED_START_END, start, end)
+    problem = Problem((robot,), (Node(_square(100, 100, 5), 1.0),), (0, 0, 200, 200))
+    geo = NumbaGeometry(Regions.from_polygons(problem.polygons), problem.observe_tol)
+    team = Team(problem, [np.linspace(start, end, 5)], geo, 1e-4 * problem.extent)
+    assert team.length(0, np.array([start, end])) > team.length(0)  # the round-off
+    assert team.length(0, tour_moves.tighten(team, 0, team.paths[0])) <= team.length(0)
+
+
 def test_insert_tight_fits_a_region_plain_insertion_cannot():
     # Path 0 -> (14, 0) -> 0 (length 28, budget 30) observes square A; square B above it costs
     # > 2 extra with the waypoint fixed, but once the waypoint moves to A's near corner the tour
