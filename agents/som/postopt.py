@@ -21,6 +21,9 @@ from agents.som.postopt_team import Team, improves
 from agents.som.problem import Problem
 from agents.som.tour_moves import reorder, reproject, tighten
 
+#: Memo of ``insert_tight``: (robot, region, the team's paths as bytes) of failed attempts.
+Refused = set[tuple[int, int, tuple[bytes, ...]]]
+
 
 def insert(team: Team) -> bool:
     """Insert unobserved regions while some fits, best reward per extra length first (the
@@ -55,16 +58,16 @@ def insert(team: Team) -> bool:
             refused.add((i, k))
 
 
-def insert_tight(team: Team, tries: int, refused: set[tuple[int, int, int]]) -> bool:
+def insert_tight(team: Team, tries: int, refused: Refused) -> bool:
     """Insert unobserved regions that need the path tightened around them to fit: per robot,
     the ``tries`` unobserved regions of best reward per extra length are each inserted at their
     cheapest position and the path is then tightened (``tour_moves.tighten``, which keeps every
     observed region); the best ratio that fits the budget is kept, and the search repeats.
-    ``refused`` holds (robot, region, team-state hash) of attempts that did not fit, so they
+    ``refused`` holds (robot, region, team state) of attempts that did not fit, so they
     are not tightened again from the same team (the result would be the same)."""
     changed = False
     while True:
-        state = hash(tuple(p.tobytes() for p in team.paths))
+        state = tuple(p.tobytes() for p in team.paths)  # exact, unlike a hash
         cand = np.flatnonzero(~team.seen & (team.rewards > 0))
         options = []
         for i in range(len(team.paths)) if cand.size else ():
@@ -203,7 +206,7 @@ def perturb(team: Team, rng: np.random.Generator) -> None:
     team.refresh()
 
 
-def _local_search(team: Team, cfg: PostOptConfig, refused: set[tuple[int, int, int]]) -> None:
+def _local_search(team: Team, cfg: PostOptConfig, refused: Refused) -> None:
     """The enabled moves, round after round while the team improves (``refused``: the memo of
     ``insert_tight``)."""
     for _ in range(cfg.max_rounds):
@@ -238,7 +241,7 @@ def post_optimise(
     (world units). Returns the best paths found (never a lower reward, never over a budget)."""
     t0 = time.perf_counter()
     team = Team(problem, paths, geo, eps)
-    refused: set[tuple[int, int, int]] = set()
+    refused: Refused = set()
     _local_search(team, cfg, refused)
     rng = np.random.default_rng(seed)
     best, best_score = [p.copy() for p in team.paths], team.score()

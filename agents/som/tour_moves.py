@@ -107,9 +107,9 @@ def tighten(team: Team, i: int, path: np.ndarray, max_passes: int = 50) -> np.nd
     would observe with it: coordinate descent moving each free waypoint to the cheapest point
     (between its neighbours) of the regions only it observes (``_moves_keeping``), deleting
     free waypoints that observe nothing on their own, pass after pass until a pass shortens the
-    path by less than the nudge ``team.eps`` (or ``max_passes``). Every step shortens the path and
-    keeps each rewarding region observed by the team, so the returned path (M', 2) observes a
-    superset of what ``path`` would; it may still be over budget (the caller checks)."""
+    path by less than the nudge ``team.eps`` (or ``max_passes``). No step lengthens the path;
+    each keeps every rewarding region observed by the team, so the returned path (M', 2)
+    observes a superset of what ``path`` would; it may still be over budget (the caller checks)."""
     p = np.array(path, dtype=float)
     others = sum((c.sum(axis=0) for k, c in enumerate(team.cov) if k != i), 0)
     cov = team.geo.coverage(p)
