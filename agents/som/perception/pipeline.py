@@ -21,7 +21,7 @@ from threadpoolctl import threadpool_limits
 
 from agents.som.perception.config import PerceptionConfig
 from agents.som.perception.descriptor import esf_descriptor
-from agents.som.perception.regions import occlusion_angles, sector_polygon, viewing_range
+from agents.som.perception.regions import occluded_view, sector_polygon
 from agents.som.perception.rewards import part_rewards
 from agents.som.perception.segmentation import Segmentation, segment
 from agents.som.problem import Node, Problem, Robot
@@ -91,13 +91,14 @@ def part_view(
     centroid, so the robot looks at the part from outside)."""
     cfg = config
     rng = np.random.default_rng(seed)
-    angles = occlusion_angles(
+    view = occluded_view(
         _subsample(part, cfg.max_part_points, rng),
         _subsample(others, cfg.max_other_points, rng),
         cfg.vertical_limit,
+        cfg.occluded_fraction,
     )
-    if len(angles):
-        lo, hi = viewing_range(angles, cfg.occluded_fraction)
+    if view is not None:
+        lo, hi = view
     else:
         centre = float(np.arctan2(outward[1], outward[0]))
         lo, hi = centre - np.pi / 3, centre + np.pi / 3

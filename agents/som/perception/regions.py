@@ -18,13 +18,24 @@ import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
-__all__ = ["occlusion_angles", "sector_polygon", "viewing_range", "viewing_window"]
+__all__ = [
+    "occluded_view",
+    "occlusion_angles",
+    "sector_polygon",
+    "viewing_range",
+    "viewing_window",
+]
 
 TWO_PI = 2.0 * math.pi
 
 
 @njit(cache=True, nogil=True)
-def _occlusion_angles(part: NDArray, others: NDArray, vertical_limit: float) -> NDArray:
+def _occlusion_angles(
+    part: NDArray, others: NDArray, vertical_limit: float, wrapped: bool = False
+) -> NDArray:
+    """Occlusion angles in (-π, π], or with ``wrapped`` in [0, 2π) exactly as
+    ``np.mod(angle, 2π)`` gives them (here in the loop: numpy's ``mod`` of the million angles
+    of a scan took longer than sorting them)."""
     tan_limit = math.tan(vertical_limit)
     out = np.empty(len(part) * len(others))
     n = 0
@@ -35,7 +46,12 @@ def _occlusion_angles(part: NDArray, others: NDArray, vertical_limit: float) -> 
             dz = others[j, 2] - part[i, 2]
             horizontal = math.sqrt(dx * dx + dy * dy)
             if horizontal > 0.0 and abs(dz) <= tan_limit * horizontal:
-                out[n] = math.atan2(dy, dx)
+                angle = math.atan2(dy, dx)
+                if wrapped:
+                    # np.mod for |angle| < 2π: fmod is the angle itself; a negative one gets
+                    # + 2π, and a zero of either sign is +0.
+                    angle = angle + TWO_PI if angle < 0.0 else (angle if angle != 0.0 else 0.0)
+                out[n] = angle
                 n += 1
     return out[:n]
 
@@ -58,7 +74,13 @@ def viewing_window(angles: NDArray[np.float64], fraction: float = 0.1) -> tuple[
     one angle to the (m + 1)-th next, cyclically (so windows may cross ±π). No angles: the whole
     circle ``(0, 2π)``. Ties go to the window starting at the smallest angle.
     """
-    a = np.sort(np.mod(np.asarray(angles, dtype=np.float64).ravel(), TWO_PI))
+    return _sorted_window(
+        np.sort(np.mod(np.asarray(angles, dtype=np.float64).ravel(), TWO_PI)), fraction
+    )
+
+
+def _sorted_window(a: NDArray[np.float64], fraction: float) -> tuple[float, float]:
+    """:func:`viewing_window` of angles already in [0, 2π) and sorted."""
     n = len(a)
     if n == 0:
         return 0.0, TWO_PI
@@ -86,9 +108,30 @@ def _widest(a: NDArray, m: int) -> tuple[int, float]:
 def viewing_range(angles: NDArray[np.float64], fraction: float = 0.1) -> tuple[float, float]:
     """The middle third ``(lo, hi)`` (radians, lo in [0, 2π), hi = lo + width / 3) of
     :func:`viewing_window`."""
-    start, width = viewing_window(angles, fraction)
+    return _middle_third(*viewing_window(angles, fraction))
+
+
+def _middle_third(start: float, width: float) -> tuple[float, float]:
     lo = (start + width / 3.0) % TWO_PI
     return lo, lo + width / 3.0
+
+
+def occluded_view(
+    part: NDArray[np.float64],
+    others: NDArray[np.float64],
+    vertical_limit: float = math.pi / 8,
+    fraction: float = 0.1,
+) -> tuple[float, float] | None:
+    """:func:`viewing_range` of the :func:`occlusion_angles` of ``part`` (n, 3) and ``others``
+    (m, 3), or None when no occlusion vector is left; the same numbers, with the angles wrapped
+    while they are computed."""
+    p = np.ascontiguousarray(part, dtype=np.float64).reshape(-1, 3)
+    o = np.ascontiguousarray(others, dtype=np.float64).reshape(-1, 3)
+    angles = _occlusion_angles(p, o, float(vertical_limit), True)
+    if len(angles) == 0:
+        return None
+    angles.sort()
+    return _middle_third(*_sorted_window(angles, fraction))
 
 
 def sector_polygon(

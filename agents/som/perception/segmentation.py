@@ -113,33 +113,44 @@ def euclidean_clusters(points: NDArray[np.float64], tolerance: float) -> NDArray
 
 
 @njit(cache=True, nogil=True)
+def _nearest(x: NDArray, y: NDArray, z: NDArray, centres: NDArray, label: NDArray, d2: NDArray):
+    """Each point's nearest centre into ``label`` (n,) (the first on ties) and its squared
+    distance into ``d2`` (n,). One centre at a time over all points, a loop the compiler
+    vectorises; the distances are summed x, y, z as before."""
+    d2[:] = np.inf
+    label[:] = 0
+    for j in range(len(centres)):
+        cx, cy, cz = centres[j, 0], centres[j, 1], centres[j, 2]
+        for i in range(len(x)):
+            dx, dy, dz = x[i] - cx, y[i] - cy, z[i] - cz
+            d = dx * dx + dy * dy + dz * dz
+            if d < d2[i]:
+                d2[i] = d
+                label[i] = j
+
+
+@njit(cache=True, nogil=True)
 def _lloyd(points: NDArray, centres: NDArray, iterations: int) -> NDArray:
     """Lloyd iterations from ``centres`` (k, 3) (updated in place) until no label changes.
 
-    One pass per iteration both assigns the points and sums the new clusters (in point order,
-    so the centres are those of a separate summing pass)."""
+    The new clusters are summed in point order, as a separate summing pass would."""
     n, k = len(points), len(centres)
     x, y, z = points[:, 0].copy(), points[:, 1].copy(), points[:, 2].copy()
     labels = np.full(n, -1, dtype=np.int64)
+    nearest = np.empty(n, dtype=np.int64)
+    d2 = np.empty(n)
     sums = np.zeros((k, 3))
     size = np.zeros(k)
     for _ in range(iterations):
+        _nearest(x, y, z, centres, nearest, d2)
         changed = False
-        worst, worst_d = 0, -1.0
         sums[:] = 0.0
         size[:] = 0.0
         for i in range(n):
-            best, best_d = 0, np.inf
-            for j in range(k):
-                dx, dy, dz = x[i] - centres[j, 0], y[i] - centres[j, 1], z[i] - centres[j, 2]
-                d = dx * dx + dy * dy + dz * dz
-                if d < best_d:
-                    best, best_d = j, d
+            best = nearest[i]
             if best != labels[i]:
                 labels[i] = best
                 changed = True
-            if best_d > worst_d:
-                worst, worst_d = i, best_d
             size[best] += 1.0
             sums[best, 0] += x[i]
             sums[best, 1] += y[i]
@@ -150,7 +161,11 @@ def _lloyd(points: NDArray, centres: NDArray, iterations: int) -> NDArray:
             if size[j] > 0:
                 for a in range(3):
                     centres[j, a] = sums[j, a] / size[j]
-            else:  # an emptied cluster restarts at the worst-fit point
+            else:  # an emptied cluster restarts at the worst-fit point (the first of them)
+                worst = 0
+                for i in range(n):
+                    if d2[i] > d2[worst]:
+                        worst = i
                 for a in range(3):
                     centres[j, a] = points[worst, a]
     return labels
