@@ -12,10 +12,16 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
 from numpy.typing import NDArray
 from scipy.spatial import cKDTree
 
+from agents.som.perception.cloud_kernels import (
+    components,
+    lloyd,
+    seed_distances,
+    voxel_groups,
+    voxel_keys,
+)
 from agents.som.perception.config import PerceptionConfig
 from envs.threads import available_cores, chunk_bounds, run_chunks
 
@@ -63,45 +69,12 @@ def voxel_downsample(
     points: NDArray[np.float64], voxel: float
 ) -> tuple[NDArray[np.float64], NDArray[np.int64], NDArray[np.int64]]:
     """Centroids (M, 3) of the occupied voxels of side ``voxel``, the raw-point count of each
-    (M,) and each raw point's voxel index (N,)."""
-    keys = np.floor(points / voxel).astype(np.int64)
-    keys -= keys.min(axis=0)
-    span = keys.max(axis=0) + 1
-    flat = (keys[:, 0] * span[1] + keys[:, 1]) * span[2] + keys[:, 2]
-    _, inverse, counts = np.unique(flat, return_inverse=True, return_counts=True)
-    centroids = (
-        np.stack([np.bincount(inverse, weights=points[:, k]) for k in range(3)], axis=1)
-        / counts[:, None]
-    )
-    return centroids, counts, inverse
-
-
-@njit(cache=True, nogil=True)
-def _components(n: int, pairs: NDArray) -> NDArray:
-    """Connected components of n vertices joined by ``pairs`` (E, 2) (union-find), numbered
-    from 0 in order of each component's first vertex."""
-    parent = np.arange(n)
-    for e in range(len(pairs)):
-        a, b = pairs[e, 0], pairs[e, 1]
-        while parent[a] != a:
-            parent[a] = parent[parent[a]]
-            a = parent[a]
-        while parent[b] != b:
-            parent[b] = parent[parent[b]]
-            b = parent[b]
-        if a != b:
-            parent[max(a, b)] = min(a, b)
-    label = np.full(n, -1, dtype=np.int64)
-    count = 0
-    for i in range(n):
-        root = i
-        while parent[root] != root:
-            root = parent[root]
-        if label[root] < 0:
-            label[root] = count
-            count += 1
-        label[i] = label[root]
-    return label
+    (M,) and each raw point's voxel index (N,); voxels in the order of their flat key (x
+    slowest), each centroid summed in point order."""
+    points = np.ascontiguousarray(points, dtype=np.float64)
+    keys = voxel_keys(points, voxel)
+    # numpy's sort (vectorised) is the fastest here; ties need no order, equal keys are one voxel.
+    return voxel_groups(points, keys, np.argsort(keys))
 
 
 def euclidean_clusters(points: NDArray[np.float64], tolerance: float) -> NDArray[np.int64]:
@@ -109,79 +82,7 @@ def euclidean_clusters(points: NDArray[np.float64], tolerance: float) -> NDArray
     growing over a k-d tree): component index per point (M,), numbered from 0 in order of
     first appearance."""
     pairs = cKDTree(points).query_pairs(tolerance, output_type="ndarray")
-    return _components(len(points), pairs.astype(np.int64).reshape(-1, 2))
-
-
-@njit(cache=True, nogil=True)
-def _nearest(x: NDArray, y: NDArray, z: NDArray, centres: NDArray, label: NDArray, d2: NDArray):
-    """Each point's nearest centre into ``label`` (n,) (the first on ties) and its squared
-    distance into ``d2`` (n,). One centre at a time over all points, a loop the compiler
-    vectorises; the distances are summed x, y, z as before."""
-    d2[:] = np.inf
-    label[:] = 0
-    for j in range(len(centres)):
-        cx, cy, cz = centres[j, 0], centres[j, 1], centres[j, 2]
-        for i in range(len(x)):
-            dx, dy, dz = x[i] - cx, y[i] - cy, z[i] - cz
-            d = dx * dx + dy * dy + dz * dz
-            if d < d2[i]:
-                d2[i] = d
-                label[i] = j
-
-
-@njit(cache=True, nogil=True)
-def _lloyd(points: NDArray, centres: NDArray, iterations: int) -> NDArray:
-    """Lloyd iterations from ``centres`` (k, 3) (updated in place) until no label changes.
-
-    The new clusters are summed in point order, as a separate summing pass would."""
-    n, k = len(points), len(centres)
-    x, y, z = points[:, 0].copy(), points[:, 1].copy(), points[:, 2].copy()
-    labels = np.full(n, -1, dtype=np.int64)
-    nearest = np.empty(n, dtype=np.int64)
-    d2 = np.empty(n)
-    sums = np.zeros((k, 3))
-    size = np.zeros(k)
-    for _ in range(iterations):
-        _nearest(x, y, z, centres, nearest, d2)
-        changed = False
-        sums[:] = 0.0
-        size[:] = 0.0
-        for i in range(n):
-            best = nearest[i]
-            if best != labels[i]:
-                labels[i] = best
-                changed = True
-            size[best] += 1.0
-            sums[best, 0] += x[i]
-            sums[best, 1] += y[i]
-            sums[best, 2] += z[i]
-        if not changed:
-            break
-        for j in range(k):
-            if size[j] > 0:
-                for a in range(3):
-                    centres[j, a] = sums[j, a] / size[j]
-            else:  # an emptied cluster restarts at the worst-fit point (the first of them)
-                worst = 0
-                for i in range(n):
-                    if d2[i] > d2[worst]:
-                        worst = i
-                for a in range(3):
-                    centres[j, a] = points[worst, a]
-    return labels
-
-
-@njit(cache=True, nogil=True)
-def _seed_distances(points: NDArray, picks: NDArray, d2: NDArray) -> NDArray:
-    """min(d2, squared distance to each pick) (len(picks), n), summed x, y, z in that order as
-    numpy's ``((a - b) ** 2).sum(axis=-1)`` does, without its (picks, n, 3) temporaries."""
-    out = np.empty((len(picks), len(points)))
-    for t in range(len(picks)):
-        c = points[picks[t]]
-        for i in range(len(points)):
-            dx, dy, dz = points[i, 0] - c[0], points[i, 1] - c[1], points[i, 2] - c[2]
-            out[t, i] = min(d2[i], dx * dx + dy * dy + dz * dz)
-    return out
+    return components(len(points), pairs.astype(np.int64).reshape(-1, 2))
 
 
 def kmeans(
@@ -201,10 +102,10 @@ def kmeans(
     for j in range(1, k):
         total = d2.sum()
         picks = rng.choice(n, size=tries, p=d2 / total) if total > 0 else rng.integers(n, size=1)
-        options = _seed_distances(points, picks, d2)
+        options = seed_distances(points, picks, d2)
         best = int(np.argmin(options.sum(axis=1)))
         c[j], d2 = points[picks[best]], options[best]
-    return _lloyd(points, c, iterations)
+    return lloyd(points, c, iterations)
 
 
 @dataclass(frozen=True)
