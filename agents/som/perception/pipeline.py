@@ -74,8 +74,34 @@ class Perception:
         return Problem(tuple(robots), self.nodes(), bounds)
 
 
-def _subsample(points: NDArray, cap: int, rng: np.random.Generator) -> NDArray:
-    return points if len(points) <= cap else points[rng.choice(len(points), cap, replace=False)]
+def _pick(n: int, cap: int, rng: np.random.Generator) -> NDArray[np.int64] | slice:
+    """Rows of a seeded subsample of at most ``cap`` of ``n`` items (all of them: a slice)."""
+    return slice(None) if n <= cap else rng.choice(n, cap, replace=False)
+
+
+def _occluded_view(
+    part: NDArray, points: NDArray, rows: NDArray, config: PerceptionConfig, seed: int
+) -> tuple[float, float] | None:
+    """:func:`occluded_view` of seeded subsamples of ``part`` (K, 3) and of the object's other
+    points ``points[rows]``, drawn from ``points`` rather than from a copy of them."""
+    rng = np.random.default_rng(seed)
+    sub = part[_pick(len(part), config.max_part_points, rng)]
+    others = points[rows[_pick(len(rows), config.max_other_points, rng)]]
+    return occluded_view(sub, others, config.vertical_limit, config.occluded_fraction)
+
+
+def _region(
+    view: tuple[float, float] | None,
+    outward: NDArray[np.float64],
+    centroid: NDArray[np.float64],
+    config: PerceptionConfig,
+) -> tuple[tuple[float, float], NDArray[np.float64]]:
+    if view is not None:
+        lo, hi = view
+    else:
+        centre = float(np.arctan2(outward[1], outward[0]))
+        lo, hi = centre - np.pi / 3, centre + np.pi / 3
+    return (lo, hi), sector_polygon(centroid[:2], lo, hi, config.range_min, config.range_max)
 
 
 def part_view(
@@ -89,21 +115,8 @@ def part_view(
     other points (M, 3). ``outward`` (2,) is the direction used when no occlusion vector is left
     (the whole circle is free): the range is then centred on it (the object centroid to the part
     centroid, so the robot looks at the part from outside)."""
-    cfg = config
-    rng = np.random.default_rng(seed)
-    view = occluded_view(
-        _subsample(part, cfg.max_part_points, rng),
-        _subsample(others, cfg.max_other_points, rng),
-        cfg.vertical_limit,
-        cfg.occluded_fraction,
-    )
-    if view is not None:
-        lo, hi = view
-    else:
-        centre = float(np.arctan2(outward[1], outward[0]))
-        lo, hi = centre - np.pi / 3, centre + np.pi / 3
-    centroid = part.mean(axis=0)
-    return (lo, hi), sector_polygon(centroid[:2], lo, hi, cfg.range_min, cfg.range_max)
+    view = _occluded_view(part, others, np.arange(len(others)), config, seed)
+    return _region(view, outward, part.mean(axis=0), config)
 
 
 def perceive(points: NDArray[np.float64], config: PerceptionConfig | None = None) -> Perception:
@@ -123,10 +136,12 @@ def _perceive(points: NDArray[np.float64], cfg: PerceptionConfig) -> Perception:
     t1 = time.perf_counter()
     if seg.n_parts == 0:
         warnings.warn("perception found no objects in the cloud", RuntimeWarning, stacklevel=3)
-    members = [np.flatnonzero(seg.part_of == p) for p in range(seg.n_parts)]
+    part_pts = [seg.points[seg.part_of == p] for p in range(seg.n_parts)]
+    centroids = [pts.mean(axis=0) for pts in part_pts]
     in_object = [np.flatnonzero(seg.object_of == o) for o in range(seg.n_objects)]
     obj_pts = [seg.points[i] for i in in_object]
     obj_part = [seg.part_of[i] for i in in_object]
+    obj_centre = [pts.mean(axis=0)[:2] for pts in obj_pts]
     views: list = [None] * seg.n_parts
     descriptors = np.zeros((seg.n_parts, 10 * cfg.esf_bins))
 
@@ -134,14 +149,13 @@ def _perceive(points: NDArray[np.float64], cfg: PerceptionConfig) -> Perception:
         # Interleaved, not contiguous: part costs follow object size, and one object's parts
         # are adjacent, so contiguous chunks leave one thread with the big objects.
         for p in range(first, seg.n_parts, step):
-            obj = int(seg.part_object[p])
-            pts = seg.points[members[p]]
-            others = obj_pts[obj][obj_part[obj] != p]
-            outward = pts.mean(axis=0)[:2] - obj_pts[obj].mean(axis=0)[:2]
-            views[p] = part_view(pts, others, outward, cfg, seed=cfg.seed + p)
+            obj, pts = int(seg.part_object[p]), part_pts[p]
+            rows = np.flatnonzero(obj_part[obj] != p)
+            view = _occluded_view(pts, obj_pts[obj], rows, cfg, cfg.seed + p)
+            views[p] = _region(view, centroids[p][:2] - obj_centre[obj], centroids[p], cfg)
             # A part of 1-2 voxels still gets a descriptor (of its repeated points).
             descriptors[p] = esf_descriptor(
-                np.resize(pts, (max(3, len(pts)), 3)),
+                pts if len(pts) >= 3 else np.resize(pts, (3, 3)),
                 cfg.esf_samples,
                 cfg.esf_bins,
                 cfg.esf_max_distance,
@@ -158,8 +172,8 @@ def _perceive(points: NDArray[np.float64], cfg: PerceptionConfig) -> Perception:
     parts = tuple(
         Part(
             int(seg.part_object[p]),
-            seg.points[members[p]],
-            seg.points[members[p]].mean(axis=0),
+            part_pts[p],
+            centroids[p],
             views[p][0],
             views[p][1],
             descriptors[p],
