@@ -149,11 +149,42 @@ def sector_polygon(
     if span > TWO_PI - 1e-9:  # a full ring is not a simple polygon: keep a sliver open
         hi = lo + TWO_PI - 1e-3
     n_out, n_in = (4, 2) if span <= math.pi / 3 else (5, 3)
-    outer = np.linspace(lo, hi, n_out)
-    inner = np.linspace(hi, lo, n_in)
-    c = np.asarray(centre, dtype=np.float64)[:2]
-    ring = [c + r_max * np.stack([np.cos(outer), np.sin(outer)], axis=1)]
-    ring.append(
-        c[None] if r_min == 0 else c + r_min * np.stack([np.cos(inner), np.sin(inner)], axis=1)
+    c = np.asarray(centre, dtype=np.float64)
+    return _sector(
+        float(c[0]), float(c[1]), float(lo), float(hi), float(r_min), float(r_max), n_out, n_in
     )
-    return np.vstack(ring)
+
+
+@njit(cache=True, nogil=True)
+def _linspace_at(start: float, stop: float, num: int, i: int) -> float:
+    """``np.linspace(start, stop, num)[i]`` (num >= 2), computed as numpy does."""
+    if i == num - 1:
+        return stop
+    step = (stop - start) / (num - 1)
+    if step == 0:  # numpy's path for denormal steps
+        return i / (num - 1) * (stop - start) + start
+    return i * step + start
+
+
+@njit(cache=True, nogil=True)
+def _sector(
+    cx: float, cy: float, lo: float, hi: float, r_min: float, r_max: float, n_out: int, n_in: int
+) -> NDArray:
+    """The vertices of :func:`sector_polygon`: ``n_out`` on the outer arc from lo to hi, then
+    ``n_in`` on the inner one back (the centre alone when r_min is 0), as numpy's
+    ``linspace``, ``cos`` and ``sin`` gave them (a compiled loop: numpy's calls on 4-element
+    arrays took 60 µs a polygon)."""
+    inner = 1 if r_min == 0 else n_in
+    out = np.empty((n_out + inner, 2))
+    for i in range(n_out):
+        a = _linspace_at(lo, hi, n_out, i)
+        out[i, 0] = cx + r_max * math.cos(a)
+        out[i, 1] = cy + r_max * math.sin(a)
+    for i in range(inner):
+        if r_min == 0:
+            out[n_out, 0], out[n_out, 1] = cx, cy
+        else:
+            a = _linspace_at(hi, lo, n_in, i)
+            out[n_out + i, 0] = cx + r_min * math.cos(a)
+            out[n_out + i, 1] = cy + r_min * math.sin(a)
+    return out
