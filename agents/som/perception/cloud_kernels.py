@@ -66,31 +66,83 @@ def voxel_groups(points: NDArray, keys: NDArray, order: NDArray):
 
 
 @njit(cache=True, nogil=True)
-def components(n: int, pairs: NDArray) -> NDArray:
-    """Connected components of n vertices joined by ``pairs`` (E, 2) (union-find), numbered
-    from 0 in order of each component's first vertex."""
-    parent = np.arange(n)
-    for e in range(len(pairs)):
-        a, b = pairs[e, 0], pairs[e, 1]
-        while parent[a] != a:
-            parent[a] = parent[parent[a]]
-            a = parent[a]
-        while parent[b] != b:
-            parent[b] = parent[parent[b]]
-            b = parent[b]
-        if a != b:
-            parent[max(a, b)] = min(a, b)
-    label = np.full(n, -1, dtype=np.int64)
+def _root(parent: NDArray, a: int) -> int:
+    while parent[a] != a:  # path halving
+        parent[a] = parent[parent[a]]
+        a = parent[a]
+    return a
+
+
+@njit(cache=True, nogil=True)
+def _union(parent: NDArray, a: int, b: int) -> None:
+    a, b = _root(parent, a), _root(parent, b)
+    if a != b:
+        parent[max(a, b)] = min(a, b)
+
+
+@njit(cache=True, nogil=True)
+def _labels(parent: NDArray) -> NDArray:
+    """Component of each vertex, numbered from 0 in order of each component's first vertex
+    (whatever order the unions came in)."""
+    label = np.full(len(parent), -1, dtype=np.int64)
     count = 0
-    for i in range(n):
-        root = i
-        while parent[root] != root:
-            root = parent[root]
+    for i in range(len(parent)):
+        root = _root(parent, i)
         if label[root] < 0:
             label[root] = count
             count += 1
         label[i] = label[root]
     return label
+
+
+@njit(cache=True, nogil=True)
+def radius_components(points: NDArray, radius: float) -> NDArray:
+    """Connected components (union-find, :func:`_labels`) of the points (n, 3) joined when at
+    most ``radius`` apart (squared distance summed x, y, z against radius²). Pairs are found
+    on a grid of cells a little larger than ``radius``, so that a point's neighbours lie in
+    its 27 surrounding cells; each pair is tested once."""
+    n = len(points)
+    parent = np.arange(n)
+    if n == 0:
+        return _labels(parent)
+    side = radius * (1.0 + 1e-9)
+    cells = np.empty((n, 3), dtype=np.int64)
+    for a in range(3):
+        low = points[:, a].min()
+        for i in range(n):
+            cells[i, a] = int(math.floor((points[i, a] - low) / side))
+    span_y, span_z = cells[:, 1].max() + 3, cells[:, 2].max() + 3
+    key = ((cells[:, 0] + 1) * span_y + cells[:, 1] + 1) * span_z + cells[:, 2] + 1
+    order = np.argsort(key)
+    ordered = key[order]
+    sorted_points = points[order]
+    r2 = radius * radius
+    lo = np.empty(9, dtype=np.int64)
+    hi = np.empty(9, dtype=np.int64)
+    r = 0
+    while r < n:  # one occupied cell at a time: points ordered[r:end]
+        k, end = ordered[r], r
+        while end < n and ordered[end] == k:
+            end += 1
+        # The 9 neighbouring z-columns, 3 cells each, contiguous in key order.
+        c = 0
+        for dx in range(-1, 2):
+            for dy in range(-1, 2):
+                column = k + (dx * span_y + dy) * span_z
+                lo[c] = np.searchsorted(ordered, column - 1)
+                hi[c] = np.searchsorted(ordered, column + 2)
+                c += 1
+        for q in range(r, end):
+            x, y, z = sorted_points[q, 0], sorted_points[q, 1], sorted_points[q, 2]
+            for c in range(9):
+                for t in range(max(lo[c], q + 1), hi[c]):  # each pair once
+                    ex = x - sorted_points[t, 0]
+                    ey = y - sorted_points[t, 1]
+                    ez = z - sorted_points[t, 2]
+                    if ex * ex + ey * ey + ez * ez <= r2:
+                        _union(parent, order[q], order[t])
+        r = end
+    return _labels(parent)
 
 
 @njit(cache=True, nogil=True)
