@@ -23,7 +23,7 @@ from agents.som.perception.config import PerceptionConfig
 from agents.som.perception.descriptor import esf_descriptor
 from agents.som.perception.regions import occluded_view, sector_polygon
 from agents.som.perception.rewards import part_rewards
-from agents.som.perception.segmentation import Segmentation, segment
+from agents.som.perception.segmentation import Segmentation, label_rows, segment
 from agents.som.problem import Node, Problem, Robot
 from envs.threads import available_cores, chunk_bounds, run_chunks
 
@@ -136,9 +136,9 @@ def _perceive(points: NDArray[np.float64], cfg: PerceptionConfig) -> Perception:
     t1 = time.perf_counter()
     if seg.n_parts == 0:
         warnings.warn("perception found no objects in the cloud", RuntimeWarning, stacklevel=3)
-    part_pts = [seg.points[seg.part_of == p] for p in range(seg.n_parts)]
+    part_pts = [seg.points[rows] for rows in label_rows(seg.part_of, seg.n_parts)]
     centroids = [pts.mean(axis=0) for pts in part_pts]
-    in_object = [np.flatnonzero(seg.object_of == o) for o in range(seg.n_objects)]
+    in_object = label_rows(seg.object_of, seg.n_objects)
     obj_pts = [seg.points[i] for i in in_object]
     obj_part = [seg.part_of[i] for i in in_object]
     obj_centre = [pts.mean(axis=0)[:2] for pts in obj_pts]

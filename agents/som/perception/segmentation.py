@@ -108,6 +108,14 @@ def kmeans(
     return lloyd(points, c, iterations)
 
 
+def label_rows(labels: NDArray[np.int64], n: int) -> list[NDArray[np.int64]]:
+    """``[np.flatnonzero(labels == i) for i in range(n)]`` from one stable sort rather than n
+    passes over ``labels`` (M,)."""
+    order = np.argsort(labels, kind="stable")
+    bounds = np.searchsorted(labels[order], np.arange(n + 1))
+    return [order[bounds[i] : bounds[i + 1]] for i in range(n)]
+
+
 @dataclass(frozen=True)
 class Segmentation:
     """Segmented cloud.
@@ -163,7 +171,7 @@ def segment(points: NDArray[np.float64], config: PerceptionConfig) -> Segmentati
     remap[keep] = np.arange(len(keep))
     object_of = remap[cluster]
     part_of = np.full(len(centroids), -1, dtype=np.int64)
-    members = [np.flatnonzero(object_of == obj) for obj in range(len(keep))]
+    members = label_rows(object_of, len(keep))
     labels: list = [None] * len(keep)
 
     def split(first: int, step: int) -> None:  # objects are independent (seeded each)
