@@ -46,6 +46,24 @@ def _walked_occupancy(grid, origin, voxel, pts, i, j):
     return hit / steps
 
 
+@njit(cache=True)
+def _branching_angles(part, others, vertical_limit):
+    """Occlusion angles taken as each vector passes the vertical test, as before."""
+    tan_limit = math.tan(vertical_limit)
+    out = np.empty(len(part) * len(others))
+    n = 0
+    for i in range(len(part)):
+        for j in range(len(others)):
+            dx = others[j, 0] - part[i, 0]
+            dy = others[j, 1] - part[i, 1]
+            dz = others[j, 2] - part[i, 2]
+            horizontal = math.sqrt(dx * dx + dy * dy)
+            if horizontal > 0.0 and abs(dz) <= tan_limit * horizontal:
+                out[n] = math.atan2(dy, dx)
+                n += 1
+    return out[:n]
+
+
 def _scanned_parts() -> list[np.ndarray]:
     return [p.points for p in small_scene().perception.parts]
 
@@ -92,12 +110,22 @@ def test_wrapped_occlusion_angles_equal_numpys_mod(seed):
     part[0] = 0.0
     others[:4] = [[1.0, -0.0, 0.0], [-1.0, -0.0, 0.0], [1.0, 0.0, 0.0], [-1.0, 0.0, 0.0]]
     plain = occlusion_angles(part, others, math.pi / 8)
+    np.testing.assert_array_equal(plain, _branching_angles(part, others, math.pi / 8))
     assert np.any(plain == -math.pi) and np.any(plain == math.pi)
     assert np.any((plain == 0) & np.signbit(plain)) and np.any(plain < 0)
     wrapped = _occlusion_angles(part, others, math.pi / 8, True)
     np.testing.assert_array_equal(wrapped, np.mod(plain, TWO_PI))
     assert not np.any(np.signbit(wrapped))  # +0, as np.mod gives, never -0
     assert occluded_view(part, others, math.pi / 8, 0.1) == viewing_range(plain, 0.1)
+
+
+def test_occlusion_angles_of_scanned_parts_equal_the_branching_loop():
+    seg = small_scene().perception.segmentation
+    for p in range(seg.n_parts):
+        part = seg.points[seg.part_of == p][:64]
+        others = seg.points[(seg.object_of == seg.part_object[p]) & (seg.part_of != p)][:256]
+        got = occlusion_angles(part, others, math.pi / 8)
+        np.testing.assert_array_equal(got, _branching_angles(part, others, math.pi / 8))
 
 
 def test_occluded_view_is_none_without_occlusion_vectors():

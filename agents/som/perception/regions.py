@@ -35,25 +35,31 @@ def _occlusion_angles(
 ) -> NDArray:
     """Occlusion angles in (-π, π], or with ``wrapped`` in [0, 2π) exactly as
     ``np.mod(angle, 2π)`` gives them (here in the loop: numpy's ``mod`` of the million angles
-    of a scan took longer than sorting them)."""
+    of a scan took longer than sorting them).
+
+    The shallow vectors are kept first and their angles taken after: the vertical test keeps
+    about 40 % of the vectors in no predictable order, and without a branch on it the loop
+    runs a quarter faster."""
     tan_limit = math.tan(vertical_limit)
-    out = np.empty(len(part) * len(others))
+    kept_x = np.empty(len(part) * len(others))
+    kept_y = np.empty(len(part) * len(others))
     n = 0
     for i in range(len(part)):
+        px, py, pz = part[i, 0], part[i, 1], part[i, 2]
         for j in range(len(others)):
-            dx = others[j, 0] - part[i, 0]
-            dy = others[j, 1] - part[i, 1]
-            dz = others[j, 2] - part[i, 2]
+            dx, dy, dz = others[j, 0] - px, others[j, 1] - py, others[j, 2] - pz
             horizontal = math.sqrt(dx * dx + dy * dy)
-            if horizontal > 0.0 and abs(dz) <= tan_limit * horizontal:
-                angle = math.atan2(dy, dx)
-                if wrapped:
-                    # np.mod for |angle| < 2π: fmod is the angle itself; a negative one gets
-                    # + 2π, and a zero of either sign is +0.
-                    angle = angle + TWO_PI if angle < 0.0 else (angle if angle != 0.0 else 0.0)
-                out[n] = angle
-                n += 1
-    return out[:n]
+            kept_x[n], kept_y[n] = dx, dy  # overwritten unless kept
+            n += (horizontal > 0.0) & (abs(dz) <= tan_limit * horizontal)
+    out = np.empty(n)
+    for k in range(n):
+        angle = math.atan2(kept_y[k], kept_x[k])
+        if wrapped:
+            # np.mod for |angle| < 2π: fmod is the angle itself; a negative one gets + 2π,
+            # and a zero of either sign is +0.
+            angle = angle + TWO_PI if angle < 0.0 else (angle if angle != 0.0 else 0.0)
+        out[k] = angle
+    return out
 
 
 def occlusion_angles(
