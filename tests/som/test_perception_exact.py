@@ -13,7 +13,13 @@ from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 from scipy.spatial import cKDTree
 
-from agents.som.perception.descriptor import _esf, _line_occupancies, _occupancy, canonical_frame
+from agents.som.perception.descriptor import (
+    _esf,
+    _line_occupancies,
+    _occupancy,
+    canonical_frame,
+    seeded_indices,
+)
 from agents.som.perception.regions import (
     _occlusion_angles,
     occluded_view,
@@ -227,3 +233,15 @@ def test_label_rows_equal_flatnonzero():
     rows = label_rows(labels, 8)
     for i in range(8):
         np.testing.assert_array_equal(rows[i], np.flatnonzero(labels == i))
+
+
+@pytest.mark.parametrize("n", [1, 2, 3, 53, 952, 65_537, 2**31 + 11, 3_000_000_000, 2**32 - 1])
+def test_seeded_indices_equal_numpys_integers(n):
+    # The large bounds reject often (up to a third of the draws), running past the first
+    # cached words of the stream.
+    for seed in (0, 7):
+        np.testing.assert_array_equal(
+            seeded_indices(n, 6000, seed), np.random.default_rng(seed).integers(n, size=6000)
+        )
+    with pytest.raises(ValueError, match="n < 2"):
+        seeded_indices(2**32, 10, 0)

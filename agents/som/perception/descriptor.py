@@ -18,13 +18,14 @@ the descriptor does not change when the cloud is translated or turned about the 
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
-__all__ = ["N_HISTOGRAMS", "canonical_frame", "esf_descriptor"]
+__all__ = ["N_HISTOGRAMS", "canonical_frame", "esf_descriptor", "seeded_indices"]
 
 N_HISTOGRAMS = 10
 
@@ -153,7 +154,7 @@ def esf_descriptor(
         raise ValueError(f"a descriptor needs at least 3 points, got {len(pts)}")
     pts = np.ascontiguousarray(pts)
     grid, origin = _occupancy(pts, voxel)
-    triples = np.random.default_rng(seed).integers(len(pts), size=(samples, 3))
+    triples = seeded_indices(len(pts), samples * 3, seed).reshape(samples, 3)
     h = _esf(pts, triples, grid, origin, voxel, max_distance, bins)
     _normalise_groups(h)
     return h.ravel()
@@ -186,3 +187,52 @@ def _normalise_groups(h: NDArray) -> None:
         total = h[lo:hi].sum()
         if total > 0:
             h[lo:hi] /= total
+
+
+def seeded_indices(n: int, count: int, seed: int) -> NDArray[np.int64]:
+    """``np.random.default_rng(seed).integers(n, size=count)`` for 1 <= n < 2^32, from one
+    cached draw of the seed's raw 64-bit stream.
+
+    Every part's triples come from the same seed, so they share that stream; only the bound
+    differs. numpy maps the stream to integers by Lemire's multiply-and-reject on its 32-bit
+    halves (low half first), redone here in a loop: 2 µs a part instead of the 30 µs of
+    creating and drawing from a new generator."""
+    if not 1 <= n < 2**32:
+        raise ValueError(f"seeded_indices needs 1 <= n < 2**32, got {n}")
+    words = count // 2 + 64  # two draws a word; rejections are rare (< n / 2^32 a draw)
+    while True:
+        out = np.empty(count, dtype=np.int64)
+        if _lemire(_raw_stream(seed, words), np.uint64(n), out):
+            return out
+        words *= 2
+
+
+@functools.lru_cache(maxsize=4)
+def _raw_stream(seed: int, words: int) -> NDArray[np.uint64]:
+    """The first ``words`` raw outputs of ``default_rng(seed)``'s PCG64 (read-only)."""
+    raw = np.random.default_rng(seed).bit_generator.random_raw(words)
+    raw.flags.writeable = False
+    return raw
+
+
+@njit(cache=True, nogil=True)
+def _lemire(raw: NDArray, n: np.uint64, out: NDArray) -> bool:
+    """numpy's ``random_bounded_uint64_fill`` for a bound ``n`` (range n - 1 < 2^32 - 1) on
+    the 32-bit halves of ``raw``; False when ``raw`` ran out."""
+    low32 = np.uint64(0xFFFFFFFF)
+    threshold = (np.uint64(2**32) - n) % n  # (UINT32_MAX - rng) % rng_excl
+    half = 0
+    for i in range(len(out)):
+        while True:
+            if half >= 2 * len(raw):
+                return False
+            word = raw[half >> 1]
+            draw = word & low32 if half & 1 == 0 else word >> np.uint64(32)
+            half += 1
+            m = draw * n
+            leftover = m & low32
+            # numpy tests leftover < n first, then rejects while leftover < threshold.
+            if leftover >= n or leftover >= threshold:
+                break
+        out[i] = np.int64(m >> np.uint64(32))
+    return True
