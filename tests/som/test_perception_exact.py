@@ -13,6 +13,7 @@ from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 from scipy.spatial import cKDTree
 
+from agents.som.perception.cloud_kernels import weighted_picks
 from agents.som.perception.descriptor import (
     _esf,
     _line_occupancies,
@@ -27,7 +28,12 @@ from agents.som.perception.regions import (
     sector_polygon,
     viewing_range,
 )
-from agents.som.perception.segmentation import euclidean_clusters, label_rows, voxel_downsample
+from agents.som.perception.segmentation import (
+    euclidean_clusters,
+    kmeans,
+    label_rows,
+    voxel_downsample,
+)
 from tests.som.perception_scene import small_scene
 
 TWO_PI = 2 * math.pi
@@ -245,3 +251,20 @@ def test_seeded_indices_equal_numpys_integers(n):
         )
     with pytest.raises(ValueError, match="n < 2"):
         seeded_indices(2**32, 10, 0)
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_weighted_picks_equal_numpys_choice(seed):
+    rng = np.random.default_rng(seed)
+    weights = rng.uniform(0, 5, 3000) ** 4  # skewed, as squared distances to a seed are
+    weights[rng.integers(3000, size=300)] = 0.0  # points on a seed are never picked
+    total = weights.sum()
+    want = np.random.default_rng(seed).choice(3000, size=5, p=weights / total)
+    got = weighted_picks(weights, total, np.random.default_rng(seed).random(5))
+    np.testing.assert_array_equal(got, want)
+
+
+def test_kmeans_restarts_on_coincident_points():
+    """All points equal: the seeding's total weight is 0 and it draws uniformly instead."""
+    labels = kmeans(np.ones((12, 3)), 3, seed=0)
+    assert labels.shape == (12,) and set(labels) <= {0, 1, 2}

@@ -217,3 +217,17 @@ def seed_distances(points: NDArray, picks: NDArray, d2: NDArray) -> NDArray:
             dx, dy, dz = points[i, 0] - c[0], points[i, 1] - c[1], points[i, 2] - c[2]
             out[t, i] = min(d2[i], dx * dx + dy * dy + dz * dz)
     return out
+
+
+@njit(cache=True, nogil=True)
+def weighted_picks(weights: NDArray, total: float, uniforms: NDArray) -> NDArray:
+    """``rng.choice(len(weights), size, p=weights / total)`` given ``uniforms`` =
+    ``rng.random(size)``, as numpy computes it (the cumulative sum of p scaled by its last
+    value, searched on the right), without its checks of p."""
+    cdf = np.empty(len(weights))
+    acc = 0.0
+    for i in range(len(weights)):
+        acc += weights[i] / total
+        cdf[i] = acc
+    cdf /= cdf[-1]
+    return np.searchsorted(cdf, uniforms, side="right")

@@ -20,6 +20,7 @@ from agents.som.perception.cloud_kernels import (
     seed_distances,
     voxel_groups,
     voxel_keys,
+    weighted_picks,
 )
 from agents.som.perception.config import PerceptionConfig
 from envs.threads import available_cores, chunk_bounds, run_chunks
@@ -101,7 +102,10 @@ def kmeans(
     tries = 2 + int(np.log(k))  # greedy k-means++: the best of a few D^2-weighted draws
     for j in range(1, k):
         total = d2.sum()
-        picks = rng.choice(n, size=tries, p=d2 / total) if total > 0 else rng.integers(n, size=1)
+        if total > 0:  # rng.choice(n, size=tries, p=d2 / total): the same draws and picks
+            picks = weighted_picks(d2, total, rng.random(tries))
+        else:
+            picks = rng.integers(n, size=1)
         options = seed_distances(points, picks, d2)
         best = int(np.argmin(options.sum(axis=1)))
         c[j], d2 = points[picks[best]], options[best]
