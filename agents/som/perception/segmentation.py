@@ -56,7 +56,9 @@ def fit_ground_plane(
     if not ok.any():
         raise ValueError("RANSAC found no near-horizontal ground plane")
     d = -np.einsum("ij,ij->i", normal, tri[:, 0])
-    counts = (np.abs(sub @ normal[ok].T + d[ok]) < threshold).sum(axis=0)
+    distance = sub @ normal[ok].T  # (sample, hypotheses); in place: the same numbers
+    distance += d[ok]
+    counts = np.count_nonzero(np.abs(distance, out=distance) < threshold, axis=0)
     best = np.flatnonzero(ok)[int(np.argmax(counts))]
     inliers = sub[np.abs(sub @ normal[best] + d[best]) < threshold]
     centre = inliers.mean(axis=0)
@@ -155,7 +157,9 @@ def segment(points: NDArray[np.float64], config: PerceptionConfig) -> Segmentati
     plane = fit_ground_plane(
         points, cfg.ground_threshold, cfg.ransac_iterations, cfg.ransac_sample, cfg.seed
     )
-    is_ground = points @ plane[:3] + plane[3] < cfg.ground_threshold
+    distance = points @ plane[:3]
+    distance += plane[3]  # in place: one (N,) temporary fewer, the same sums
+    is_ground = distance < cfg.ground_threshold
     rest = np.flatnonzero(~is_ground)
     raw_object = np.full(len(points), -1, dtype=np.int64)
     if len(rest) == 0:
