@@ -268,3 +268,31 @@ def test_kmeans_restarts_on_coincident_points():
     """All points equal: the seeding's total weight is 0 and it draws uniformly instead."""
     labels = kmeans(np.ones((12, 3)), 3, seed=0)
     assert labels.shape == (12,) and set(labels) <= {0, 1, 2}
+
+
+def _numpy_canonical_frame(points):
+    p = np.asarray(points, dtype=np.float64) - np.mean(points, axis=0)
+    x, y = p[:, 0], p[:, 1]
+    sxx, syy, sxy = float(x @ x), float(y @ y), float(x @ y)
+    theta = 0.5 * np.arctan2(2.0 * sxy, sxx - syy)
+    c, s = np.cos(theta), np.sin(theta)
+    u, v = c * x + s * y, -s * x + c * y
+    flipped = float(np.sum(u**3)) < 0
+    if flipped:
+        u, v = -u, -v
+    return np.column_stack([u, v, p[:, 2]]), flipped
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_canonical_frame_equals_the_numpy_formulation(seed):
+    rng = np.random.default_rng(seed)
+    flips = 0
+    for _ in range(200):
+        n = int(rng.integers(3, 600))
+        pts = rng.normal(rng.uniform(-30, 30, 3), rng.uniform(0.05, 2, 3), (n, 3)) ** [1, 3, 1]
+        got = canonical_frame(pts)
+        np.testing.assert_array_equal(got, _numpy_canonical_frame(pts))
+        flips += float(np.sum((pts[:, 0] - pts[:, 0].mean()) ** 3)) < 0
+    assert flips > 0  # skewed both ways: the half-turn branch is taken too
+    for part in _scanned_parts():
+        np.testing.assert_array_equal(canonical_frame(part), _numpy_canonical_frame(part))

@@ -32,16 +32,45 @@ N_HISTOGRAMS = 10
 
 def canonical_frame(points: NDArray[np.float64]) -> NDArray[np.float64]:
     """``points`` (n, 3) moved to their centroid and turned about z so that the principal
-    horizontal axis is x, pointing the way the cloud's third moment along it is >= 0."""
-    p = np.asarray(points, dtype=np.float64) - np.mean(points, axis=0)
+    horizontal axis is x, pointing the way the cloud's third moment along it is >= 0.
+
+    The centring and turning loops are compiled; the sums of squares (BLAS), the angle and the
+    third moment stay numpy's calls, whose roundings a loop would not reproduce."""
+    p = _centred(np.ascontiguousarray(points, dtype=np.float64))
     x, y = p[:, 0], p[:, 1]
     sxx, syy, sxy = float(x @ x), float(y @ y), float(x @ y)
     theta = 0.5 * np.arctan2(2.0 * sxy, sxx - syy)  # major axis of the 2 x 2 scatter matrix
-    c, s = np.cos(theta), np.sin(theta)
-    u, v = c * x + s * y, -s * x + c * y
-    if float(np.sum(u**3)) < 0:  # turn half a turn (a rotation, never a mirror)
-        u, v = -u, -v
-    return np.column_stack([u, v, p[:, 2]])
+    out = _turned(p, float(np.cos(theta)), float(np.sin(theta)))
+    if float(np.sum(out[:, 0] ** 3)) < 0:  # turn half a turn (a rotation, never a mirror)
+        out[:, :2] *= -1.0
+    return out
+
+
+@njit(cache=True, nogil=True)
+def _centred(points: NDArray) -> NDArray:
+    """``points - points.mean(axis=0)``: numpy sums that axis point by point, as here."""
+    total = np.zeros(3)
+    for i in range(len(points)):
+        for a in range(3):
+            total[a] += points[i, a]
+    mean = total / len(points)
+    out = np.empty_like(points)
+    for i in range(len(points)):
+        for a in range(3):
+            out[i, a] = points[i, a] - mean[a]
+    return out
+
+
+@njit(cache=True, nogil=True)
+def _turned(p: NDArray, c: float, s: float) -> NDArray:
+    """Columns (c x + s y, -s x + c y, z) of ``p`` (n, 3)."""
+    out = np.empty_like(p)
+    for i in range(len(p)):
+        x, y = p[i, 0], p[i, 1]
+        out[i, 0] = c * x + s * y
+        out[i, 1] = -s * x + c * y
+        out[i, 2] = p[i, 2]
+    return out
 
 
 @njit(cache=True, nogil=True)
