@@ -290,9 +290,9 @@ def test_canonical_frame_equals_the_numpy_formulation(seed):
     for _ in range(200):
         n = int(rng.integers(3, 600))
         pts = rng.normal(rng.uniform(-30, 30, 3), rng.uniform(0.05, 2, 3), (n, 3)) ** [1, 3, 1]
-        got = canonical_frame(pts)
-        np.testing.assert_array_equal(got, _numpy_canonical_frame(pts))
-        flips += float(np.sum((pts[:, 0] - pts[:, 0].mean()) ** 3)) < 0
-    assert flips > 0  # skewed both ways: the half-turn branch is taken too
+        want, flipped = _numpy_canonical_frame(pts)
+        np.testing.assert_array_equal(canonical_frame(pts), want)
+        flips += flipped
+    assert 0 < flips < 200  # the half-turn branch is taken, and not always
     for part in _scanned_parts():
-        np.testing.assert_array_equal(canonical_frame(part), _numpy_canonical_frame(part))
+        np.testing.assert_array_equal(canonical_frame(part), _numpy_canonical_frame(part)[0])
