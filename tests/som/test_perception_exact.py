@@ -8,11 +8,14 @@ import math
 
 import numpy as np
 import pytest
+import threadpoolctl
 from numba import njit
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 from scipy.spatial import cKDTree
 
+import agents.som.perception.pipeline as pipeline
+from agents.som.perception import PerceptionConfig, part_rewards
 from agents.som.perception.cloud_kernels import weighted_picks
 from agents.som.perception.descriptor import (
     _esf,
@@ -296,3 +299,19 @@ def test_canonical_frame_equals_the_numpy_formulation(seed):
     assert 0 < flips < 200  # the half-turn branch is taken, and not always
     for part in _scanned_parts():
         np.testing.assert_array_equal(canonical_frame(part), _numpy_canonical_frame(part)[0])
+
+
+def test_blas_runs_single_threaded_inside_perceive(monkeypatch):
+    """The thread pools are found once and limited on every call, as threadpool_limits did."""
+    seen = []
+
+    def spy(*args, **kwargs):
+        pools = threadpoolctl.threadpool_info()
+        seen.append({p["num_threads"] for p in pools if p["user_api"] == "blas"})
+        return part_rewards(*args, **kwargs)
+
+    cloud = small_scene().cloud.points
+    monkeypatch.setattr(pipeline, "part_rewards", spy)
+    for _ in range(2):
+        pipeline.perceive(cloud[: len(cloud) // 4], PerceptionConfig())
+    assert seen == [{1}, {1}]

@@ -11,13 +11,14 @@ release the GIL, spread over the process's cores.
 
 from __future__ import annotations
 
+import functools
 import time
 import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import NDArray
-from threadpoolctl import threadpool_limits
+from threadpoolctl import ThreadpoolController
 
 from agents.som.perception.config import PerceptionConfig
 from agents.som.perception.descriptor import esf_descriptor
@@ -119,6 +120,13 @@ def part_view(
     return _region(view, outward, part.mean(axis=0), config)
 
 
+@functools.cache
+def _thread_pools() -> ThreadpoolController:
+    """The process's BLAS and OpenMP pools, found once: ``threadpool_limits`` searches every
+    loaded library again on each call (3 ms, 2 % of a perception)."""
+    return ThreadpoolController()
+
+
 def perceive(points: NDArray[np.float64], config: PerceptionConfig | None = None) -> Perception:
     """Segment a world cloud (N, 3) and build every part's region, descriptor and reward.
 
@@ -126,7 +134,7 @@ def perceive(points: NDArray[np.float64], config: PerceptionConfig | None = None
     its matrices here are small, and on a busy machine multi-threaded OpenBLAS was measured
     10-100x slower on them (a 90 x 320 SVD: 3 ms on one thread, 70-370 ms on two).
     """
-    with threadpool_limits(limits=1, user_api="blas"):
+    with _thread_pools().limit(limits=1, user_api="blas"):
         return _perceive(np.asarray(points, dtype=np.float64), config or PerceptionConfig())
 
 
