@@ -224,8 +224,8 @@ def seeded_indices(n: int, count: int, seed: int) -> NDArray[np.int64]:
 
     Every part's triples come from the same seed, so they share that stream; only the bound
     differs. numpy maps the stream to integers by Lemire's multiply-and-reject on its 32-bit
-    halves (low half first), redone here in a loop: 2 µs a part instead of the 30 µs of
-    creating and drawing from a new generator."""
+    halves (low half first), redone here in a loop: ~13 µs a part instead of the 30-45 µs
+    of creating and drawing from a new generator."""
     if not 1 <= n < 2**32:
         raise ValueError(f"seeded_indices needs 1 <= n < 2**32, got {n}")
     words = count // 2 + 64  # two draws a word; rejections are rare (< n / 2^32 a draw)

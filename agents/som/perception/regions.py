@@ -34,8 +34,8 @@ def _occlusion_angles(
     part: NDArray, others: NDArray, vertical_limit: float, wrapped: bool = False
 ) -> NDArray:
     """Occlusion angles in (-π, π], or with ``wrapped`` in [0, 2π) exactly as
-    ``np.mod(angle, 2π)`` gives them (here in the loop: numpy's ``mod`` of the million angles
-    of a scan took longer than sorting them).
+    ``np.mod(angle, 2π)`` gives them (here in the loop: numpy's ``mod`` of a scan's 0.6 M
+    angles took longer than sorting them).
 
     The shallow vectors are kept first and their angles taken after: the vertical test keeps
     about 40 % of the vectors in no predictable order, and without a branch on it the loop
