@@ -12,10 +12,16 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
 from numpy.typing import NDArray
-from scipy.spatial import cKDTree
 
+from agents.som.perception.cloud_kernels import (
+    lloyd,
+    radius_components,
+    seed_distances,
+    voxel_groups,
+    voxel_keys,
+    weighted_picks,
+)
 from agents.som.perception.config import PerceptionConfig
 from envs.threads import available_cores, chunk_bounds, run_chunks
 
@@ -50,7 +56,9 @@ def fit_ground_plane(
     if not ok.any():
         raise ValueError("RANSAC found no near-horizontal ground plane")
     d = -np.einsum("ij,ij->i", normal, tri[:, 0])
-    counts = (np.abs(sub @ normal[ok].T + d[ok]) < threshold).sum(axis=0)
+    distance = sub @ normal[ok].T  # (sample, hypotheses); in place: the same numbers
+    distance += d[ok]
+    counts = np.count_nonzero(np.abs(distance, out=distance) < threshold, axis=0)
     best = np.flatnonzero(ok)[int(np.argmax(counts))]
     inliers = sub[np.abs(sub @ normal[best] + d[best]) < threshold]
     centre = inliers.mean(axis=0)
@@ -63,110 +71,21 @@ def voxel_downsample(
     points: NDArray[np.float64], voxel: float
 ) -> tuple[NDArray[np.float64], NDArray[np.int64], NDArray[np.int64]]:
     """Centroids (M, 3) of the occupied voxels of side ``voxel``, the raw-point count of each
-    (M,) and each raw point's voxel index (N,)."""
-    keys = np.floor(points / voxel).astype(np.int64)
-    keys -= keys.min(axis=0)
-    span = keys.max(axis=0) + 1
-    flat = (keys[:, 0] * span[1] + keys[:, 1]) * span[2] + keys[:, 2]
-    _, inverse, counts = np.unique(flat, return_inverse=True, return_counts=True)
-    centroids = (
-        np.stack([np.bincount(inverse, weights=points[:, k]) for k in range(3)], axis=1)
-        / counts[:, None]
-    )
-    return centroids, counts, inverse
-
-
-@njit(cache=True, nogil=True)
-def _components(n: int, pairs: NDArray) -> NDArray:
-    """Connected components of n vertices joined by ``pairs`` (E, 2) (union-find), numbered
-    from 0 in order of each component's first vertex."""
-    parent = np.arange(n)
-    for e in range(len(pairs)):
-        a, b = pairs[e, 0], pairs[e, 1]
-        while parent[a] != a:
-            parent[a] = parent[parent[a]]
-            a = parent[a]
-        while parent[b] != b:
-            parent[b] = parent[parent[b]]
-            b = parent[b]
-        if a != b:
-            parent[max(a, b)] = min(a, b)
-    label = np.full(n, -1, dtype=np.int64)
-    count = 0
-    for i in range(n):
-        root = i
-        while parent[root] != root:
-            root = parent[root]
-        if label[root] < 0:
-            label[root] = count
-            count += 1
-        label[i] = label[root]
-    return label
+    (M,) and each raw point's voxel index (N,); voxels in the order of their flat key (x
+    slowest), each centroid summed in point order."""
+    points = np.ascontiguousarray(points, dtype=np.float64)
+    keys = voxel_keys(points, voxel)
+    # numpy's sort (vectorised) is the fastest here; ties need no order, equal keys are one voxel.
+    return voxel_groups(points, keys, np.argsort(keys))
 
 
 def euclidean_clusters(points: NDArray[np.float64], tolerance: float) -> NDArray[np.int64]:
-    """Connected components of ``points`` (M, 3) joined when closer than ``tolerance`` (region
-    growing over a k-d tree): component index per point (M,), numbered from 0 in order of
-    first appearance."""
-    pairs = cKDTree(points).query_pairs(tolerance, output_type="ndarray")
-    return _components(len(points), pairs.astype(np.int64).reshape(-1, 2))
-
-
-@njit(cache=True, nogil=True)
-def _lloyd(points: NDArray, centres: NDArray, iterations: int) -> NDArray:
-    """Lloyd iterations from ``centres`` (k, 3) (updated in place) until no label changes.
-
-    One pass per iteration both assigns the points and sums the new clusters (in point order,
-    so the centres are those of a separate summing pass)."""
-    n, k = len(points), len(centres)
-    x, y, z = points[:, 0].copy(), points[:, 1].copy(), points[:, 2].copy()
-    labels = np.full(n, -1, dtype=np.int64)
-    sums = np.zeros((k, 3))
-    size = np.zeros(k)
-    for _ in range(iterations):
-        changed = False
-        worst, worst_d = 0, -1.0
-        sums[:] = 0.0
-        size[:] = 0.0
-        for i in range(n):
-            best, best_d = 0, np.inf
-            for j in range(k):
-                dx, dy, dz = x[i] - centres[j, 0], y[i] - centres[j, 1], z[i] - centres[j, 2]
-                d = dx * dx + dy * dy + dz * dz
-                if d < best_d:
-                    best, best_d = j, d
-            if best != labels[i]:
-                labels[i] = best
-                changed = True
-            if best_d > worst_d:
-                worst, worst_d = i, best_d
-            size[best] += 1.0
-            sums[best, 0] += x[i]
-            sums[best, 1] += y[i]
-            sums[best, 2] += z[i]
-        if not changed:
-            break
-        for j in range(k):
-            if size[j] > 0:
-                for a in range(3):
-                    centres[j, a] = sums[j, a] / size[j]
-            else:  # an emptied cluster restarts at the worst-fit point
-                for a in range(3):
-                    centres[j, a] = points[worst, a]
-    return labels
-
-
-@njit(cache=True, nogil=True)
-def _seed_distances(points: NDArray, picks: NDArray, d2: NDArray) -> NDArray:
-    """min(d2, squared distance to each pick) (len(picks), n), summed x, y, z in that order as
-    numpy's ``((a - b) ** 2).sum(axis=-1)`` does, without its (picks, n, 3) temporaries."""
-    out = np.empty((len(picks), len(points)))
-    for t in range(len(picks)):
-        c = points[picks[t]]
-        for i in range(len(points)):
-            dx, dy, dz = points[i, 0] - c[0], points[i, 1] - c[1], points[i, 2] - c[2]
-            out[t, i] = min(d2[i], dx * dx + dy * dy + dz * dz)
-    return out
+    """Connected components of ``points`` (M, 3) joined when at most ``tolerance`` apart (region
+    growing over a grid of cells of that size): component index per point (M,), numbered from
+    0 in order of first appearance. The same components as the pairs of a k-d tree's
+    ``query_pairs`` give, found without the (E, 2) pair array (half the time)."""
+    points = np.ascontiguousarray(points, dtype=np.float64).reshape(-1, 3)
+    return radius_components(points, float(tolerance))
 
 
 def kmeans(
@@ -185,11 +104,22 @@ def kmeans(
     tries = 2 + int(np.log(k))  # greedy k-means++: the best of a few D^2-weighted draws
     for j in range(1, k):
         total = d2.sum()
-        picks = rng.choice(n, size=tries, p=d2 / total) if total > 0 else rng.integers(n, size=1)
-        options = _seed_distances(points, picks, d2)
+        if total > 0:  # rng.choice(n, size=tries, p=d2 / total): the same draws and picks
+            picks = weighted_picks(d2, total, rng.random(tries))
+        else:
+            picks = rng.integers(n, size=1)
+        options = seed_distances(points, picks, d2)
         best = int(np.argmin(options.sum(axis=1)))
         c[j], d2 = points[picks[best]], options[best]
-    return _lloyd(points, c, iterations)
+    return lloyd(points, c, iterations)
+
+
+def label_rows(labels: NDArray[np.int64], n: int) -> list[NDArray[np.int64]]:
+    """``[np.flatnonzero(labels == i) for i in range(n)]`` from one stable sort rather than n
+    passes over ``labels`` (M,)."""
+    order = np.argsort(labels, kind="stable")
+    bounds = np.searchsorted(labels[order], np.arange(n + 1))
+    return [order[bounds[i] : bounds[i + 1]] for i in range(n)]
 
 
 @dataclass(frozen=True)
@@ -227,7 +157,9 @@ def segment(points: NDArray[np.float64], config: PerceptionConfig) -> Segmentati
     plane = fit_ground_plane(
         points, cfg.ground_threshold, cfg.ransac_iterations, cfg.ransac_sample, cfg.seed
     )
-    is_ground = points @ plane[:3] + plane[3] < cfg.ground_threshold
+    distance = points @ plane[:3]
+    distance += plane[3]  # in place: one (N,) temporary fewer, the same sums
+    is_ground = distance < cfg.ground_threshold
     rest = np.flatnonzero(~is_ground)
     raw_object = np.full(len(points), -1, dtype=np.int64)
     if len(rest) == 0:
@@ -247,7 +179,7 @@ def segment(points: NDArray[np.float64], config: PerceptionConfig) -> Segmentati
     remap[keep] = np.arange(len(keep))
     object_of = remap[cluster]
     part_of = np.full(len(centroids), -1, dtype=np.int64)
-    members = [np.flatnonzero(object_of == obj) for obj in range(len(keep))]
+    members = label_rows(object_of, len(keep))
     labels: list = [None] * len(keep)
 
     def split(first: int, step: int) -> None:  # objects are independent (seeded each)
