@@ -30,10 +30,10 @@ from scipy import stats
 
 from agents import make_scheduler
 from agents.base import Scheduler
-from agents.info_gain import METRICS, STOPPING_METRICS
+from agents.catalogue import AGENT_SPECS, CALIBRATED_ABLATIONS, METRIC_AGENTS
 from envs.result_files import markdown_table, write_csv, write_text
 from envs.scheduling.model import SchedulingModel
-from experiments.harness import AgentSpec, RunResult, RunSpec, run_episode
+from experiments.harness import RunResult, RunSpec, run_episode
 from experiments.scheduling_common import (
     SCENE_NAMES,
     Condition,
@@ -44,26 +44,18 @@ from experiments.scheduling_common import (
     write_report,
 )
 
-CALIBRATED_ABLATIONS = {
-    "calibrated_no_visibility": {"visibility": False},
-    "calibrated_no_return_model": {"return_model": False},
-    "calibrated_no_footprint": {"footprint": False},
-    "calibrated_index_ties": {"tie_break": "index"},
-    "calibrated_no_exploration": {"exploration": "none"},
-    "calibrated_thompson": {"exploration": "thompson", "exploration_scale": 0.5},
-}
+# A selection of the shared catalogue (labels, schedulers and settings defined there).
 AGENTS = {
-    "calibrated": AgentSpec("calibrated", "calibrated"),
-    **{label: AgentSpec(label, "calibrated", s) for label, s in CALIBRATED_ABLATIONS.items()},
-    "ours": AgentSpec("ours", "ours"),
-    "round_robin": AgentSpec("round_robin", "round_robin"),
-    "random": AgentSpec("random", "random"),
-    "kriegel": AgentSpec("kriegel", "kriegel"),
-    **{
-        f"metric_{m}": AgentSpec(f"metric_{m}", "information_gain", {"metric": m})
-        for m in METRICS
-        if m not in STOPPING_METRICS
-    },
+    name: AGENT_SPECS[name]
+    for name in (
+        "calibrated",
+        *CALIBRATED_ABLATIONS,
+        "ours",
+        "round_robin",
+        "random",
+        "kriegel",
+        *METRIC_AGENTS,
+    )
 }
 DEFAULT_AGENTS = ("calibrated", "ours", "round_robin", "random", "kriegel")
 CALIBRATION_AGENTS = ("ours", "calibrated")

@@ -33,12 +33,12 @@ import numpy as np
 from scipy import stats
 
 import envs
-from agents import SCHEDULERS
+from agents.catalogue import AGENT_SPECS, agent_spec
 from envs.cli_types import positive_float, positive_int, unit_fraction
 from envs.result_files import markdown_table, results_dir, write_csv, write_text
 from envs.scenes.procedural import FAMILIES, scene_file
 from experiments.backends import BACKENDS
-from experiments.harness import AgentSpec, RunResult, RunSpec, run_all
+from experiments.harness import RunResult, RunSpec, run_all
 from experiments.scheduling_plots import plot_curves
 
 DEFAULT_AGENTS = ("round_robin", "random", "ours", "calibrated", "kriegel", "greedy_oracle")
@@ -85,7 +85,7 @@ def run_benchmark(
     specs = {
         family: [
             RunSpec(
-                AgentSpec(agent, agent),
+                agent_spec(agent),
                 CARRIER_ENV,
                 seed,
                 {**benchmark.env_kwargs, "scene": str(path)},
@@ -247,7 +247,7 @@ def difficulty(text: str) -> float:
 
 def parse(argv: Sequence[str] | None = None) -> tuple[Benchmark, Path, str]:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--agents", nargs="+", default=list(DEFAULT_AGENTS), choices=sorted(SCHEDULERS))
+    p.add_argument("--agents", nargs="+", default=list(DEFAULT_AGENTS), choices=sorted(AGENT_SPECS))
     p.add_argument("--families", nargs="+", default=sorted(FAMILIES), choices=sorted(FAMILIES))
     p.add_argument("--scenes", type=positive_int, default=5, help="held-out scenes per family")
     p.add_argument("--seeds", type=positive_int, default=2, help="seeds per scene (0, 1, ...)")
