@@ -3,6 +3,7 @@
     python -m experiments.scene_benchmark                 # 7 families × 5 test scenes × 2 seeds
     python -m experiments.scene_benchmark --quick         # minutes on 2 cores
     python -m experiments.scene_benchmark --backend ray   # fan the episodes out over Ray
+    python -m experiments.scene_benchmark --runs-from DIR [DIR ...] --out OUT  # summarise only
 
 Every scene is a held-out ``test`` scene of :mod:`envs.scenes.procedural` (scene ``i`` of a
 family for i = 0 … ``--scenes`` − 1), written to ``<out>/scenes/`` and run as a scene file
@@ -11,7 +12,11 @@ digest; ``ManySensor/Scene-v0`` runs the file). Writes ``results/scene_benchmark
 
 - ``summary.csv`` / ``summary.md``: per agent and family the mean entropy reduction per step
   (bits, over scenes × seeds) with its 95 % confidence interval (Student t over the runs), the
-  ratio to round-robin's and to the oracle's mean, SC/S;
+  ratio to round-robin's and to the oracle's mean (on the runs both have), SC/S, the object's
+  first-seen time (:mod:`experiments.benchmark_summary`);
+- ``verdict.csv`` (and in summary.md): per family and overall, whether the best non-oracle
+  scheduler's CI lies above ours' and round-robin's, and where round-robin reaches ≥ 95 % of
+  the oracle ("little headroom, no win claimed");
 - the **headroom** table: per family the share of the greedy oracle's entropy reduction that
   each agent reaches (where the oracle barely beats round-robin, scheduling hardly matters);
 - ``curves_step.png``: entropy reduction and SC per step, one column per family.
@@ -19,6 +24,12 @@ digest; ``ManySensor/Scene-v0`` runs the file). Writes ``results/scene_benchmark
 The last line printed is ``best_vs_round_robin=X``: the best mean entropy reduction per step of
 the agents that are neither the oracle, a learned policy nor round-robin itself, over
 round-robin's, across all families, scenes and seeds of the run.
+
+Agents are named in the shared catalogue :data:`agents.catalogue.AGENT_SPECS` (every
+registered scheduler, the calibrated scheduler's ablations, ``metric_<m>`` for each information
+metric). ``--runs-from`` runs nothing: it summarises the runs stored in several output folders
+as they are, made by any code version, refusing to mix benchmark settings
+(:mod:`experiments.run_folders`), and reports which code digests made them.
 """
 
 from __future__ import annotations
@@ -29,22 +40,26 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-from scipy import stats
-
 import envs
 from agents.catalogue import AGENT_SPECS, agent_spec
 from envs.cli_types import positive_float, positive_int, unit_fraction
 from envs.result_files import markdown_table, results_dir, write_csv, write_text
 from envs.scenes.procedural import FAMILIES, scene_file
 from experiments.backends import BACKENDS
+from experiments.benchmark_summary import (
+    LITTLE_HEADROOM,
+    NO_WIN,
+    REFERENCE,
+    best_vs_round_robin,
+    headroom_rows,
+    summary_rows,
+    verdict_rows,
+)
 from experiments.harness import RunResult, RunSpec, run_all
+from experiments.run_folders import coverage_warnings, load_run_folders
 from experiments.scheduling_plots import plot_curves
 
 DEFAULT_AGENTS = ("round_robin", "random", "ours", "calibrated", "kriegel", "greedy_oracle")
-REFERENCE, ORACLE = "round_robin", "greedy_oracle"
-LEARNED = ("rl",)
-HEADROOM_AGENTS = ("round_robin", "random", "ours", "calibrated")
 CARRIER_ENV = envs.SCENE_FILE_ENV_ID  # the environment of any scene file
 QUICK = {"scenes": 2, "seeds": 1, "episode_length": 40, "resolution": 0.1, "image_scale": 0.25}
 
@@ -105,131 +120,70 @@ def run_benchmark(
     return by_family
 
 
-def _interval(values: np.ndarray) -> float:
-    """Half-width of the 95 % Student-t confidence interval of the mean (nan for one value)."""
-    if len(values) < 2:
-        return float("nan")
-    return float(stats.t.ppf(0.975, len(values) - 1) * values.std(ddof=1) / np.sqrt(len(values)))
+def benchmark_header(benchmark: Benchmark) -> str:
+    """What the run covered, for the top of summary.md."""
+    return (
+        f"Held-out (test split) procedural scenes 0–{benchmark.scenes - 1} of each family at "
+        f"difficulty {benchmark.difficulty:g}, seeds 0–{benchmark.seeds - 1}; environment "
+        f"settings {dict(benchmark.env_kwargs)}."
+    )
 
 
-def summary_rows(by_family: Mapping[str, Sequence[RunResult]]) -> list[dict[str, Any]]:
-    """One row per (family, agent) plus an ``all`` row per agent (means of the family ratios)."""
-    rows = []
-    for family, results in by_family.items():
-        agents = list(dict.fromkeys(r.agent for r in results))
-        means = {
-            a: float(np.mean([r.entropy_reduction_per_step for r in results if r.agent == a]))
-            for a in agents
-        }
-        for agent in agents:
-            runs = [r for r in results if r.agent == agent]
-            values = np.array([r.entropy_reduction_per_step for r in runs])
-            rows.append(
-                {
-                    "family": family,
-                    "agent": agent,
-                    "runs": len(runs),
-                    "entropy_reduction_per_step": means[agent],
-                    "ci95": _interval(values),
-                    "vs_round_robin": means[agent] / means[REFERENCE]
-                    if means.get(REFERENCE)
-                    else float("nan"),
-                    "vs_oracle": means[agent] / means[ORACLE]
-                    if means.get(ORACLE)
-                    else float("nan"),
-                    "sc_per_step": float(np.mean([r.sc_per_step for r in runs])),
-                }
-            )
-    for agent in dict.fromkeys(r["agent"] for r in rows):
-        own = [r for r in rows if r["agent"] == agent]
-        rows.append(
-            {
-                "family": "all",
-                "agent": agent,
-                "runs": sum(r["runs"] for r in own),
-                **{
-                    key: float(np.mean([r[key] for r in own]))
-                    for key in (
-                        "entropy_reduction_per_step",
-                        "vs_round_robin",
-                        "vs_oracle",
-                        "sc_per_step",
-                    )
-                },
-                "ci95": float("nan"),
-            }
-        )
-    return rows
-
-
-def headroom_rows(rows: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
-    """Per family: the oracle's entropy reduction per step and each agent's share of it."""
-    table = []
-    for family in dict.fromkeys(r["family"] for r in rows):
-        own = {r["agent"]: r for r in rows if r["family"] == family}
-        if ORACLE not in own:
-            continue
-        entry: dict[str, Any] = {
-            "family": family,
-            "oracle [bits/step]": own[ORACLE]["entropy_reduction_per_step"],
-        }
-        for agent in HEADROOM_AGENTS + tuple(a for a in own if a not in (*HEADROOM_AGENTS, ORACLE)):
-            if agent in own:
-                entry[f"{agent} share"] = own[agent]["vs_oracle"]
-        table.append(entry)
-    return table
-
-
-def best_vs_round_robin(by_family: Mapping[str, Sequence[RunResult]]) -> tuple[str, float]:
-    """The best eligible agent (not the oracle, a learned policy or round-robin) and its mean
-    entropy reduction per step over round-robin's, over every run."""
-    results = [r for runs in by_family.values() for r in runs]
-    means = {}
-    for agent in dict.fromkeys(r.agent for r in results):
-        means[agent] = float(
-            np.mean([r.entropy_reduction_per_step for r in results if r.agent == agent])
-        )
-    eligible = [a for a in means if a not in (ORACLE, REFERENCE, *LEARNED)]
-    if REFERENCE not in means or not eligible:
-        raise ValueError(f"best_vs_round_robin needs {REFERENCE} and another eligible agent")
-    best = max(eligible, key=lambda a: means[a])
-    return best, means[best] / means[REFERENCE]
+EXPLANATION = (
+    "Entropy reduction per step is H_0 − IG/S in bits (higher is better), its 95 % CI a "
+    "Student-t interval over the agent's runs (scenes × seeds); the `all` rows average the "
+    "families' values (CI stratified by family). `vs_*` are ratios of means on the (scene, "
+    "seed) runs both agents have. `first_seen_time`: mean time (s) the object of interest was "
+    "first seen over the `seen_runs` runs that saw it; `first_seen_minus_rr`: mean difference "
+    "to round-robin where both saw it (negative = earlier). The greedy oracle is an upper "
+    "reference no robot can run (it renders every camera)."
+)
+COLUMNS = (
+    "family",
+    "agent",
+    "runs",
+    "entropy_reduction_per_step",
+    "ci95",
+    "vs_round_robin",
+    "vs_oracle",
+    "sc_per_step",
+    "first_seen_time",
+    "seen_runs",
+    "first_seen_minus_rr",
+)
 
 
 def write_outputs(
-    benchmark: Benchmark, by_family: Mapping[str, Sequence[RunResult]], out: Path
+    header: str,
+    by_family: Mapping[str, Sequence[RunResult]],
+    out: Path,
+    extra: str = "",
 ) -> list[dict[str, Any]]:
+    """summary.csv/.md, verdict.csv and the curves; ``extra`` (Markdown) goes after the
+    tables. The last line of summary.md names the headline's best scheduler."""
     rows = summary_rows(by_family)
-    write_csv(out / "summary.csv", rows, list(rows[0]))
+    write_csv(out / "summary.csv", rows, list(COLUMNS))
+    verdicts = verdict_rows(rows)
+    write_csv(out / "verdict.csv", verdicts, list(verdicts[0]))
     headroom = headroom_rows(rows)
     relabelled = [dataclasses.replace(r, scene=f) for f, runs in by_family.items() for r in runs]
     plot_curves(relabelled, "step", out / "curves_step.png", from_start=True)
     best, ratio = best_vs_round_robin(by_family)
-    columns = [
-        "family",
-        "agent",
-        "runs",
-        "entropy_reduction_per_step",
-        "ci95",
-        "vs_round_robin",
-        "vs_oracle",
-        "sc_per_step",
-    ]
     write_text(
         out / "summary.md",
-        "# Scene benchmark\n\n"
-        f"Held-out (test split) procedural scenes 0–{benchmark.scenes - 1} of each family at "
-        f"difficulty {benchmark.difficulty:g}, seeds 0–{benchmark.seeds - 1}; environment "
-        f"settings {dict(benchmark.env_kwargs)}. Entropy reduction per step is H_0 − IG/S in "
-        "bits (higher is better), its 95 % CI a Student-t interval over the runs (scenes × "
-        "seeds); `vs_*` are ratios of means; the `all` rows average the families' values. "
-        "The greedy oracle is an upper reference no robot can run (it renders every camera).\n\n"
-        + markdown_table(rows, columns)
+        f"# Scene benchmark\n\n{header} {EXPLANATION}\n\n"
+        + markdown_table(rows, list(COLUMNS))
+        + "\n## Verdict: the best non-oracle scheduler against ours and round-robin\n\n"
+        f"`above_*`: its 95 % CI lies entirely above the other's. `headroom`: '{NO_WIN}' "
+        f"where round-robin reaches ≥ {LITTLE_HEADROOM:.0%} of the greedy oracle.\n\n"
+        + markdown_table(verdicts)
         + "\n## Headroom: share of the oracle's entropy reduction\n\n"
         + markdown_table(headroom)
+        + extra
         + f"\nBest non-oracle, non-learned scheduler over round-robin: {best}, {ratio:.4f}.\n",
     )
-    print(markdown_table(rows, columns))
+    print(markdown_table(rows, list(COLUMNS)))
+    print(markdown_table(verdicts))
     print(markdown_table(headroom))
     return rows
 
@@ -245,7 +199,24 @@ def difficulty(text: str) -> float:
     return value
 
 
-def parse(argv: Sequence[str] | None = None) -> tuple[Benchmark, Path, str]:
+RUN_OPTIONS = (
+    "agents",
+    "families",
+    "scenes",
+    "seeds",
+    "difficulty",
+    "episode_length",
+    "k_max",
+    "resolution",
+    "image_scale",
+    "quick",
+    "backend",
+)
+
+
+def parse(argv: Sequence[str] | None = None) -> tuple[Benchmark | None, Path, str, list[Path]]:
+    """(benchmark, out, backend, run folders): with ``--runs-from`` no benchmark (None) and
+    the folders whose stored runs to summarise, else no folders."""
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--agents", nargs="+", default=list(DEFAULT_AGENTS), choices=sorted(AGENT_SPECS))
     p.add_argument("--families", nargs="+", default=sorted(FAMILIES), choices=sorted(FAMILIES))
@@ -259,7 +230,31 @@ def parse(argv: Sequence[str] | None = None) -> tuple[Benchmark, Path, str]:
     p.add_argument("--quick", action="store_true", help=f"settings {QUICK}")
     p.add_argument("--backend", choices=BACKENDS, default="local")
     p.add_argument("--out", type=Path, default=None)
+    p.add_argument(
+        "--runs-from",
+        nargs="+",
+        type=Path,
+        default=[],
+        metavar="DIR",
+        help="summarise the runs stored in these benchmark output folders (read-only; runs "
+        "nothing, takes only --out)",
+    )
     args = p.parse_args(argv)
+    if args.runs_from:
+        given = [
+            f"--{o.replace('_', '-')}" for o in RUN_OPTIONS if getattr(args, o) != p.get_default(o)
+        ]
+        if given:
+            p.error(f"--runs-from summarises stored runs and takes only --out, not {given}")
+        if args.out is None:
+            p.error("--runs-from needs --out (a folder that is none of the run folders)")
+        for folder in args.runs_from:
+            if not (folder / "runs").is_dir():
+                p.error(f"--runs-from: {folder} has no runs/ folder")
+            out, inside = args.out.resolve(), folder.resolve()
+            if out == inside or inside in out.parents:
+                p.error(f"--out {args.out} lies in the run folder {folder}, which stays read-only")
+        return None, args.out, args.backend, list(args.runs_from)
     if REFERENCE not in args.agents:
         p.error(f"--agents must include {REFERENCE} (the tables' reference)")
     settings = {
@@ -285,13 +280,43 @@ def parse(argv: Sequence[str] | None = None) -> tuple[Benchmark, Path, str]:
         },
     )
     out = args.out or results_dir("scene_benchmark" + ("_quick" if args.quick else ""))
-    return benchmark, out, args.backend
+    return benchmark, out, args.backend, []
+
+
+def summarise_folders(folders: Sequence[Path], out: Path) -> dict[str, list[RunResult]]:
+    """Write the benchmark's tables over the runs stored in ``folders`` (read-only) to
+    ``out``, with where each agent's runs came from and the code digests that made them."""
+    by_family, settings, reports = load_run_folders(list(folders))
+    if REFERENCE not in {r.agent for runs in by_family.values() for r in runs}:
+        raise ValueError(f"the run folders hold no {REFERENCE} runs (the tables' reference)")
+    scenes = {f: len({r.scene for r in runs}) for f, runs in by_family.items()}
+    header = (
+        f"Stored runs of {', '.join(str(f) for f in folders)} (loaded as they are); "
+        f"environment settings {settings}; held-out scenes per family {scenes}."
+    )
+    origin = [{**dataclasses.asdict(r), "code": ", ".join(c[:12] for c in r.code)} for r in reports]
+    warnings = coverage_warnings(by_family)
+    for line in warnings:
+        print(f"warning: {line}")
+    extra = (
+        "\n## Where the runs came from\n\nCode digests: the first 12 hex digits of "
+        "`envs.provenance.code_version()` recorded with each run; `duplicates`: runs already "
+        "loaded from an earlier folder with the same result (not counted twice).\n\n"
+        + markdown_table(origin)
+        + "".join(f"\n- coverage: {line}" for line in warnings)
+        + ("\n" if warnings else "")
+    )
+    write_outputs(header, by_family, out, extra)
+    return by_family
 
 
 def main(argv: Sequence[str] | None = None) -> float:
-    benchmark, out, backend = parse(argv)
-    by_family = run_benchmark(benchmark, out, backend)
-    write_outputs(benchmark, by_family, out)
+    benchmark, out, backend, folders = parse(argv)
+    if benchmark is None:
+        by_family = summarise_folders(folders, out)
+    else:
+        by_family = run_benchmark(benchmark, out, backend)
+        write_outputs(benchmark_header(benchmark), by_family, out)
     best, ratio = best_vs_round_robin(by_family)
     print(f"best non-oracle, non-learned scheduler: {best}")
     print(f"best_vs_round_robin={ratio:.4f}")
