@@ -27,6 +27,7 @@ _SCHEDULER_CLASSES = {
     "rl": "agents.rl:RLPolicyScheduler",
     "lookahead": "agents.lookahead:LookaheadScheduler",
     "calibrated": "agents.calibrated:CalibratedScheduler",
+    "calibrated_lookahead": "agents.calibrated_lookahead:CalibratedLookaheadScheduler",
     "greedy_oracle": "agents.oracle:GreedyOracle",
 }
 # Public names re-exported from the submodules, resolved lazily.

@@ -172,11 +172,12 @@ class CalibratedScheduler(Scheduler):
     """
 
     name = "calibrated"
+    settings_class: type[CalibratedSettings] = CalibratedSettings
 
     def __init__(self, settings: CalibratedSettings | None = None, **overrides: Any) -> None:
         super().__init__()
         base = {} if settings is None else dict(settings.__dict__)
-        self.settings = CalibratedSettings.from_overrides({**base, **overrides})
+        self.settings = self.settings_class.from_overrides({**base, **overrides})
         self.last_information: NDArray[np.float64] = np.zeros(0)
         self.last_bonus: NDArray[np.float64] = np.zeros(0)
         self.last_scores: NDArray[np.float64] = np.zeros(0)
@@ -227,18 +228,7 @@ class CalibratedScheduler(Scheduler):
         cameras = a_expj_sample(np.ones(self.n_cameras), m, self.rng)
         information, rays = self.information(model, cameras)
         uses = self._uses[cameras]
-        bonus = np.zeros(m)
-        if s.exploration == "spread" and m > 1:
-            spread = float(information.max() - information.min())
-            counts = np.maximum(uses, 1)
-            bonus = s.exploration_scale * spread * np.sqrt(2 * math.log(self._step) / counts)
-        elif s.exploration == "thompson":
-            # A draw of each camera's realised/predicted ratio: log-normal around its mean log
-            # ratio so far (prior 0), narrower with every acquisition.
-            count = self._ratio_count[cameras] + RATIO_PRIOR_STRENGTH
-            mean = self._log_ratio_sum[cameras] / count
-            draw = np.exp(mean + s.exploration_scale * self.rng.standard_normal(m) / np.sqrt(count))
-            bonus = information * (draw - 1.0)
+        bonus = self.exploration_bonus(cameras, information)
         if s.unused_first:
             bonus = np.where(uses == 0, np.inf, bonus)
         score = information + bonus
@@ -256,6 +246,27 @@ class CalibratedScheduler(Scheduler):
         self._uses[chosen] += 1
         self._remember(model, chosen, best, information, rays)
         return self._mask(chosen)
+
+    def exploration_bonus(
+        self, cameras: NDArray[np.int64], information: NDArray[np.float64]
+    ) -> NDArray[np.float64]:
+        """(M,) exploration bonus (bits) of the sampled ``cameras`` with predicted gains
+        ``information`` (M,), before ``unused_first``; Thompson sampling draws from ``rng``."""
+        s, m = self.settings, len(cameras)
+        uses = self._uses[cameras]
+        bonus = np.zeros(m)
+        if s.exploration == "spread" and m > 1:
+            spread = float(information.max() - information.min())
+            counts = np.maximum(uses, 1)
+            bonus = s.exploration_scale * spread * np.sqrt(2 * math.log(self._step) / counts)
+        elif s.exploration == "thompson":
+            # A draw of each camera's realised/predicted ratio: log-normal around its mean log
+            # ratio so far (prior 0), narrower with every acquisition.
+            count = self._ratio_count[cameras] + RATIO_PRIOR_STRENGTH
+            mean = self._log_ratio_sum[cameras] / count
+            draw = np.exp(mean + s.exploration_scale * self.rng.standard_normal(m) / np.sqrt(count))
+            bonus = information * (draw - 1.0)
+        return bonus
 
     def _remember(
         self,

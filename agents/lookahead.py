@@ -84,7 +84,7 @@ class LookaheadSettings(InformationGainSettings):
             raise ValueError(f"beam_width must be an integer >= 1, got {self.beam_width!r}")
 
 
-class _Views(NamedTuple):
+class Views(NamedTuple):
     """Every (step, camera) candidate's informed voxels, entries grouped by candidate.
 
     ``voxel`` (N,) compressed voxel ids in [0, n_voxels); ``weight`` (N,) eq. 9 weights, bits;
@@ -99,6 +99,15 @@ class _Views(NamedTuple):
     bounds: NDArray[np.int64]
     scale: NDArray[np.float64]
     n_voxels: int
+
+
+class SearchSettings(NamedTuple):
+    """What the beam search needs: H steps, discount γ, beam width B, cameras per step k."""
+
+    horizon: int
+    discount: float
+    beam_width: int
+    k: int
 
 
 class _Node(NamedTuple):
@@ -131,15 +140,8 @@ class LookaheadScheduler(InformationGainScheduler):
         self.last_plan = ()
 
     def step_duration(self, model: SchedulingModel) -> float:
-        """Predicted Δt (s) of each planned step: the env's fixed step, or, in compute-aware
-        time, the configured planning time (this planner's last one where it is
-        ``"measured"``) plus ``k_max`` acquisitions."""
-        config = model.config
-        if config["time_mode"] == "fixed":
-            return float(config["step_time"])
-        planning = config["planning_time"]
-        t_plan = self._last_planning if planning == "measured" else float(planning)
-        return t_plan + self.k_max * float(config["acquisition_time"])
+        """Predicted Δt (s) of each planned step (:func:`step_duration`)."""
+        return step_duration(model, self.k_max, self._last_planning)
 
     def act(self, observation: dict[str, Any], model: SchedulingModel) -> NDArray[np.int8]:
         started = wallclock.perf_counter()
@@ -157,8 +159,9 @@ class LookaheadScheduler(InformationGainScheduler):
         uses = self._uses[cameras]
         bonus = self.ucb_bonus(uses) if s.ucb else None
         nothing = np.zeros(views.n_voxels, bool)
-        first = self._marginal(views, 0, nothing)
-        plan = self._beam_search(views, bonus, uses == 0 if s.ucb else None)
+        first = marginal(views, 0, nothing)
+        search = SearchSettings(s.horizon, s.discount, s.beam_width, self.k_max)
+        plan = beam_search(views, bonus, uses == 0 if s.ucb else None, search)
         chosen = cameras[list(plan[0])]
         self.last_plan = tuple(tuple(int(c) for c in cameras[list(p)]) for p in plan)
         self.last_information = np.full(self.n_cameras, np.nan)
@@ -169,7 +172,7 @@ class LookaheadScheduler(InformationGainScheduler):
         bonus_or_zero = np.nan_to_num(self.last_bonus, nan=0.0, posinf=np.inf)
         self.last_scores = self.last_information + bonus_or_zero
         self._uses[chosen] += 1
-        raw = self._marginal(views, 0, nothing, scaled=False)
+        raw = marginal(views, 0, nothing, scaled=False)
         self._pending = (chosen, float(raw[list(plan[0])].sum()), model.grid.entropy)
         self._last_planning = wallclock.perf_counter() - started
         return self._mask(chosen)
@@ -181,25 +184,20 @@ class LookaheadScheduler(InformationGainScheduler):
         cameras: NDArray[np.int64],
         local: NDArray[np.float64],
         times: NDArray[np.float64],
-    ) -> _Views:
+    ) -> Views:
         """Cast every sampled camera's rays at every planned step's pose (one kernel call)."""
         s = self.settings
         n_cams, n_rays = local.shape[:2]
         lengths = np.tile((model.intrinsics.max_range / local[:, :, 2]).reshape(-1), len(times))
         origins, directions, occluded = [], [], []
         for h, t in enumerate(times):
-            positions, rotations = model.camera_poses() if h == 0 else model.camera_poses_at(t)
-            d = np.einsum("mij,mrj->mri", rotations[cameras], local).reshape(-1, 3)
-            o = np.repeat(positions[cameras], n_rays, axis=0)
-            span = lengths[: len(o)]
-            if s.self_occlusion and h == 0:
-                occluded.append(model.robot_first_hit(o, d, span).distance)
-            elif s.self_occlusion and s.future_self_occlusion:
-                occluded.append(model.robot_first_hit_at(t, o, d, span).distance)
-            else:
-                occluded.append(np.full(len(o), np.inf))
+            occlusion = s.self_occlusion and (h == 0 or s.future_self_occlusion)
+            o, d, hit = rays_at(
+                model, cameras, local, lengths[: n_cams * n_rays], None if h == 0 else t, occlusion
+            )
             origins.append(o)
             directions.append(d)
+            occluded.append(hit)
         origins_all = np.concatenate(origins)
         ends = origins_all + np.concatenate(directions) * lengths[:, None]
         rays = ray_voxel_gains(model.grid, origins_all, ends, np.concatenate(occluded))
@@ -207,97 +205,144 @@ class LookaheadScheduler(InformationGainScheduler):
         # [P] eq. 9: a camera's reward is the mean over its rays of the per-ray voxel mean.
         weight = rays.gains / (rays.visited[ray] * n_rays)
         scale = self._ratio[cameras] if s.realised_gain_correction else np.ones(n_cams)
-        # Rays are laid out step-major, then camera, then pixel: candidate c owns the entries
-        # of rays c·n_rays … (c + 1)·n_rays − 1. Entries worth exactly nothing are dropped
-        # (they neither add value nor matter for coverage); eq. 13 can be slightly negative.
-        keep = weight != 0
-        candidate = ray[keep] // n_rays
-        starts = np.searchsorted(candidate, np.arange(len(times) * n_cams + 1))
-        bounds = np.stack([starts[h * n_cams : (h + 1) * n_cams + 1] for h in range(len(times))])
-        unique, voxel = np.unique(rays.ids[keep], return_inverse=True)
-        camera = candidate % n_cams
-        return _Views(voxel, weight[keep], camera, bounds, scale, len(unique))
+        return views_from_entries(ray, rays.ids, weight, (len(times), n_cams, n_rays), scale)
 
-    @staticmethod
-    def _marginal(
-        views: _Views, step: int, covered: NDArray[np.bool_], scaled: bool = True
-    ) -> NDArray[np.float64]:
-        """(M,) reward (bits) of each camera's view at ``step`` over voxels not yet ``covered``."""
-        lo, hi = views.bounds[step, 0], views.bounds[step, -1]
-        fresh = ~covered[views.voxel[lo:hi]]
-        reward = np.bincount(
-            views.camera[lo:hi], weights=views.weight[lo:hi] * fresh, minlength=len(views.scale)
-        )
-        return reward * views.scale if scaled else reward
 
-    @staticmethod
-    def _cover(views: _Views, step: int, camera: int, covered: NDArray[np.bool_]) -> None:
-        lo, hi = views.bounds[step, camera], views.bounds[step, camera + 1]
-        covered[views.voxel[lo:hi]] = True
+def rays_at(
+    model: SchedulingModel,
+    cameras: NDArray[np.int64],
+    local: NDArray[np.float64],
+    lengths: NDArray[np.float64],
+    time: float | None,
+    occlusion: bool,
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+    """World origins and unit directions (M·n, 3) of the optical-frame pixel directions
+    ``local`` (M, n, 3) of ``cameras`` posed at scene time ``time`` (s; None: now), and the
+    distance (m) at which the robot's body, posed alike, blocks each ray of length ``lengths``
+    (M·n,) (inf where it does not, or everywhere without ``occlusion``)."""
+    positions, rotations = model.camera_poses() if time is None else model.camera_poses_at(time)
+    directions = np.einsum("mij,mrj->mri", rotations[cameras], local).reshape(-1, 3)
+    origins = np.repeat(positions[cameras], local.shape[1], axis=0)
+    if not occlusion:
+        return origins, directions, np.full(len(origins), np.inf)
+    if time is None:
+        return origins, directions, model.robot_first_hit(origins, directions, lengths).distance
+    hits = model.robot_first_hit_at(time, origins, directions, lengths)
+    return origins, directions, hits.distance
 
-    # ------------------------------------------------------------------ search
-    def _beam_search(
-        self,
-        views: _Views,
-        bonus: NDArray[np.float64] | None,
-        unvisited: NDArray[np.bool_] | None,
-    ) -> tuple[tuple[int, ...], ...]:
-        """Best plan (one tuple of sampled-camera positions per step) by beam search."""
-        s = self.settings
-        n_cams = len(views.scale)
-        k = min(self.k_max, n_cams)
-        # eq. 14's bonus is infinite for unused cameras: plans starting with more of them rank
-        # first, whatever their value.
-        never = np.zeros(n_cams, np.int64) if unvisited is None else unvisited.astype(np.int64)
-        none = np.zeros(n_cams, np.int64)
-        beam = [_Node((0, 0.0), 0.0, np.zeros(views.n_voxels, bool), ())]
-        for step in range(s.horizon):
-            children: dict[tuple[tuple[int, ...], ...], _Node] = {}
-            extra = bonus if step == 0 else None
-            priority = never if step == 0 else none
-            for node in beam:
-                for chosen, gain, covered in self._expand(
-                    views, step, node.covered, k, extra, priority
-                ):
-                    value = node.value + s.discount**step * gain
-                    fresh = int(priority[list(chosen)].sum()) if step == 0 else node.key[0]
-                    plan = (*node.plan, chosen)
-                    children[plan] = _Node((fresh, value), value, covered, plan)
-            ranked = sorted(children.values(), key=lambda n: (-n.key[0], -n.key[1], n.plan))
-            beam = ranked[: s.beam_width]
-        return beam[0].plan
 
-    def _expand(
-        self,
-        views: _Views,
-        step: int,
-        covered: NDArray[np.bool_],
-        k: int,
-        bonus: NDArray[np.float64] | None,
-        priority: NDArray[np.int64],
-    ) -> list[tuple[tuple[int, ...], float, NDArray[np.bool_]]]:
-        """Children of a node at ``step``: with k = 1 every camera; else each of the B best
-        first cameras, completed greedily to ``k`` cameras by marginal reward. Cameras rank by
-        ``priority``, then reward (+ ``bonus``), then index."""
-        index = np.arange(len(priority))
-        gains = self._marginal(views, step, covered)
-        if bonus is not None:
-            gains = gains + bonus
-        order = np.lexsort((index, -gains, -priority))
-        firsts = order if k == 1 else order[: self.settings.beam_width]
-        children = []
-        for first in firsts:
-            chosen, total, cov = [int(first)], float(gains[first]), covered.copy()
-            self._cover(views, step, int(first), cov)
-            while len(chosen) < k:
-                more = self._marginal(views, step, cov)
-                if bonus is not None:
-                    more = more + bonus
-                more[chosen] = -np.inf
-                rank = np.where(np.isin(index, chosen), -1, priority)
-                best = int(np.lexsort((index, -more, -rank))[0])
-                chosen.append(best)
-                total += float(more[best])
-                self._cover(views, step, best, cov)
-            children.append((tuple(sorted(chosen)), total, cov))
-        return children
+def views_from_entries(
+    ray: NDArray[np.int64],
+    ids: NDArray[np.int64],
+    weight: NDArray[np.float64],
+    layout: tuple[int, int, int],
+    scale: NDArray[np.float64],
+) -> Views:
+    """:class:`Views` of per-entry voxel ``ids`` (N,) and ``weight`` (N,) bits, entry e
+    belonging to ray ``ray[e]`` (non-decreasing) of rays laid out ``layout`` = (steps, cameras,
+    rays per camera): step-major, then camera, then pixel, so candidate c owns rays
+    c·n_rays … (c + 1)·n_rays − 1."""
+    n_steps, n_cams, n_rays = layout
+    # Entries worth exactly nothing are dropped (they neither add value nor matter for
+    # coverage); eq. 13 can be slightly negative.
+    keep = weight != 0
+    candidate = ray[keep] // n_rays
+    starts = np.searchsorted(candidate, np.arange(n_steps * n_cams + 1))
+    bounds = np.stack([starts[h * n_cams : (h + 1) * n_cams + 1] for h in range(n_steps)])
+    unique, voxel = np.unique(ids[keep], return_inverse=True)
+    return Views(voxel, weight[keep], candidate % n_cams, bounds, scale, len(unique))
+
+
+def marginal(
+    views: Views, step: int, covered: NDArray[np.bool_], scaled: bool = True
+) -> NDArray[np.float64]:
+    """(M,) reward (bits) of each camera's view at ``step`` over voxels not yet ``covered``."""
+    lo, hi = views.bounds[step, 0], views.bounds[step, -1]
+    fresh = ~covered[views.voxel[lo:hi]]
+    reward = np.bincount(
+        views.camera[lo:hi], weights=views.weight[lo:hi] * fresh, minlength=len(views.scale)
+    )
+    return reward * views.scale if scaled else reward
+
+
+def cover(views: Views, step: int, camera: int, covered: NDArray[np.bool_]) -> None:
+    lo, hi = views.bounds[step, camera], views.bounds[step, camera + 1]
+    covered[views.voxel[lo:hi]] = True
+
+
+def beam_search(
+    views: Views,
+    bonus: NDArray[np.float64] | None,
+    unvisited: NDArray[np.bool_] | None,
+    s: SearchSettings,
+) -> tuple[tuple[int, ...], ...]:
+    """Best plan (one tuple of sampled-camera positions per step) by beam search: ``bonus``
+    (M,) is added to the first step's rewards, ``unvisited`` (M,) cameras rank first there."""
+    n_cams = len(views.scale)
+    k = min(s.k, n_cams)
+    # eq. 14's bonus is infinite for unused cameras: plans starting with more of them rank
+    # first, whatever their value.
+    never = np.zeros(n_cams, np.int64) if unvisited is None else unvisited.astype(np.int64)
+    none = np.zeros(n_cams, np.int64)
+    beam = [_Node((0, 0.0), 0.0, np.zeros(views.n_voxels, bool), ())]
+    for step in range(s.horizon):
+        children: dict[tuple[tuple[int, ...], ...], _Node] = {}
+        extra = bonus if step == 0 else None
+        priority = never if step == 0 else none
+        for node in beam:
+            for chosen, gain, covered in _expand(views, step, node.covered, k, extra, priority, s):
+                value = node.value + s.discount**step * gain
+                fresh = int(priority[list(chosen)].sum()) if step == 0 else node.key[0]
+                plan = (*node.plan, chosen)
+                children[plan] = _Node((fresh, value), value, covered, plan)
+        ranked = sorted(children.values(), key=lambda n: (-n.key[0], -n.key[1], n.plan))
+        beam = ranked[: s.beam_width]
+    return beam[0].plan
+
+
+def _expand(
+    views: Views,
+    step: int,
+    covered: NDArray[np.bool_],
+    k: int,
+    bonus: NDArray[np.float64] | None,
+    priority: NDArray[np.int64],
+    s: SearchSettings,
+) -> list[tuple[tuple[int, ...], float, NDArray[np.bool_]]]:
+    """Children of a node at ``step``: with k = 1 every camera; else each of the B best
+    first cameras, completed greedily to ``k`` cameras by marginal reward. Cameras rank by
+    ``priority``, then reward (+ ``bonus``), then index."""
+    index = np.arange(len(priority))
+    gains = marginal(views, step, covered)
+    if bonus is not None:
+        gains = gains + bonus
+    order = np.lexsort((index, -gains, -priority))
+    firsts = order if k == 1 else order[: s.beam_width]
+    children = []
+    for first in firsts:
+        chosen, total, cov = [int(first)], float(gains[first]), covered.copy()
+        cover(views, step, int(first), cov)
+        while len(chosen) < k:
+            more = marginal(views, step, cov)
+            if bonus is not None:
+                more = more + bonus
+            more[chosen] = -np.inf
+            rank = np.where(np.isin(index, chosen), -1, priority)
+            best = int(np.lexsort((index, -more, -rank))[0])
+            chosen.append(best)
+            total += float(more[best])
+            cover(views, step, best, cov)
+        children.append((tuple(sorted(chosen)), total, cov))
+    return children
+
+
+def step_duration(model: SchedulingModel, k_max: int, last_planning: float) -> float:
+    """Predicted Δt (s) of each planned step: the env's fixed step, or, in compute-aware
+    time, the configured planning time (``last_planning`` where it is ``"measured"``) plus
+    ``k_max`` acquisitions."""
+    config = model.config
+    if config["time_mode"] == "fixed":
+        return float(config["step_time"])
+    planning = config["planning_time"]
+    t_plan = last_planning if planning == "measured" else float(planning)
+    return t_plan + k_max * float(config["acquisition_time"])

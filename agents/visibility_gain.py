@@ -93,8 +93,15 @@ def _visibility_ray(
     unknown_hazard: float,
     footprint: float,
     tables: LossTables,
-) -> tuple[float, float]:
-    """(expected loss in bits, return probability) of one ray; see the module docstring."""
+    out_ids: np.ndarray,
+    out_a: np.ndarray,
+    out_b: np.ndarray,
+    offset: int,
+) -> tuple[float, float, int]:
+    """(expected loss in bits, return probability, voxels visited) of one ray; see the module
+    docstring. With non-empty ``out_*`` arrays, visited voxel i's flat index goes to
+    ``out_ids[offset + i]`` and its share of the loss is ``out_a − (1 − return probability) ·
+    out_b`` (:mod:`agents.visibility_voxels`)."""
     count, _, flat, index, crossing, spacing, left, stride, direction = walk_setup(
         start, end, grid_origin, resolution, shape
     )
@@ -103,6 +110,8 @@ def _visibility_ray(
     reached = 0.0  # Σ_j p_vis(j+1)·ΔH_free(j)
     free_total = 0.0  # Σ_j ΔH_free(j)
     hit_total = 0.0  # Σ_j h_j·p_vis(j)·ΔH_hit(j)
+    write = out_ids.shape[0] > 0
+    visited = 0
     for _ in range(count):
         value = np.float64(touched_value(log_odds, blocks, block_shape, flat, index))
         distance = _centre_distance(index, start, grid_origin, resolution)
@@ -115,21 +124,28 @@ def _visibility_ray(
         else:
             hazard = 0.0
         row = min(int(distance / tables.table_step), len(tables.hit_log_odds) - 1)
+        hit_term = 0.0
         if distance <= occluded_from:
             share = _share(footprint, distance)
             free_loss = share * _update_loss(value, tables.free_log_odds, tables)
             hit_loss = share * _update_loss(value, tables.hit_log_odds[row], tables)
-            hit_total += hazard * visible * hit_loss
+            hit_term = hazard * visible * hit_loss
+            hit_total += hit_term
         else:
             free_loss = 0.0  # the robot's own surface: not the scene's information
         visible *= 1.0 - hazard
         reached += visible * free_loss
         free_total += free_loss
+        if write:
+            out_ids[offset + visited] = flat
+            out_a[offset + visited] = visible * free_loss + hit_term
+            out_b[offset + visited] = free_loss
+        visited += 1
         if visible < VISIBILITY_FLOOR:
             break
         axis, crossing, left, index = walk_advance(crossing, spacing, left, index, direction)
         flat += stride[axis]
-    return reached - visible * free_total + hit_total, 1.0 - visible
+    return reached - visible * free_total + hit_total, 1.0 - visible, visited
 
 
 @njit(cache=True)
@@ -146,26 +162,36 @@ def _stopping_ray_sum(
     threshold32: np.float32,
     footprint: float,
     tables: LossTables,
-) -> float:
-    """Sum (not [P] eq. 9's mean) of eq. 13 over the voxels up to the first one believed
-    occupied, each times its footprint share: the expected loss without visibility weighting
-    (the ablation)."""
+    out_ids: np.ndarray,
+    out_loss: np.ndarray,
+    offset: int,
+) -> tuple[float, int]:
+    """(sum, voxels visited): the sum (not [P] eq. 9's mean) of eq. 13 over the voxels up to
+    the first one believed occupied, each times its footprint share: the expected loss without
+    visibility weighting (the ablation). With non-empty ``out_*`` arrays, visited voxel i's
+    flat index and loss go to ``out_ids[offset + i]`` and ``out_loss[offset + i]``."""
     count, _, flat, index, crossing, spacing, left, stride, direction = walk_setup(
         start, end, grid_origin, resolution, shape
     )
     footprint = _walk_footprint(start, end, footprint)
     total = 0.0
+    write = out_ids.shape[0] > 0
+    visited = 0
     for _ in range(count):
         value = touched_value(log_odds, blocks, block_shape, flat, index)
         loss = voxel_loss(value, index, start, grid_origin, resolution, occluded_from, tables)
         if footprint < math.inf:
             loss *= _share(footprint, _centre_distance(index, start, grid_origin, resolution))
         total += loss
+        if write:
+            out_ids[offset + visited] = flat
+            out_loss[offset + visited] = loss
+        visited += 1
         if value >= threshold32:
             break
         axis, crossing, left, index = walk_advance(crossing, spacing, left, index, direction)
         flat += stride[axis]
-    return total
+    return total, visited
 
 
 @njit(cache=True, parallel=True)
@@ -189,11 +215,12 @@ def _ray_gains(
     gains = np.zeros(n)
     returns = np.ones(n)
     threshold32 = np.float32(occupied_threshold)
+    no_ids, no_values = np.empty(0, np.int64), np.empty(0)  # no per-voxel output
     n_chunks = min(n, 32)
     for chunk in prange(n_chunks):
         for r in range(chunk * n // n_chunks, (chunk + 1) * n // n_chunks):
             if visibility:
-                gains[r], returns[r] = _visibility_ray(
+                gains[r], returns[r], _ = _visibility_ray(
                     log_odds,
                     blocks,
                     block_shape,
@@ -206,9 +233,13 @@ def _ray_gains(
                     unknown_hazard,
                     footprint,
                     tables,
+                    no_ids,
+                    no_values,
+                    no_values,
+                    0,
                 )
             else:
-                gains[r] = _stopping_ray_sum(
+                gains[r], _ = _stopping_ray_sum(
                     log_odds,
                     blocks,
                     block_shape,
@@ -221,6 +252,9 @@ def _ray_gains(
                     threshold32,
                     footprint,
                     tables,
+                    no_ids,
+                    no_values,
+                    0,
                 )
     return gains, returns
 

@@ -50,6 +50,7 @@ AGENTS = {
     for name in (
         "calibrated",
         *CALIBRATED_ABLATIONS,
+        "calibrated_lookahead",
         "ours",
         "round_robin",
         "random",

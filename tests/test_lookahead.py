@@ -9,7 +9,13 @@ import pytest
 import envs  # noqa: F401  (registers the environments)
 from agents import SCHEDULERS, make_scheduler
 from agents.info_gain import rays_information
-from agents.lookahead import LookaheadScheduler, LookaheadSettings, _Views
+from agents.lookahead import (
+    LookaheadScheduler,
+    LookaheadSettings,
+    SearchSettings,
+    Views,
+    beam_search,
+)
 from agents.ray_voxels import ray_voxel_gains
 from agents.voxel_loss import expected_entropy_loss
 
@@ -256,13 +262,11 @@ def _synthetic(now, later, overlap_ok):
     weight = np.array([now[0] / 2, now[0] / 2, now[1], later[0] / 2, later[0] / 2, later[1]])
     camera = np.array([0, 0, 1, 0, 0, 1])
     bounds = np.array([[0, 2, 3], [3, 5, 6]])
-    return _Views(voxel, weight, camera, bounds, np.ones(2), 4)
+    return Views(voxel, weight, camera, bounds, np.ones(2), 4)
 
 
 def _plan(views, horizon, discount=1.0):
-    agent = LookaheadScheduler(horizon=horizon, discount=discount, ucb=False)
-    agent.k_max = 1
-    return agent._beam_search(views, None, None)
+    return beam_search(views, None, None, SearchSettings(horizon, discount, 4, 1))
 
 
 def test_waits_for_a_view_that_stays_and_takes_the_one_that_goes():
@@ -283,9 +287,8 @@ def test_voxels_are_credited_once():
 
 def test_unused_cameras_come_first_with_ucb():
     views = _synthetic(now=(1.0, 0.1), later=(1.0, 0.1), overlap_ok=True)
-    agent = LookaheadScheduler(horizon=2, ucb=True)
-    agent.k_max = 1
-    plan = agent._beam_search(views, np.zeros(2), np.array([False, True]))
+    search = SearchSettings(horizon=2, discount=0.9, beam_width=4, k=1)
+    plan = beam_search(views, np.zeros(2), np.array([False, True]), search)
     assert plan[0] == (1,)
 
 
