@@ -37,6 +37,7 @@ from experiments.harness import RunResult, RunSpec, run_episode
 from experiments.scheduling_common import (
     SCENE_NAMES,
     Condition,
+    SceneTarget,
     parser,
     resolve,
     run_conditions,
@@ -168,7 +169,8 @@ def main(argv: Sequence[str] | None = None) -> None:
     env_kwargs, seeds, out = resolve(args, "calibration")
     env_ids = [f"ManySensor/{s}-v0" for s in args.scenes]
     conditions = [Condition(AGENTS[name]) for name in args.agents]
-    results, rows = run_conditions(conditions, env_ids, seeds, env_kwargs, out, args.backend)
+    scenes = [SceneTarget(env_id) for env_id in env_ids]
+    results, rows = run_conditions(conditions, scenes, seeds, env_kwargs, out, args.backend)
     add_comparisons(rows, results)
     write_csv(out / "summary.csv", rows, list(rows[0]))  # with the comparisons
     write_report(

@@ -29,7 +29,7 @@ def test_metric_agents_are_the_five_volumetric_metrics() -> None:
 def test_experiments_share_the_catalogue() -> None:
     # Not copies: the calibration experiment's agents are the catalogue's objects.
     assert all(calibration.AGENTS[name] is AGENT_SPECS[name] for name in calibration.AGENTS)
-    benchmark, _, _ = scene_benchmark.parse(["--agents", "round_robin", *METRIC_AGENTS])
+    benchmark, *_ = scene_benchmark.parse(["--agents", "round_robin", *METRIC_AGENTS])
     assert benchmark.agents == ("round_robin", *METRIC_AGENTS)
 
 
@@ -46,3 +46,11 @@ def test_named_agents_run_a_few_steps_within_k_max(name: str) -> None:
     assert result.agent == name and len(result.cameras) == 3
     assert all(1 <= len(step) <= 2 for step in result.cameras)
     assert np.isfinite(result.entropy_reduction_per_step)
+
+
+def test_calibration_experiment_runs_catalogue_agents(tmp_path) -> None:  # noqa: ANN001
+    argv = ["--seeds", "1", "--episode-length", "2", "--image-scale", "0.1"]
+    argv += ["--calibration-seeds", "0", "--scenes", "SurpriseValve", "--out", str(tmp_path)]
+    calibration.main([*argv, "--agents", "round_robin", "metric_proximity_count"])
+    summary = (tmp_path / "summary.csv").read_text()
+    assert "metric_proximity_count" in summary and "SurpriseValve" in summary
