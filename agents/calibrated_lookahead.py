@@ -34,6 +34,7 @@ from numpy.typing import NDArray
 
 from agents.calibrated import CalibratedScheduler, CalibratedSettings
 from agents.lookahead import (
+    PlanSettings,
     SearchSettings,
     Views,
     beam_search,
@@ -48,39 +49,14 @@ from envs.scheduling.model import SchedulingModel
 
 
 @dataclass(frozen=True)
-class CalibratedLookaheadSettings(CalibratedSettings):
-    """:class:`~agents.calibrated.CalibratedSettings` plus the plan's.
-
-    Attributes:
-        horizon: H, steps planned including the current one (1 = the calibrated scheduler).
-        discount: γ in (0, 1], weight of step h's reward is γ^h.
-        beam_width: B, partial plans kept per step.
-        future_self_occlusion: ray-cast the robot's body at each future pose (else future views
-            are taken as unoccluded by the robot).
-    """
-
-    horizon: int = 3
-    discount: float = 0.9
-    beam_width: int = 4
-    future_self_occlusion: bool = True
+class CalibratedLookaheadSettings(CalibratedSettings, PlanSettings):
+    """:class:`~agents.calibrated.CalibratedSettings` plus the plan's
+    (:class:`~agents.lookahead.PlanSettings`; ``horizon = 1``: the calibrated scheduler);
+    ``tie_break`` must be ``information``."""
 
     def __post_init__(self) -> None:
         super().__post_init__()
-        for name in ("horizon", "beam_width"):
-            value = getattr(self, name)
-            if not (isinstance(value, int) and not isinstance(value, bool) and value >= 1):
-                raise ValueError(f"{name} must be an integer >= 1, got {value!r}")
-        if not (isinstance(self.discount, int | float) and 0 < self.discount <= 1):
-            raise ValueError(f"discount must be in (0, 1], got {self.discount!r}")
-        if not isinstance(self.future_self_occlusion, bool):
-            raise ValueError(
-                f"future_self_occlusion must be true or false, got {self.future_self_occlusion!r}"
-            )
-        if self.tie_break != "information":
-            raise ValueError(
-                "the lookahead ranks tied plans by information: tie_break must be "
-                f"'information', got {self.tie_break!r}"
-            )
+        self.validate_plan(self.tie_break)
 
 
 class CalibratedLookaheadScheduler(CalibratedScheduler):

@@ -46,42 +46,57 @@ from envs.scheduling.model import SchedulingModel
 
 
 @dataclass(frozen=True)
-class LookaheadSettings(InformationGainSettings):
-    """Settings of a :class:`LookaheadScheduler` (plus those of the paper's planner).
+class PlanSettings:
+    """What a plan over the known motion needs (mixed into the planners' settings).
 
     Attributes:
-        horizon: H, steps planned including the current one (1 = the greedy planner).
+        horizon: H, steps planned including the current one (1 = the greedy choice).
         discount: γ in (0, 1], weight of step h's reward is γ^h.
         beam_width: B, partial plans kept per step.
         future_self_occlusion: ray-cast the robot's body at each future pose (else future views
             are assumed unoccluded by the robot).
-        tie_break: ``information`` only: tied plans are ranked by their information.
     """
 
     horizon: int = 3
     discount: float = 0.9
     beam_width: int = 4
     future_self_occlusion: bool = True
+
+    def validate_plan(self, tie_break: str) -> None:
+        """Raise ValueError naming a bad plan setting (and ``tie_break`` if not
+        ``information``: tied plans are ranked by their information)."""
+        if tie_break != "information":
+            raise ValueError(
+                "the lookahead planner ranks tied plans by information: tie_break must be "
+                f"'information', got {tie_break!r}"
+            )
+        for name in ("horizon", "beam_width"):
+            value = getattr(self, name)
+            if not (isinstance(value, int) and not isinstance(value, bool) and value >= 1):
+                raise ValueError(f"{name} must be an integer >= 1, got {value!r}")
+        if not (isinstance(self.discount, int | float) and 0 < self.discount <= 1):
+            raise ValueError(f"discount must be in (0, 1], got {self.discount!r}")
+        if not isinstance(self.future_self_occlusion, bool):
+            raise ValueError(
+                f"future_self_occlusion must be true or false, got {self.future_self_occlusion!r}"
+            )
+
+
+@dataclass(frozen=True)
+class LookaheadSettings(InformationGainSettings, PlanSettings):
+    """Settings of a :class:`LookaheadScheduler`: the paper's planner's and
+    :class:`PlanSettings`; ``tie_break`` must be ``information``."""
+
     tie_break: str = "information"
 
     def __post_init__(self) -> None:
         super().__post_init__()
-        if self.tie_break != "information":
-            raise ValueError(
-                "the lookahead planner ranks tied plans by information: tie_break must be "
-                f"'information', got {self.tie_break!r}"
-            )
+        self.validate_plan(self.tie_break)
         if self.metric != "expected_entropy_loss":
             raise ValueError(
                 f"the lookahead planner credits voxels once, which needs metric "
                 f"'expected_entropy_loss', got {self.metric!r}"
             )
-        if not (isinstance(self.horizon, int) and self.horizon >= 1):
-            raise ValueError(f"horizon must be an integer >= 1, got {self.horizon!r}")
-        if not 0 < self.discount <= 1:
-            raise ValueError(f"discount must be in (0, 1], got {self.discount!r}")
-        if not (isinstance(self.beam_width, int) and self.beam_width >= 1):
-            raise ValueError(f"beam_width must be an integer >= 1, got {self.beam_width!r}")
 
 
 class Views(NamedTuple):
