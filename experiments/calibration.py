@@ -4,9 +4,11 @@
     python -m experiments.calibration --agents calibrated round_robin ours --seeds 10
     python -m experiments.calibration --quick               # 30 steps, 2 seeds, half resolution
 
-Agents: ``calibrated`` (:mod:`agents.calibrated`) and one ablation per switch (visibility,
-return model, footprint, information ties, exploration; Thompson sampling instead of the spread
-bonus), ``ours`` ([P]), round-robin, random, Kriegel et al., and every volumetric information
+Agents (named in :data:`agents.catalogue.AGENT_SPECS`): ``calibrated`` (:mod:`agents.calibrated`)
+and one ablation per switch (visibility, return model, footprint, information ties,
+exploration; Thompson sampling instead of the spread bonus), ``calibrated_lookahead``
+(:mod:`agents.calibrated_lookahead`), ``ours`` ([P]), round-robin, random, Kriegel et al., and
+every volumetric information
 metric of :mod:`agents.info_gain` as a scheduler (``information_gain`` with that metric in
 place of eq. 13, otherwise ours' settings). The table gives the entropy reduction per step with
 a 95 % confidence interval of the mean over seeds (Student t), its ratio to round-robin, SC/S
