@@ -29,7 +29,8 @@ from scipy import stats
 from experiments.harness import RunResult
 
 REFERENCE, ORACLE, OURS = "round_robin", "greedy_oracle", "ours"
-LEARNED = ("rl",)
+# Learned policies (the headline leaves them out): the RL scheduler and the learned branch's.
+LEARNED = ("rl", "learned", "learned_sampled")
 HEADROOM_AGENTS = ("round_robin", "random", "ours", "calibrated")
 LITTLE_HEADROOM = 0.95  # round-robin's share of the oracle above which no win is claimed
 TARGET = 1.15  # issue 19: the best non-oracle scheduler's entropy reduction over round-robin's
@@ -159,12 +160,15 @@ def _above(best: Mapping[str, Any], other: Mapping[str, Any] | None) -> str:
 
 def verdict_rows(rows: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
     """Per family (and ``all``): the best non-oracle, non-reference agent (by its ratio to
-    round-robin on matched runs), whether its 95 % CI is entirely above ours' and round-robin's, the
+    round-robin on matched runs, among those with a CI where any has one), whether its 95 % CI is entirely above ours' and round-robin's, the
     issue's 1.15× target, round-robin's share of the oracle and the headroom flag."""
     table = []
     for family in dict.fromkeys(r["family"] for r in rows):
         own = {r["agent"]: r for r in rows if r["family"] == family}
         eligible = [a for a in own if a not in (ORACLE, REFERENCE)]
+        # Only an agent with a CI (two runs or more) can be judged, where there is one.
+        judged = [a for a in eligible if np.isfinite(own[a]["ci95"])]
+        eligible = judged or eligible
         if not eligible:
             continue
         # Ranked on matched runs (round-robin's keys) where there are any, else by the mean.
@@ -205,7 +209,11 @@ def verdict_rows(rows: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
 
 
 def headroom_rows(rows: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
-    """Per family: the oracle's entropy reduction per step and each agent's share of it."""
+    """Per family: the oracle's entropy reduction per step and each agent's share of it (nan
+    where a family lacks the agent: every row has the same columns)."""
+    everyone = dict.fromkeys(r["agent"] for r in rows if r["agent"] != ORACLE)
+    agents = [a for a in HEADROOM_AGENTS if a in everyone]
+    agents += [a for a in everyone if a not in HEADROOM_AGENTS]
     table = []
     for family in dict.fromkeys(r["family"] for r in rows):
         own = {r["agent"]: r for r in rows if r["family"] == family}
@@ -215,9 +223,8 @@ def headroom_rows(rows: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
             "family": family,
             "oracle [bits/step]": own[ORACLE]["entropy_reduction_per_step"],
         }
-        for agent in HEADROOM_AGENTS + tuple(a for a in own if a not in (*HEADROOM_AGENTS, ORACLE)):
-            if agent in own:
-                entry[f"{agent} share"] = own[agent]["vs_oracle"]
+        for agent in agents:
+            entry[f"{agent} share"] = own[agent]["vs_oracle"] if agent in own else float("nan")
         table.append(entry)
     return table
 

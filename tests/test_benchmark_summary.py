@@ -136,3 +136,24 @@ def test_verdict_without_an_oracle_or_ours() -> None:
     assert verdict["best"] == "random"
     assert verdict["above_ours"] == "n/a" and verdict["headroom"] == "no oracle"
     assert verdict["above_rr"] == "no"  # round-robin's CI with 2 runs is ± 6.35
+
+
+def test_headroom_rows_share_columns_when_families_lack_agents() -> None:
+    by_family = {
+        "a": family("a", {"round_robin": [1.0], "greedy_oracle": [2.0], "learned": [1.5]}),
+        "b": family("b", {"round_robin": [1.0], "greedy_oracle": [4.0]}),
+    }
+    table = {r["family"]: r for r in bs.headroom_rows(bs.summary_rows(by_family))}
+    assert table["a"]["learned share"] == pytest.approx(0.75)
+    assert np.isnan(table["b"]["learned share"])
+    assert table["b"]["round_robin share"] == pytest.approx(0.25)
+    assert list(table["a"]) == list(table["b"])
+
+
+def test_verdict_judges_only_agents_with_a_ci() -> None:
+    by_family = {
+        "f": family("f", {"round_robin": [1.0, 1.2], "calibrated": [2.0, 2.2]})
+        + [run("learned", "f_test_0", 0, 9.0)]  # one run, no CI: not judged
+    }
+    (verdict,) = [v for v in bs.verdict_rows(bs.summary_rows(by_family)) if v["family"] == "f"]
+    assert verdict["best"] == "calibrated"
