@@ -160,8 +160,9 @@ def _above(best: Mapping[str, Any], other: Mapping[str, Any] | None) -> str:
 
 def verdict_rows(rows: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
     """Per family (and ``all``): the best non-oracle, non-reference agent (by its ratio to
-    round-robin on matched runs, among those with a CI where any has one), whether its 95 % CI is entirely above ours' and round-robin's, the
-    issue's 1.15× target, round-robin's share of the oracle and the headroom flag."""
+    round-robin on matched runs, among those with a CI where any has one), whether its 95 %
+    CI is entirely above ours' and round-robin's, the issue's 1.15× target, round-robin's
+    share of the oracle and the headroom flag."""
     table = []
     for family in dict.fromkeys(r["family"] for r in rows):
         own = {r["agent"]: r for r in rows if r["family"] == family}
