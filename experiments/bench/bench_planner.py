@@ -1,7 +1,8 @@
 """Benchmark: planning time of the schedulers against ours and one camera's render + insertion.
 
 In one run on LadderScan (default config, K_max = 1): the median time of our planner's ``act``
-at M = 20, F = 1 %, Kriegel's at M = 15, F = 10 %, the calibrated scheduler's (defaults), and
+at M = 20, F = 1 %, Kriegel's at M = 15, F = 10 %, the calibrated scheduler's (defaults), the
+calibrated lookahead's (H = 3; ``calibrated_lookahead_vs_calibrated_act=X``, no target) and
 one camera's render + insertion, over the states of one round-robin episode, interleaved step
 by step. Prints ``calibrated_vs_ours_act=X`` (target ≤ 2, issue 19) before its last line,
 ``planner_vs_insert_ratio=X`` (our planning time / (render + insertion)). The latter is
@@ -23,6 +24,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from agents import CalibratedScheduler, KriegelScheduler, RoundRobin, UCBEntropyScheduler
+from agents.calibrated_lookahead import CalibratedLookaheadScheduler
 from envs.scheduling import SensorSchedulingEnv
 
 
@@ -36,6 +38,7 @@ def main(argv: Sequence[str] | None = None) -> None:
         "ours": UCBEntropyScheduler(),
         "kriegel": KriegelScheduler(),
         "calibrated": CalibratedScheduler(),
+        "calibrated_lookahead": CalibratedLookaheadScheduler(),
     }
     driver = RoundRobin()
     try:
@@ -69,7 +72,10 @@ def main(argv: Sequence[str] | None = None) -> None:
     print(f"ours (M=20, F=1%):     {1e3 * median['ours']:.1f} ms per act")
     print(f"kriegel (M=15, F=10%): {1e3 * median['kriegel']:.1f} ms per act")
     print(f"calibrated (defaults): {1e3 * median['calibrated']:.1f} ms per act")
+    print(f"calibrated lookahead:  {1e3 * median['calibrated_lookahead']:.1f} ms per act")
     print(f"kriegel_vs_insert_ratio={median['kriegel'] / essential:.2f}")
+    lookahead = median["calibrated_lookahead"] / median["calibrated"]
+    print(f"calibrated_lookahead_vs_calibrated_act={lookahead:.2f}")
     print(f"calibrated_vs_ours_act={median['calibrated'] / median['ours']:.2f}")
     print(f"planner_vs_insert_ratio={median['ours'] / essential:.2f}")
 
