@@ -4,9 +4,11 @@
     python -m experiments.calibration --agents calibrated round_robin ours --seeds 10
     python -m experiments.calibration --quick               # 30 steps, 2 seeds, half resolution
 
-Agents: ``calibrated`` (:mod:`agents.calibrated`) and one ablation per switch (visibility,
-return model, footprint, information ties, exploration; Thompson sampling instead of the spread
-bonus), ``ours`` ([P]), round-robin, random, Kriegel et al., and every volumetric information
+Agents (named in :data:`agents.catalogue.AGENT_SPECS`): ``calibrated`` (:mod:`agents.calibrated`)
+and one ablation per switch (visibility, return model, footprint, information ties,
+exploration; Thompson sampling instead of the spread bonus), ``calibrated_lookahead``
+(:mod:`agents.calibrated_lookahead`), ``ours`` ([P]), round-robin, random, Kriegel et al., and
+every volumetric information
 metric of :mod:`agents.info_gain` as a scheduler (``information_gain`` with that metric in
 place of eq. 13, otherwise ours' settings). The table gives the entropy reduction per step with
 a 95 % confidence interval of the mean over seeds (Student t), its ratio to round-robin, SC/S
@@ -30,13 +32,14 @@ from scipy import stats
 
 from agents import make_scheduler
 from agents.base import Scheduler
-from agents.info_gain import METRICS, STOPPING_METRICS
+from agents.catalogue import AGENT_SPECS, CALIBRATED_ABLATIONS, METRIC_AGENTS
 from envs.result_files import markdown_table, write_csv, write_text
 from envs.scheduling.model import SchedulingModel
-from experiments.harness import AgentSpec, RunResult, RunSpec, run_episode
+from experiments.harness import RunResult, RunSpec, run_episode
 from experiments.scheduling_common import (
     SCENE_NAMES,
     Condition,
+    SceneTarget,
     parser,
     resolve,
     run_conditions,
@@ -44,26 +47,19 @@ from experiments.scheduling_common import (
     write_report,
 )
 
-CALIBRATED_ABLATIONS = {
-    "calibrated_no_visibility": {"visibility": False},
-    "calibrated_no_return_model": {"return_model": False},
-    "calibrated_no_footprint": {"footprint": False},
-    "calibrated_index_ties": {"tie_break": "index"},
-    "calibrated_no_exploration": {"exploration": "none"},
-    "calibrated_thompson": {"exploration": "thompson", "exploration_scale": 0.5},
-}
+# A selection of the shared catalogue (labels, schedulers and settings defined there).
 AGENTS = {
-    "calibrated": AgentSpec("calibrated", "calibrated"),
-    **{label: AgentSpec(label, "calibrated", s) for label, s in CALIBRATED_ABLATIONS.items()},
-    "ours": AgentSpec("ours", "ours"),
-    "round_robin": AgentSpec("round_robin", "round_robin"),
-    "random": AgentSpec("random", "random"),
-    "kriegel": AgentSpec("kriegel", "kriegel"),
-    **{
-        f"metric_{m}": AgentSpec(f"metric_{m}", "information_gain", {"metric": m})
-        for m in METRICS
-        if m not in STOPPING_METRICS
-    },
+    name: AGENT_SPECS[name]
+    for name in (
+        "calibrated",
+        *CALIBRATED_ABLATIONS,
+        "calibrated_lookahead",
+        "ours",
+        "round_robin",
+        "random",
+        "kriegel",
+        *METRIC_AGENTS,
+    )
 }
 DEFAULT_AGENTS = ("calibrated", "ours", "round_robin", "random", "kriegel")
 CALIBRATION_AGENTS = ("ours", "calibrated")
@@ -175,7 +171,8 @@ def main(argv: Sequence[str] | None = None) -> None:
     env_kwargs, seeds, out = resolve(args, "calibration")
     env_ids = [f"ManySensor/{s}-v0" for s in args.scenes]
     conditions = [Condition(AGENTS[name]) for name in args.agents]
-    results, rows = run_conditions(conditions, env_ids, seeds, env_kwargs, out, args.backend)
+    scenes = [SceneTarget(env_id) for env_id in env_ids]
+    results, rows = run_conditions(conditions, scenes, seeds, env_kwargs, out, args.backend)
     add_comparisons(rows, results)
     write_csv(out / "summary.csv", rows, list(rows[0]))  # with the comparisons
     write_report(
