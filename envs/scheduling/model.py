@@ -30,7 +30,7 @@ import trimesh
 from numpy.typing import ArrayLike, NDArray
 
 from envs.camera import DepthCameraIntrinsics, DepthFrame
-from envs.design import load_design
+from envs.design import Design, load_design
 from envs.occupancy import InsertionResult, OccupancyMap
 from envs.raycast import RayHits, RayScene
 from envs.rig import CameraRig, default_design_path
@@ -43,11 +43,16 @@ OBJECT_SURFACE_SAMPLES = 4000
 
 
 class SchedulingModel:
-    """Scene + robot + cameras + map of one environment instance (see module docstring)."""
+    """Scene + robot + cameras + map of one environment instance (see module docstring).
 
-    def __init__(self, config: dict[str, Any]) -> None:
+    ``design`` replaces the one ``config["design"]`` names (e.g. a randomised copy of it,
+    :mod:`envs.scheduling.randomisation`); ``image_scale`` applies to it as well.
+    """
+
+    def __init__(self, config: dict[str, Any], design: Design | None = None) -> None:
         self.config = config
-        design = load_design(config["design"] or default_design_path())
+        if design is None:
+            design = load_design(config["design"] or default_design_path())
         if config["image_scale"] < 1.0:
             k = design.intrinsics
             scaled = dataclasses.replace(
