@@ -28,6 +28,8 @@ _SCHEDULER_CLASSES = {
     "lookahead": "agents.lookahead:LookaheadScheduler",
     "calibrated": "agents.calibrated:CalibratedScheduler",
     "greedy_oracle": "agents.oracle:GreedyOracle",
+    "learned": "agents.rl.learned:LearnedScheduler",
+    "learned_sampled": "agents.rl.learned:LearnedSampledScheduler",
 }
 # Public names re-exported from the submodules, resolved lazily.
 _EXPORTS = {

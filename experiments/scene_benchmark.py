@@ -43,7 +43,7 @@ from experiments.scheduling_plots import plot_curves
 
 DEFAULT_AGENTS = ("round_robin", "random", "ours", "calibrated", "kriegel", "greedy_oracle")
 REFERENCE, ORACLE = "round_robin", "greedy_oracle"
-LEARNED = ("rl",)
+LEARNED = ("rl", "learned", "learned_sampled")
 HEADROOM_AGENTS = ("round_robin", "random", "ours", "calibrated")
 CARRIER_ENV = envs.SCENE_FILE_ENV_ID  # the environment of any scene file
 QUICK = {"scenes": 2, "seeds": 1, "episode_length": 40, "resolution": 0.1, "image_scale": 0.25}

@@ -1,4 +1,9 @@
-"""PPO and A2C on the native ``CameraSelection`` action (capped Bernoulli policy)."""
+"""PPO and A2C on the native ``CameraSelection`` action (capped Bernoulli policy).
+
+``ppo_hybrid``: PPO with the per-camera :class:`~agents.rl.actor_critic.scoring.
+CameraScoringPolicy` on observations with the calibrated predictor's features
+(:class:`~agents.rl.camera_features.CalibratedFeatures`), for training on many scenes.
+"""
 
 from __future__ import annotations
 
@@ -11,6 +16,8 @@ from stable_baselines3 import A2C, PPO
 
 from agents.rl.actor_critic.distributions import CappedBernoulliDistribution
 from agents.rl.actor_critic.policies import CameraSelectionPolicy
+from agents.rl.actor_critic.scoring import CameraScoringPolicy
+from agents.rl.camera_features import CalibratedFeatures
 from agents.rl.common.algorithm import ActionInterface, AlgorithmSpec
 
 
@@ -29,9 +36,28 @@ class NativeActions(ActionInterface):
         return mask
 
 
+class FeatureActions(NativeActions):
+    """Native actions on an env whose observation carries the calibrated features."""
+
+    name = "native_features"
+
+    def wrap(self, env: gym.Env) -> gym.Env:
+        return CalibratedFeatures(env)
+
+
 ALGORITHMS = {
     name: AlgorithmSpec(name, cls, CameraSelectionPolicy, NativeActions())
     for name, cls in (("ppo", PPO), ("a2c", A2C))
 }
+ALGORITHMS["ppo_hybrid"] = AlgorithmSpec(
+    "ppo_hybrid", PPO, CameraScoringPolicy, FeatureActions(), scheduler="learned"
+)
 
-__all__ = ["ALGORITHMS", "CameraSelectionPolicy", "CappedBernoulliDistribution", "NativeActions"]
+__all__ = [
+    "ALGORITHMS",
+    "CameraScoringPolicy",
+    "CameraSelectionPolicy",
+    "CappedBernoulliDistribution",
+    "FeatureActions",
+    "NativeActions",
+]

@@ -43,13 +43,16 @@ class ActionInterface(ABC):
 
 @dataclass(frozen=True)
 class AlgorithmSpec:
-    """An algorithm by name: SB3 class, policy, action interface, default policy kwargs."""
+    """An algorithm by name: SB3 class, policy, action interface, default policy kwargs, and
+    the registry name of the scheduler that acts with a loaded policy (its constructor takes
+    ``policy=``; ``"learned"`` computes the calibrated features the policy was trained on)."""
 
     name: str
     algorithm: type[BaseAlgorithm]
     policy: str | type[BasePolicy]
     actions: ActionInterface
     policy_defaults: dict[str, Any] = field(default_factory=dict)
+    scheduler: str = "rl"
 
     @property
     def off_policy(self) -> bool:

@@ -20,6 +20,10 @@ from typing import Any
 import yaml
 
 from envs.scheduling.config import resolve_config
+from envs.scheduling.procedural import SCENE_ARGUMENTS, check_families
+from envs.scheduling.randomisation import DomainRandomisation
+
+PROCEDURAL_ENTRY_POINT = "envs.scheduling.procedural:ProceduralSchedulingEnv"
 
 HYPERPARAMS_DIR = Path(__file__).resolve().parent.parent / "hyperparams"
 VEC_ENVS = ("subproc", "dummy")
@@ -46,6 +50,8 @@ POLICY_KEYS = (
 )
 ACTIVATIONS = ("tanh", "relu", "elu", "leaky_relu")
 EXTRACTOR_KEYS = ("camera_dim", "global_dim", "grid_encoder", "grid_channels", "grid_dim")
+#: ppo_hybrid's CameraScoringExtractor has no grid encoder.
+SCORING_EXTRACTOR_KEYS = ("camera_dim", "global_dim")
 #: Algorithm arguments that must be integers >= 1 (0 or less divides by zero or loops forever
 #: in the rollout/period arithmetic, or fails deep inside Stable-Baselines3).
 POSITIVE_ALGO_ARGS = ("n_steps", "batch_size", "n_epochs", "buffer_size", "target_update_interval")
@@ -192,8 +198,12 @@ def _check_env(config: TrainingConfig, where: str) -> None:
     known = sorted(k for k in gym.registry if k.startswith("ManySensor/"))
     if config.env_id not in known:
         raise ValueError(f"{where}: key 'env_id' must be one of {known}, got {config.env_id!r}")
+    kwargs = dict(config.env_kwargs)
     try:
-        resolved = resolve_config(config.env_kwargs)
+        if gym.spec(config.env_id).entry_point == PROCEDURAL_ENTRY_POINT:
+            _check_scene_arguments(kwargs)
+            kwargs = env_config(kwargs)
+        resolved = resolve_config(kwargs)
     except ValueError as exc:
         raise ValueError(f"{where}: env_kwargs: {exc}") from exc
     required = ALGORITHMS[config.algo].actions.required_k_max
@@ -202,6 +212,22 @@ def _check_env(config: TrainingConfig, where: str) -> None:
             f"{where}: {config.algo} needs env_kwargs 'k_max' = {required}, "
             f"got {resolved['k_max']!r}"
         )
+
+
+def env_config(env_kwargs: Mapping[str, Any]) -> dict[str, Any]:
+    """The environment config overrides of ``env_kwargs``: without the procedural
+    environment's scene arguments (:data:`envs.scheduling.procedural.SCENE_ARGUMENTS`)."""
+    return {k: v for k, v in env_kwargs.items() if k not in SCENE_ARGUMENTS}
+
+
+def _check_scene_arguments(kwargs: Mapping[str, Any]) -> None:
+    """The procedural environment's own arguments, validated as its constructor would."""
+    from envs.scenes.procedural.generator import scene_seed
+
+    check_families(kwargs.get("family", "corridor"), kwargs.get("difficulty", 0.5))
+    split = kwargs.get("split", "train")
+    scene_seed(split, kwargs["scene_seed"] if kwargs.get("scene_seed") is not None else 0)
+    DomainRandomisation.from_mapping(kwargs.get("randomisation"))
 
 
 def _check_extractor(extractor: Mapping[str, Any], where: str) -> None:
@@ -262,7 +288,8 @@ def validate(config: TrainingConfig, where: str) -> None:
     extractor = config.policy_kwargs.get("features_extractor_kwargs", {})
     if not isinstance(extractor, Mapping):
         raise ValueError(f"{where}: policy_kwargs 'features_extractor_kwargs' must be a mapping")
-    _reject_unknown(extractor, EXTRACTOR_KEYS, f"{where}: features_extractor_kwargs")
+    keys = SCORING_EXTRACTOR_KEYS if config.algo == "ppo_hybrid" else EXTRACTOR_KEYS
+    _reject_unknown(extractor, keys, f"{where}: features_extractor_kwargs")
     _check_extractor(extractor, where)
     from agents import SCHEDULERS
 

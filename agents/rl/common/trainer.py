@@ -27,7 +27,7 @@ from stable_baselines3.common.vec_env import VecEnv, VecNormalize
 from agents.rl.algorithms import ALGORITHMS
 from agents.rl.common.callbacks import TrainingCallback, mean_metrics
 from agents.rl.common.checkpoints import list_checkpoints, read_state, restore_rng
-from agents.rl.common.config import TrainingConfig, algorithm_arguments
+from agents.rl.common.config import TrainingConfig, algorithm_arguments, env_config
 from agents.rl.common.envs import make_vec_env, normalise
 from agents.rl.common.logs import make_logger, truncate_table
 from agents.rl.common.plots import plot_training
@@ -81,7 +81,7 @@ def periods(config: TrainingConfig) -> dict[str, int]:
         rollout = int(train_freq) * config.n_envs
     else:
         rollout = int(_algo_value(config, "n_steps")) * config.n_envs
-    episode = resolve_config(config.env_kwargs)["episode_length"] * config.n_envs
+    episode = resolve_config(env_config(config.env_kwargs))["episode_length"] * config.n_envs
     block = math.lcm(rollout, episode)
     return {
         "rollout": rollout,
@@ -133,21 +133,20 @@ def _atomic_model_save(model: BaseAlgorithm, venv: VecEnv, folder: Path) -> None
 
 
 def _evaluator(config: TrainingConfig) -> Any:
+    from agents import SCHEDULERS
     from agents.episodes import AgentSpec, RunSpec, run_episode
-    from agents.rl.scheduler import RLPolicyScheduler
 
     seeds = range(config.eval_seed, config.eval_seed + config.n_eval_episodes)
     spec = ALGORITHMS[config.algo]
+    scheduler = SCHEDULERS[spec.scheduler]
 
     def evaluate(model: BaseAlgorithm) -> dict[str, float]:
         policy = ActingPolicy(model, spec, model.get_vec_normalize_env(), deterministic=True)
         runs = [
-            RunSpec(AgentSpec(config.algo, "rl"), config.env_id, s, config.env_kwargs)
+            RunSpec(AgentSpec(config.algo, spec.scheduler), config.env_id, s, config.env_kwargs)
             for s in seeds
         ]
-        return mean_metrics(
-            [run_episode(r, lambda: RLPolicyScheduler(policy=policy)) for r in runs]
-        )
+        return mean_metrics([run_episode(r, lambda: scheduler(policy=policy)) for r in runs])
 
     return evaluate
 
