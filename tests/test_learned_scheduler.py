@@ -69,7 +69,8 @@ def test_randomisation_validates_and_stays_within_its_ranges() -> None:
     turns = []
     for before, after in zip(design.sensors, first.sensors, strict=True):
         assert after.position == before.position  # optical centres never move
-        relative = quaternion_to_matrix(after.quaternion) @ quaternion_to_matrix(before.quaternion).T
+        turned = quaternion_to_matrix(after.quaternion)
+        relative = turned @ quaternion_to_matrix(before.quaternion).T
         turns.append(math.degrees(math.acos(np.clip((np.trace(relative) - 1) / 2, -1, 1))))
     assert max(turns) <= 3.0 + 1e-6 and min(turns) > 0
 

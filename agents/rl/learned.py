@@ -1,4 +1,4 @@
-"""``learned`` / ``learned_sampled``: the shipped hybrid PPO scheduler, trained on procedural scenes.
+"""``learned`` / ``learned_sampled``: the shipped hybrid PPO scheduler (procedural training).
 
 The model (``agents/rl/models/ppo_hybrid_procedural``, trained by ``experiments.train_rl --algo
 ppo_hybrid --env ManySensor/Procedural-v0``; config and figures in ``agents/rl/RESULTS.md``)
@@ -64,7 +64,8 @@ class LearnedScheduler(RLPolicyScheduler):
             raise ValueError(
                 f"observation 'camera_poses' must have shape ({self.n_cameras}, 9), got {shape}"
             )
-        mask = self.policy.act(self.features.observe(observation, model), self.n_cameras, self.k_max)
+        augmented = self.features.observe(observation, model)
+        mask = self.policy.act(augmented, self.n_cameras, self.k_max)
         self.features.commit(model, mask)
         return mask
 

@@ -19,8 +19,9 @@ Training on several families with domain randomisation (:mod:`envs.scheduling.ra
 With several families or an active randomisation, ``reset(seed=s)`` first seeds the
 environment's generator with ``s``, then draws from it, in this order, the family (uniformly
 among ``family``), the scene index (only when no seed and no ``scene_seed`` pins it; a seed
-picks scene ``s mod 2³¹``, since training seeds span [0, 2³²)) and the randomised design, and rebuilds the model on them; the frame noise continues from the same
-generator. A single family without randomisation behaves exactly as before (no extra draws).
+picks scene ``s mod 2³¹``, since training seeds span [0, 2³²)) and the randomised design, and
+rebuilds the model on them; the frame noise continues from the same generator. A single family
+without randomisation behaves exactly as before (no extra draws).
 """
 
 from __future__ import annotations

@@ -58,7 +58,8 @@ class DomainRandomisation:
             and 0 <= scale[0] <= scale[1]
         ):
             raise ValueError(
-                f"randomisation.noise_scale must be [low, high] with 0 <= low <= high, got {scale!r}"
+                "randomisation.noise_scale must be [low, high] with 0 <= low <= high, "
+                f"got {scale!r}"
             )
         jitter = self.rotation_jitter_deg
         if not (_finite(jitter) and 0 <= jitter <= 30):
@@ -73,7 +74,9 @@ class DomainRandomisation:
         if settings is None:
             return cls()
         if not isinstance(settings, Mapping):
-            raise ValueError(f"randomisation must be a mapping with keys {list(KEYS)}, got {settings!r}")
+            raise ValueError(
+                f"randomisation must be a mapping with keys {list(KEYS)}, got {settings!r}"
+            )
         unknown = sorted(set(settings) - set(KEYS))
         if unknown:
             raise ValueError(f"randomisation.{unknown[0]}: unknown key; allowed: {list(KEYS)}")

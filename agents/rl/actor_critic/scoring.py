@@ -54,7 +54,10 @@ class CameraScoringExtractor(BaseFeaturesExtractor):
         self.n_cameras, self.camera_dim, self.global_dim = n_cameras, camera_dim, global_dim
         per_camera = sum(spaces[k].shape[1] for k in CAMERA_INPUTS)
         self.camera_net = nn.Sequential(
-            nn.Linear(per_camera, camera_dim), nn.Tanh(), nn.Linear(camera_dim, camera_dim), nn.Tanh()
+            nn.Linear(per_camera, camera_dim),
+            nn.Tanh(),
+            nn.Linear(camera_dim, camera_dim),
+            nn.Tanh(),
         )
         self.global_net = nn.Sequential(nn.Linear(1 + 2 * camera_dim, global_dim), nn.Tanh())
 

@@ -20,7 +20,8 @@ from stable_baselines3.common.base_class import BaseAlgorithm
 from stable_baselines3.common.vec_env import VecNormalize
 
 from agents.rl.common.algorithm import AlgorithmSpec
-from agents.rl.common.config import TrainingConfig, env_config
+from agents.rl.common.config import TrainingConfig
+from agents.rl.common.config import env_config as config_overrides
 from envs.scheduling.config import resolve_config
 
 MODEL_FILE = "model.zip"
@@ -120,7 +121,7 @@ class ActingPolicy:
         T may differ (observations are normalised by it); the scene is set by the env id."""
         if self.env_kwargs is None:
             return {}
-        trained = resolve_config(env_config(self.env_kwargs))
+        trained = resolve_config(config_overrides(self.env_kwargs))
         return {
             key: (trained[key], env_config.get(key))
             for key in trained
