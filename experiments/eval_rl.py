@@ -5,9 +5,11 @@
     python -m experiments.eval_rl --models ppo_LadderScan      # a model shipped in agents/rl/models
     python -m experiments.eval_rl --models DIR --quick          # 40 steps, 2 seeds
 
-Each model runs as the ``rl`` scheduler (:class:`agents.rl.RLPolicyScheduler`) on the scene and
-environment settings it was trained with, with the same seeds (0, 1, …) and metrics as the
-``--agents`` it is compared with. The output folder (default
+Each model runs as its algorithm's scheduler (``rl``, :class:`agents.rl.RLPolicyScheduler`; for
+``ppo_hybrid`` ``learned``, which computes the calibrated features) on the scene and
+environment settings it was trained with (``--scenes``: on those scenes, with the trained
+settings less a procedural environment's scene arguments), with the same seeds (0, 1, …) and
+metrics as the ``--agents`` it is compared with. The output folder (default
 ``results/compare_schedulers_rl[_quick]``) has the layout of ``experiments.compare_schedulers``:
 ``runs/*.json`` (resumable), ``summary.csv``, ``curves.csv``, ``curves_step.png``,
 ``curves_time.png``, ``summary.md``, plus ``eval_rl.json`` (models, labels, settings) and
@@ -22,6 +24,8 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+from agents.rl.algorithms import ALGORITHMS
+from agents.rl.common.config import env_config
 from agents.rl.common.plots import plot_training
 from agents.rl.common.policy import read_run_config, resolve_model_folder
 from envs.result_files import results_dir, write_text
@@ -50,7 +54,10 @@ def model_agents(
     names = list(labels) if labels is not None else [c.algo for c in configs]
     if len(set(names)) < len(names):
         names = [f.name for f in folders]
-    agents = [AgentSpec(n, "rl", {"model": str(f)}) for n, f in zip(names, folders, strict=True)]
+    agents = [
+        AgentSpec(n, ALGORITHMS[c.algo].scheduler, {"model": str(f)})
+        for n, f, c in zip(names, folders, configs, strict=True)
+    ]
     return agents, configs[0].env_id, dict(configs[0].env_kwargs)
 
 
@@ -85,10 +92,11 @@ def main(argv: Sequence[str] | None = None) -> list[dict[str, Any]]:
         scenes = [SceneTarget(env_id)]
     else:
         scenes = scene_targets(args.scenes, parser)
+        env_kwargs = env_config(env_kwargs)  # no family / split of the training scenes
         env_kwargs.pop("scene", None)  # each target names its own
     if args.sampled:
         rl_agents += [
-            AgentSpec(f"{a.label}_sampled", "rl", {**a.settings, "deterministic": False})
+            AgentSpec(f"{a.label}_sampled", a.scheduler, {**a.settings, "deterministic": False})
             for a in rl_agents
         ]
     seeds = args.seeds
