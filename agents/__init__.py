@@ -29,6 +29,8 @@ _SCHEDULER_CLASSES = {
     "calibrated": "agents.calibrated:CalibratedScheduler",
     "calibrated_lookahead": "agents.calibrated_lookahead:CalibratedLookaheadScheduler",
     "greedy_oracle": "agents.oracle:GreedyOracle",
+    "learned": "agents.rl.learned:LearnedScheduler",
+    "learned_sampled": "agents.rl.learned:LearnedSampledScheduler",
 }
 # Public names re-exported from the submodules, resolved lazily.
 _EXPORTS = {
