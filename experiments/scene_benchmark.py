@@ -47,8 +47,10 @@ from envs.result_files import markdown_table, results_dir, write_csv, write_text
 from envs.scenes.procedural import FAMILIES, scene_file
 from experiments.backends import BACKENDS
 from experiments.benchmark_summary import (
+    LEARNED,
     LITTLE_HEADROOM,
     NO_WIN,
+    ORACLE,
     REFERENCE,
     best_vs_round_robin,
     headroom_rows,
@@ -257,6 +259,13 @@ def parse(argv: Sequence[str] | None = None) -> tuple[Benchmark | None, Path, st
         return None, args.out, args.backend, list(args.runs_from)
     if REFERENCE not in args.agents:
         p.error(f"--agents must include {REFERENCE} (the tables' reference)")
+    if not set(args.agents) - {REFERENCE, ORACLE, *LEARNED}:
+        # Checked before any episode runs: the headline ranks only these agents.
+        p.error(
+            f"--agents needs one scheduler besides {REFERENCE} that is neither the oracle nor "
+            f"learned ({ORACLE}, {', '.join(LEARNED)}) for best_vs_round_robin; run learned "
+            "agents into their own folder with one such scheduler, or summarise with --runs-from"
+        )
     settings = {
         "scenes": args.scenes,
         "seeds": args.seeds,

@@ -99,3 +99,12 @@ def test_quick_benchmark_prints_its_headline_last(tmp_path: Path, capsys) -> Non
     ratio = scene_benchmark.main(["--quick", "--out", str(tmp_path)])
     assert capsys.readouterr().out.strip().splitlines()[-1] == f"best_vs_round_robin={ratio:.4f}"
     assert ratio > 0
+
+
+def test_an_unrankable_agent_list_is_refused_before_any_run(capsys) -> None:  # noqa: ANN001
+    for agents in (["round_robin"], ["round_robin", "greedy_oracle", "learned", "learned_sampled"]):
+        with pytest.raises(SystemExit):
+            scene_benchmark.parse(["--agents", *agents])
+        assert "best_vs_round_robin" in capsys.readouterr().err
+    benchmark, *_ = scene_benchmark.parse(["--agents", "round_robin", "learned", "calibrated"])
+    assert benchmark.agents == ("round_robin", "learned", "calibrated")
