@@ -9,8 +9,9 @@ from agents.som.config import PostOptConfig, SOMConfig
 from agents.som.geometry import GeometryBackend, Regions, make_backend
 from agents.som.io import load_plan, load_problem, save_plan, save_problem
 from agents.som.plan import Plan, path_cost
-from agents.som.planner import EpochInfo, SOMPlanner, SOMResult
+from agents.som.planner import SOMPlanner
 from agents.som.problem import OBSERVE_TOL, Credit, Node, PathMode, Problem, Robot
+from agents.som.results import EpochInfo, SOMResult
 
 __all__ = [
     "OBSERVE_TOL",

@@ -23,8 +23,6 @@ from __future__ import annotations
 import dataclasses
 import math
 import time
-from collections.abc import Callable
-from dataclasses import dataclass
 from fractions import Fraction
 from functools import reduce
 
@@ -38,42 +36,7 @@ from agents.som.postopt import post_optimise
 from agents.som.present_kernel import best_adaptation
 from agents.som.problem import Credit, PathMode, Problem, Robot
 from agents.som.restarts import best_of
-
-
-@dataclass(frozen=True)
-class EpochInfo:
-    """What the per-epoch callback receives (rewards in problem units, time in seconds)."""
-
-    epoch: int
-    sigma: float
-    reward: float
-    best_reward: float
-    elapsed: float
-
-
-@dataclass(frozen=True)
-class SOMResult:
-    """Best feasible plan and the run's history (one entry per epoch, index 0 = epoch 1).
-
-    ``best_epoch``: last epoch that improved the best reward (0: the initial network);
-    ``converged_epoch``: first epoch at which the convergence test held (``None``: never);
-    ``som_reward``: the SOM's reward before post-optimisation; ``seed``: the seed of the run that
-    gave the plan (of the best restart); ``wall_time`` covers all restarts.
-    """
-
-    plan: Plan
-    best_history: tuple[float, ...]
-    reward_history: tuple[float, ...]
-    epochs: int
-    best_epoch: int
-    converged_epoch: int | None
-    stop_reason: str
-    wall_time: float
-    som_reward: float
-    seed: int
-
-
-Callback = Callable[[EpochInfo], bool | None]
+from agents.som.results import Callback, EpochInfo, SOMResult
 
 
 def duplication_counts(rewards: np.ndarray, divisor: float | None) -> np.ndarray:

@@ -14,7 +14,8 @@ import argparse
 import statistics
 
 from agents.som.generator import EnvConfig, random_environment
-from agents.som.planner import SOMConfig, SOMPlanner, SOMResult
+from agents.som.planner import SOMConfig, SOMPlanner
+from agents.som.results import SOMResult
 
 
 def run(geometry: str, seed: int) -> SOMResult:
