@@ -34,9 +34,10 @@ import numpy as np
 from numpy.typing import NDArray
 
 from agents.base import Scheduler
+from agents.ray_fingerprints import ray_fingerprints
 from agents.return_model import ReturnModel, ReturnModelSettings, observe_returns
 from agents.sampling import a_expj_sample, sample_camera_rays
-from agents.visibility_gain import ray_fingerprints, ray_gains
+from agents.visibility_gain import ray_gains
 from envs.scheduling.model import SchedulingModel
 
 TIE_BREAKS = ("index", "information")

@@ -110,6 +110,6 @@ class ReturnModel:
 def observe_returns(
     before: NDArray[np.float64], after: NDArray[np.float64], surface_after: NDArray[np.bool_]
 ) -> NDArray[np.bool_]:
-    """Which probe rays returned: fingerprints (:func:`agents.visibility_gain.ray_fingerprints`)
+    """Which probe rays returned: fingerprints (:func:`agents.ray_fingerprints.ray_fingerprints`)
     changed across the frame's insertion, or a surface lies on the ray afterwards."""
     return (np.abs(after - before) > CHANGE_TOLERANCE) | surface_after

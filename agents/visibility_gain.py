@@ -19,12 +19,6 @@ sensor model. The expected entropy loss of the ray (bits) is therefore
 with ``ΔH = H(L) − H(clamp(L + update))`` ([P] eq. 13's entropy difference, but of each
 outcome instead of the expected log-odds). A ray through known-free space to the range limit
 has ``p_vis(end) = 1``: it returns nothing and gains nothing.
-
-:func:`ray_fingerprints` supports the return model (:mod:`agents.return_model`): the sum of
-the log-odds of a ray's voxels beyond a near distance, and whether the ray meets a voxel
-believed occupied within range. Comparing a ray's fingerprint before and after its camera's
-frame was inserted says whether the frame changed the map along that ray, i.e. whether that
-part of the image returned points.
 """
 
 from __future__ import annotations
@@ -50,7 +44,7 @@ def _update_loss(log_odds: float, increment: float, tables: LossTables) -> float
 
 
 @njit(cache=True, inline="always")
-def _centre_distance(
+def centre_distance(
     index: tuple[int, int, int], start: np.ndarray, grid_origin: np.ndarray, resolution: float
 ) -> float:
     """Distance (m) from ``start`` (3,) to the centre of voxel ``index`` (i, j, k)."""
@@ -114,7 +108,7 @@ def _visibility_ray(
     visited = 0
     for _ in range(count):
         value = np.float64(touched_value(log_odds, blocks, block_shape, flat, index))
-        distance = _centre_distance(index, start, grid_origin, resolution)
+        distance = centre_distance(index, start, grid_origin, resolution)
         if distance > occluded_from:
             hazard = 1.0
         elif value == 0.0:
@@ -181,7 +175,7 @@ def _stopping_ray_sum(
         value = touched_value(log_odds, blocks, block_shape, flat, index)
         loss = voxel_loss(value, index, start, grid_origin, resolution, occluded_from, tables)
         if footprint < math.inf:
-            loss *= _share(footprint, _centre_distance(index, start, grid_origin, resolution))
+            loss *= _share(footprint, centre_distance(index, start, grid_origin, resolution))
         total += loss
         if write:
             out_ids[offset + visited] = flat
@@ -192,6 +186,71 @@ def _stopping_ray_sum(
         axis, crossing, left, index = walk_advance(crossing, spacing, left, index, direction)
         flat += stride[axis]
     return total, visited
+
+
+@njit(cache=True)
+def walk_ray(
+    r: int,
+    log_odds: np.ndarray,
+    blocks: np.ndarray,
+    block_shape: np.ndarray,
+    starts: np.ndarray,
+    ends: np.ndarray,
+    occluded_from: np.ndarray,
+    grid_origin: np.ndarray,
+    resolution: float,
+    shape: np.ndarray,
+    visibility: bool,
+    unknown_hazard: float,
+    footprint: float,
+    threshold32: np.float32,
+    tables: LossTables,
+    out_ids: np.ndarray,
+    out_a: np.ndarray,
+    out_b: np.ndarray,
+    offset: int,
+) -> tuple[float, float, int]:
+    """(expected loss in bits, return probability, voxels visited) of ray ``r``, with or
+    without ``visibility`` (without: return probability 1); non-empty ``out_*`` arrays get the
+    per-voxel entries of :func:`_visibility_ray` or :func:`_stopping_ray_sum` from ``offset``
+    (``out_b`` stays 0 without visibility)."""
+    if visibility:
+        return _visibility_ray(
+            log_odds,
+            blocks,
+            block_shape,
+            starts[r],
+            ends[r],
+            occluded_from[r],
+            grid_origin,
+            resolution,
+            shape,
+            unknown_hazard,
+            footprint,
+            tables,
+            out_ids,
+            out_a,
+            out_b,
+            offset,
+        )
+    total, visited = _stopping_ray_sum(
+        log_odds,
+        blocks,
+        block_shape,
+        starts[r],
+        ends[r],
+        occluded_from[r],
+        grid_origin,
+        resolution,
+        shape,
+        threshold32,
+        footprint,
+        tables,
+        out_ids,
+        out_a,
+        offset,
+    )
+    return total, 1.0, visited
 
 
 @njit(cache=True, parallel=True)
@@ -217,54 +276,53 @@ def _ray_gains(
     threshold32 = np.float32(occupied_threshold)
     no_ids, no_values = np.empty(0, np.int64), np.empty(0)  # no per-voxel output
     n_chunks = min(n, 32)
+    args = (log_odds, blocks, block_shape, starts, ends, occluded_from, grid_origin, resolution)
     for chunk in prange(n_chunks):
         for r in range(chunk * n // n_chunks, (chunk + 1) * n // n_chunks):
-            if visibility:
-                gains[r], returns[r], _ = _visibility_ray(
-                    log_odds,
-                    blocks,
-                    block_shape,
-                    starts[r],
-                    ends[r],
-                    occluded_from[r],
-                    grid_origin,
-                    resolution,
-                    shape,
-                    unknown_hazard,
-                    footprint,
-                    tables,
-                    no_ids,
-                    no_values,
-                    no_values,
-                    0,
-                )
-            else:
-                gains[r], _ = _stopping_ray_sum(
-                    log_odds,
-                    blocks,
-                    block_shape,
-                    starts[r],
-                    ends[r],
-                    occluded_from[r],
-                    grid_origin,
-                    resolution,
-                    shape,
-                    threshold32,
-                    footprint,
-                    tables,
-                    no_ids,
-                    no_values,
-                    0,
-                )
+            gains[r], returns[r], _ = walk_ray(
+                r, *args, shape, visibility, unknown_hazard, footprint, threshold32, tables,
+                no_ids, no_values, no_values, 0,
+            )  # fmt: skip
     return gains, returns
 
 
-def _grid_arguments(grid: OccupancyMap) -> tuple:
+def grid_arguments(grid: OccupancyMap) -> tuple:
+    """The map's flat log-odds, flat touched-block flags and the block grid's shape (3,)."""
     blocks = grid.touched_blocks
     return (
         grid.log_odds.reshape(-1),
         blocks.reshape(-1),
         np.asarray(blocks.shape, dtype=np.int64),
+    )
+
+
+def kernel_arguments(
+    grid: OccupancyMap,
+    starts: NDArray[np.float64],
+    ends: NDArray[np.float64],
+    occluded_from: NDArray[np.float64] | None,
+    visibility: bool,
+    unknown_hazard: float,
+    pixel_solid_angle: float | None,
+) -> tuple:
+    """The positional arguments of the ray kernels (:func:`_ray_gains` and
+    :func:`agents.visibility_voxels.ray_visibility_voxels`'s) for :func:`ray_gains`' inputs."""
+    occluded = (
+        np.full(len(starts), np.inf) if occluded_from is None else np.asarray(occluded_from, float)
+    )
+    return (
+        *grid_arguments(grid),
+        np.ascontiguousarray(starts, dtype=np.float64),
+        np.ascontiguousarray(ends, dtype=np.float64),
+        occluded,
+        grid.grid_origin,
+        grid.resolution,
+        np.asarray(grid.shape, dtype=np.int64),
+        visibility,
+        float(unknown_hazard),
+        math.inf if pixel_solid_angle is None else pixel_solid_angle / grid.resolution**2,
+        grid.sensor_model.occupied_threshold_log_odds,
+        loss_tables(grid.sensor_model),
     )
 
 
@@ -290,101 +348,8 @@ def ray_gains(
     (inf or None: never). With ``visibility`` the loss is the module docstring's; without, it
     is the sum of [P] eq. 13 up to the first voxel believed occupied (return probability 1).
     """
-    n = len(starts)
-    occluded = np.full(n, np.inf) if occluded_from is None else np.asarray(occluded_from, float)
     return _ray_gains(
-        *_grid_arguments(grid),
-        np.ascontiguousarray(starts, dtype=np.float64),
-        np.ascontiguousarray(ends, dtype=np.float64),
-        occluded,
-        grid.grid_origin,
-        grid.resolution,
-        np.asarray(grid.shape, dtype=np.int64),
-        visibility,
-        float(unknown_hazard),
-        math.inf if pixel_solid_angle is None else pixel_solid_angle / grid.resolution**2,
-        grid.sensor_model.occupied_threshold_log_odds,
-        loss_tables(grid.sensor_model),
-    )
-
-
-@njit(cache=True)
-def _fingerprint_ray(
-    log_odds: np.ndarray,
-    blocks: np.ndarray,
-    block_shape: np.ndarray,
-    start: np.ndarray,
-    end: np.ndarray,
-    near: float,
-    grid_origin: np.ndarray,
-    resolution: float,
-    shape: np.ndarray,
-    threshold32: np.float32,
-) -> tuple[float, bool]:
-    """One ray of :func:`ray_fingerprints` (a function of its own: numba's parallel-loop
-    analysis cannot see through the inlined walk state)."""
-    count, _, flat, index, crossing, spacing, left, stride, direction = walk_setup(
-        start, end, grid_origin, resolution, shape
-    )
-    total = 0.0
-    for _ in range(count):
-        value = touched_value(log_odds, blocks, block_shape, flat, index)
-        if _centre_distance(index, start, grid_origin, resolution) >= near:
-            total += np.float64(value)
-            if value >= threshold32:
-                return total, True
-        axis, crossing, left, index = walk_advance(crossing, spacing, left, index, direction)
-        flat += stride[axis]
-    return total, False
-
-
-@njit(cache=True, parallel=True)
-def _fingerprints(
-    log_odds: np.ndarray,
-    blocks: np.ndarray,
-    block_shape: np.ndarray,
-    starts: np.ndarray,
-    ends: np.ndarray,
-    near: float,
-    grid_origin: np.ndarray,
-    resolution: float,
-    shape: np.ndarray,
-    occupied_threshold: float,
-) -> tuple[np.ndarray, np.ndarray]:
-    n = starts.shape[0]
-    sums = np.zeros(n)
-    surface = np.zeros(n, np.bool_)
-    threshold32 = np.float32(occupied_threshold)
-    for r in prange(n):
-        sums[r], surface[r] = _fingerprint_ray(
-            log_odds,
-            blocks,
-            block_shape,
-            starts[r],
-            ends[r],
-            near,
-            grid_origin,
-            resolution,
-            shape,
-            threshold32,
+        *kernel_arguments(
+            grid, starts, ends, occluded_from, visibility, unknown_hazard, pixel_solid_angle
         )
-    return sums, surface
-
-
-def ray_fingerprints(
-    grid: OccupancyMap, starts: NDArray[np.float64], ends: NDArray[np.float64], near: float
-) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
-    """Per ray (R,): the sum of the log-odds of its voxels whose centres lie at least ``near``
-    metres from the start, up to and including the first voxel believed occupied, and whether
-    there is such a voxel. Voxels nearer than ``near`` are skipped because every ray of a
-    camera shares them, so their change says nothing about which pixels returned."""
-    return _fingerprints(
-        *_grid_arguments(grid),
-        np.ascontiguousarray(starts, dtype=np.float64),
-        np.ascontiguousarray(ends, dtype=np.float64),
-        float(near),
-        grid.grid_origin,
-        grid.resolution,
-        np.asarray(grid.shape, dtype=np.int64),
-        grid.sensor_model.occupied_threshold_log_odds,
     )

@@ -15,80 +15,14 @@ occupied. Both are weighted by the footprint share when a pixel solid angle is g
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 from numba import njit, prange
 from numpy.typing import NDArray
 
 from agents.ray_voxels import RayVoxelGains
-from agents.visibility_gain import _grid_arguments, _stopping_ray_sum, _visibility_ray
-from agents.voxel_loss import LossTables, loss_tables
+from agents.visibility_gain import kernel_arguments, walk_ray
+from agents.voxel_loss import LossTables
 from envs.occupancy import OccupancyMap
-
-
-@njit(cache=True)
-def _walk(
-    r: int,
-    log_odds: np.ndarray,
-    blocks: np.ndarray,
-    block_shape: np.ndarray,
-    starts: np.ndarray,
-    ends: np.ndarray,
-    occluded_from: np.ndarray,
-    grid_origin: np.ndarray,
-    resolution: float,
-    shape: np.ndarray,
-    visibility: bool,
-    unknown_hazard: float,
-    footprint: float,
-    threshold32: np.float32,
-    tables: LossTables,
-    out_ids: np.ndarray,
-    out_a: np.ndarray,
-    out_b: np.ndarray,
-    offset: int,
-) -> tuple[int, float]:
-    """(voxels visited, probability the ray returns nothing) of ray ``r``; fills ``out_*``
-    from ``offset`` when they are not empty (``out_b`` stays 0 without visibility)."""
-    if visibility:
-        _, returns, visited = _visibility_ray(
-            log_odds,
-            blocks,
-            block_shape,
-            starts[r],
-            ends[r],
-            occluded_from[r],
-            grid_origin,
-            resolution,
-            shape,
-            unknown_hazard,
-            footprint,
-            tables,
-            out_ids,
-            out_a,
-            out_b,
-            offset,
-        )
-        return visited, 1.0 - returns
-    _, visited = _stopping_ray_sum(
-        log_odds,
-        blocks,
-        block_shape,
-        starts[r],
-        ends[r],
-        occluded_from[r],
-        grid_origin,
-        resolution,
-        shape,
-        threshold32,
-        footprint,
-        tables,
-        out_ids,
-        out_a,
-        offset,
-    )
-    return visited, 0.0
 
 
 @njit(cache=True, parallel=True)
@@ -117,10 +51,11 @@ def _ray_entries(
     args = (log_odds, blocks, block_shape, starts, ends, occluded_from, grid_origin, resolution)
     for chunk in prange(n_chunks):
         for r in range(chunk * n // n_chunks, (chunk + 1) * n // n_chunks):
-            visited[r], unseen[r] = _walk(
+            _, returns, visited[r] = walk_ray(
                 r, *args, shape, visibility, unknown_hazard, footprint, threshold32, tables,
                 no_ids, no_values, no_values, 0,
             )  # fmt: skip
+            unseen[r] = 1.0 - returns
     offsets = np.zeros(n + 1, np.int64)
     offsets[1:] = np.cumsum(visited)
     ids = np.empty(offsets[-1], np.int64)
@@ -128,7 +63,7 @@ def _ray_entries(
     free = np.zeros(offsets[-1])
     for chunk in prange(n_chunks):
         for r in range(chunk * n // n_chunks, (chunk + 1) * n // n_chunks):
-            _walk(
+            walk_ray(
                 r, *args, shape, visibility, unknown_hazard, footprint, threshold32, tables,
                 ids, shares, free, offsets[r],
             )  # fmt: skip
@@ -149,20 +84,9 @@ def ray_visibility_voxels(
     """Per ray the visited voxels (flat map indices) and their shares of the ray's expected
     entropy loss (bits), for the arguments of :func:`agents.visibility_gain.ray_gains` (same
     meaning, same units); ``gains`` summed per ray equals its loss."""
-    n = len(starts)
-    occluded = np.full(n, np.inf) if occluded_from is None else np.asarray(occluded_from, float)
     visited, offsets, ids, shares = _ray_entries(
-        *_grid_arguments(grid),
-        np.ascontiguousarray(starts, dtype=np.float64),
-        np.ascontiguousarray(ends, dtype=np.float64),
-        occluded,
-        grid.grid_origin,
-        grid.resolution,
-        np.asarray(grid.shape, dtype=np.int64),
-        visibility,
-        float(unknown_hazard),
-        math.inf if pixel_solid_angle is None else pixel_solid_angle / grid.resolution**2,
-        grid.sensor_model.occupied_threshold_log_odds,
-        loss_tables(grid.sensor_model),
+        *kernel_arguments(
+            grid, starts, ends, occluded_from, visibility, unknown_hazard, pixel_solid_angle
+        )
     )
     return RayVoxelGains(visited, offsets, ids, shares)
