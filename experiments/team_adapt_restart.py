@@ -6,12 +6,21 @@ setting's sigma0, either from the previous paths (adapt) or from fresh initial p
 
     python -m experiments.team_adapt_restart [--quick] [--runs N] [--backend ray] [--out DIR]
 
+Beside [S]'s grid, ``adapt 2/0.002 fast`` re-plans with
+:meth:`agents.team.planner_agent.TeamPlannerConfig.fast_replan` (first plan sigma0 = 4, delta =
+0.002; re-plans sigma0 = 2, delta = 0.004, each stopped at its freeze epoch, 43): the re-plan
+setting of ``experiments.bench.bench_team``'s headline, run through whole episodes.
+
 Writes rows.csv, fig16.png (primary parts observed per setting), fig16_time.png (mean wall time
 per re-plan) and summary.md with, per setting, the one-sided Welch t-test adapt > restart, and
-restart (2, 0.004) > restart (1, 0.004) ([S] reports p < 0.001 for both).
+restart (2, 0.004) > restart (1, 0.004) ([S] reports p < 0.001 for both); for the fast setting,
+whether it loses against [S]'s default (adapt 2/0.002 > fast) and its mean re-plan time over
+that of restarting (2/0.002) and of the default.
 """
 
 from __future__ import annotations
+
+import numpy as np
 
 from experiments.team_common import (
     TeamOptions,
@@ -25,6 +34,8 @@ from experiments.team_common import (
 from experiments.team_plots import box
 
 NAME = "team_adapt_restart"
+DEFAULT = (2.0, 0.002)  # [S]'s re-plan setting, in the quick run too
+FAST = "adapt 2/0.002 fast"
 
 
 def main(argv: list[str] | None = None) -> list[dict]:
@@ -34,12 +45,14 @@ def main(argv: list[str] | None = None) -> list[dict]:
         if opt.quick
         else tuple((s, d) for d in (0.002, 0.004) for s in (1.0, 2.0, 4.0))
     )
+    grid = tuple(dict.fromkeys((*grid, DEFAULT)))
     tasks = [
         task("som", r, adapt=a, sigma0=s, delta=d)
         for s, d in grid
         for a in (True, False)
         for r in range(opt.runs)
     ]
+    tasks += [task("som", r, fast_replan=True) for r in range(opt.runs)]
     rows = run_all(opt, tasks)
     settings = {
         f"{'adapt' if a else 'restart'} {s:g}/{d:g}": {
@@ -47,10 +60,12 @@ def main(argv: list[str] | None = None) -> list[dict]:
             "sigma0": s,
             "delta": d,
             "adapt": a,
+            "fast_replan": False,
         }
         for s, d in grid
         for a in (True, False)
     }
+    settings[FAST] = {"method": "som", "sigma0": 2.0, "delta": 0.002, "fast_replan": True}
     groups = {name: values(rows, **match) for name, match in settings.items()}
     times = {name: values(rows, "replan_mean_s", **match) for name, match in settings.items()}
     total = float(rows[0]["primary_total"])
@@ -62,7 +77,17 @@ def main(argv: list[str] | None = None) -> list[dict]:
     )
     box(times, opt.out / "fig16_time.png", "mean wall time per re-plan (s)", "re-plan runtime")
     pairs = [(f"adapt {s:g}/{d:g}", f"restart {s:g}/{d:g}") for s, d in grid]
-    pairs.append(("restart 2/0.004", "restart 1/0.004"))
+    pairs += [
+        ("restart 2/0.004", "restart 1/0.004"),
+        ("adapt 2/0.002", FAST),
+        (FAST, "restart 2/0.002"),
+    ]
+    fast_time = float(np.mean(times[FAST]))
+    ratios = (
+        f"Mean re-plan time of `{FAST}` over restarting (2/0.002): "
+        f"`fast_replan_vs_restart_time={fast_time / np.mean(times['restart 2/0.002']):.3f}`; "
+        f"over adapting (2/0.002): {fast_time / np.mean(times['adapt 2/0.002']):.3f}."
+    )
     table = settings_table(rows, settings)
     report(
         opt,
@@ -73,8 +98,9 @@ def main(argv: list[str] | None = None) -> list[dict]:
             "![fig16](fig16.png)",
             "![time](fig16_time.png)",
             table,
-            "One-sided Welch t-tests ([S]: p < 0.001 for each):",
+            "One-sided Welch t-tests ([S]: p < 0.001 for each of its claims):",
             tests_table(groups, pairs),
+            ratios,
         ],
     )
     return table

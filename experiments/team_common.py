@@ -70,10 +70,13 @@ def task(
     adapt: bool = True,
     sigma0: float = 2.0,
     delta: float = 0.002,
+    fast_replan: bool = False,
 ) -> Task:
-    """One episode's parameters with a unique key."""
+    """One episode's parameters with a unique key. ``fast_replan``: the SOM re-plans with
+    :meth:`TeamPlannerConfig.fast_replan` (delta 0.004, stopped at the freeze epoch)."""
     mode = "adapt" if adapt else "restart"
-    key = f"{method}_{density}_h{horizon:g}_{mode}_s{sigma0:g}_d{delta:g}_r{run}"
+    fast = "_fast" if fast_replan else ""
+    key = f"{method}_{density}_h{horizon:g}_{mode}{fast}_s{sigma0:g}_d{delta:g}_r{run}"
     return {
         "key": key,
         "method": method,
@@ -83,6 +86,7 @@ def task(
         "adapt": adapt,
         "sigma0": sigma0,
         "delta": delta,
+        "fast_replan": fast_replan,
     }
 
 
@@ -95,7 +99,7 @@ def team_env(density: str) -> TeamExplorationEnv:
 def make_agent(t: Task) -> SOMTeamAgent | GreedyTeamAgent:
     if t["method"] == "greedy":
         return GreedyTeamAgent()
-    cfg = TeamPlannerConfig(
+    fields = dict(
         horizon=None if float(t["horizon"]) == FULL else float(t["horizon"]),
         sigma0=float(t["sigma0"]),
         delta=float(t["delta"]),
@@ -103,7 +107,10 @@ def make_agent(t: Task) -> SOMTeamAgent | GreedyTeamAgent:
         full_information=t["method"] == "offline",
         seed=int(t["run"]),
     )
-    return SOMTeamAgent(cfg)
+    fast = t.get("fast_replan", False)
+    return SOMTeamAgent(
+        TeamPlannerConfig.fast_replan(**fields) if fast else TeamPlannerConfig(**fields)
+    )
 
 
 def row(t: Task, res: EpisodeResult, wall: float) -> Row:
@@ -113,6 +120,7 @@ def row(t: Task, res: EpisodeResult, wall: float) -> Row:
             k: t[k]
             for k in ("key", "method", "run", "density", "horizon", "adapt", "sigma0", "delta")
         },
+        "fast_replan": t.get("fast_replan", False),
         "primary": res.primary,
         "primary_total": res.primary_total,
         "goals": res.goals,

@@ -5,7 +5,7 @@ Everything a user needs to state a problem, plan and check the plan::
     from agents.som import Node, Problem, Robot, SOMConfig, SOMPlanner, PostOptConfig
 """
 
-from agents.som.config import PostOptConfig, SOMConfig
+from agents.som.config import PostOptConfig, SOMConfig, freeze_epoch
 from agents.som.geometry import GeometryBackend, Regions, make_backend
 from agents.som.io import load_plan, load_problem, save_plan, save_problem
 from agents.som.plan import Plan, path_cost
@@ -28,6 +28,7 @@ __all__ = [
     "SOMConfig",
     "SOMPlanner",
     "SOMResult",
+    "freeze_epoch",
     "load_plan",
     "load_problem",
     "make_backend",

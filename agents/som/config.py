@@ -126,6 +126,26 @@ class SOMConfig:
             )
 
 
+def neighbours_frozen(sigma: float) -> bool:
+    """Whether f(sigma, 1) = exp(-1 / sigma^2) has underflowed to 0: from then on a presentation
+    moves only its winner ([S] §5.1.1; IEEE 754 doubles)."""
+    return sigma * sigma == 0.0 or math.exp(-1.0 / (sigma * sigma)) == 0.0
+
+
+def freeze_epoch(sigma0: float, delta: float) -> int:
+    """Epochs a SOM run from ``sigma0`` makes before its neighbourhood freezes, with sigma <-
+    (1 - i delta) sigma after epoch i: the least any run to convergence takes, and the epoch after
+    which an anytime stop loses only winner-only refinement. 62 at sigma0 = 2, delta = 0.002;
+    67 at sigma0 = 4, i.e. f(sigma, 1) = 0 from epoch 68 on, as [S] §5.1.1 states."""
+    if not (0 < sigma0 < math.inf and 0 < delta < 1):
+        raise ValueError(f"need 0 < sigma0 < inf and 0 < delta < 1, got {sigma0!r}, {delta!r}")
+    sigma, epoch = sigma0, 0
+    while not neighbours_frozen(sigma):
+        epoch += 1
+        sigma *= 1.0 - epoch * delta
+    return epoch
+
+
 def _optional_in(value: float | None, low: float, closed: bool) -> bool:
     """None, or finite and above ``low`` (at it too when ``closed``)."""
     return value is None or (low <= value if closed else low < value) and value < math.inf

@@ -29,7 +29,7 @@ from functools import reduce
 import numpy as np
 
 from agents.som import kernels
-from agents.som.config import SOMConfig
+from agents.som.config import SOMConfig, neighbours_frozen
 from agents.som.geometry import GeometryBackend, NumbaGeometry, Regions, Winner, make_backend
 from agents.som.plan import Plan, path_cost
 from agents.som.postopt import post_optimise
@@ -343,7 +343,7 @@ class _Run:
                 if callback
                 else None
             )
-            frozen = sigma * sigma == 0.0 or math.exp(-1.0 / (sigma * sigma)) == 0.0
+            frozen = neighbours_frozen(sigma)
             unchanged = all(
                 a.shape == b.shape and np.array_equal(a, b)
                 for a, b in zip(before, paths, strict=True)

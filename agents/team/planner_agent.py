@@ -15,6 +15,7 @@ cloud were known in advance, and then only walks.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 from dataclasses import dataclass, field
@@ -22,10 +23,12 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
-from agents.som import Node, PathMode, Plan, Problem, Robot, SOMConfig, SOMPlanner
+from agents.som import Node, PathMode, Plan, Problem, Robot, SOMConfig, SOMPlanner, freeze_epoch
 from envs.team.world import TeamWorld
 
-__all__ = ["PlanRecord", "SOMTeamAgent", "TeamPlannerConfig"]
+__all__ = ["FAST_REPLAN_DELTA", "PlanRecord", "SOMTeamAgent", "TeamPlannerConfig"]
+
+FAST_REPLAN_DELTA = 0.004  # [S] §7.2.4: re-plans in 3 s instead of 12 s, no significant loss
 
 
 @dataclass(frozen=True)
@@ -67,6 +70,19 @@ class TeamPlannerConfig:
         SOMConfig(
             sigma0=self.sigma0, delta=self.delta_of_replans, max_epochs=self.replan_max_epochs
         )
+
+    @classmethod
+    def fast_replan(cls, **overrides: object) -> TeamPlannerConfig:
+        """[S] §7.2.4's cheaper re-plan as a preset: re-plans at delta = 0.004 (the first plan keeps
+        ``delta``), each stopped with its best plan at the epoch its neighbourhood freezes
+        (:func:`agents.som.freeze_epoch`, 43 epochs from sigma0 = 2), after which only winners
+        would move. ``overrides`` are the other fields (``replan_delta`` included)."""
+        if "replan_max_epochs" in overrides:
+            raise TypeError("fast_replan() sets replan_max_epochs to the freeze epoch itself")
+        base = cls(**overrides)  # type: ignore[arg-type]
+        replan_delta = base.replan_delta if base.replan_delta is not None else FAST_REPLAN_DELTA
+        cap = freeze_epoch(base.sigma0, replan_delta)
+        return dataclasses.replace(base, replan_delta=replan_delta, replan_max_epochs=cap)
 
     @property
     def delta_of_replans(self) -> float:
@@ -121,7 +137,7 @@ class SOMTeamAgent:
             robots, tuple(Node(r.polygon, r.reward) for r in regions), world.config.bounds
         )
 
-    def _som(self, first: bool, k: int) -> SOMPlanner:
+    def som_planner(self, first: bool, k: int) -> SOMPlanner:
         """Plan k's SOM: the first plan at ``first_sigma0`` and ``delta``, re-plans at
         ``sigma0``, ``delta_of_replans`` and ``replan_max_epochs``."""
         cfg = self.config
@@ -147,10 +163,10 @@ class SOMTeamAgent:
             return None
         t0 = time.perf_counter()
         if self._plan is None or not cfg.adapt:
-            result = self._som(self._plan is None, k).plan(problem)
+            result = self.som_planner(self._plan is None, k).plan(problem)
         else:
             previous = Plan.evaluate(problem, self.remaining_paths(world))
-            result = self._som(False, k).replan(problem, previous, cfg.sigma0)
+            result = self.som_planner(False, k).replan(problem, previous, cfg.sigma0)
         wall = time.perf_counter() - t0
         self._plan, self._problem = result.plan, problem
         self._ahead = [p[1:].copy() for p in result.plan.paths]

@@ -1,113 +1,145 @@
 """Re-planning cost of the SOM team agent ([S] §7.2.4): adapting the previous paths vs
-planning from scratch, on the same mid-episode state of the team world.
+planning from scratch, on the same mid-episode states of the team world.
 
-The default world (three scenes, five robots, medium exploration density) is run with the
-SOM agent (full horizon, sigma0 = 4 for the first plan) for ``--steps`` steps; at that state
-the next re-plan is timed twice per repeat, alternating: adapting the paths still ahead of
-the robots (sigma0 = 2, [S]'s default) and restarting from the planner's arbitrary initial
-paths (same sigma0 and delta, same seed). Both use delta = 0.002 and run to the planner's
-convergence test. Kernels are warm (the episode's own plans compiled them).
-``--adapt-delta`` gives the adapting re-plan its own delta (default: ``--delta``); [S] §7.2.4
-re-plans with delta = 0.004 and finds adapting loses nothing there, while restarting with fewer
-epochs does, so ``--adapt-delta 0.004`` times [S]'s faster re-plan against a restart at the
-default delta. ``--adapt-max-epochs N`` stops the adapting re-plan after N epochs with its best
-plan so far (the SOM is anytime, [S] §5; e.g. N = the freeze epoch printed below).
+The default world (three scenes, five robots, medium exploration density) is run with the SOM
+agent at [S]'s defaults (full horizon; first plan sigma0 = 4, re-plans adapt with sigma0 = 2,
+delta = 0.002) for ``--steps`` steps. At every re-plan of that episode (every 15 steps) the state
+is kept, and each state's re-plan is timed ``--repeats`` times, interleaved, in three ways:
 
-    python -m experiments.bench.bench_team [--steps 30] [--repeats 3] [--delta 0.002]
-        [--adapt-delta 0.004] [--adapt-max-epochs 62]
+* ``restart``: the agent's restart variant, from fresh initial paths (sigma0 = 2, delta =
+  0.002, to the SOM's convergence test);
+* ``adapt``: [S]'s default re-plan, from the paths still ahead (same sigma0 and delta, to
+  convergence);
+* ``fast``: :meth:`agents.team.planner_agent.TeamPlannerConfig.fast_replan`, [S] §7.2.4's
+  cheaper re-plan: adapting at delta = 0.004 and stopping with the best plan at the epoch the
+  neighbourhood freezes (43), after which only winners would move.
 
-Prints the median wall time of both, their planned rewards and epochs, the epoch at which the
-neighbourhood freezes (a floor on any run to convergence, set by delta far more than by sigma0,
-which bounds what adapting can save), the simulated walking time the re-plan covers
-(``replan_every`` m at 1 m/s), and last ``replan_vs_restart_time=X``.
+With the same sigma0 and delta, ``adapt`` and ``restart`` run the same cooling schedule, and no
+run to convergence can stop before the neighbourhood freezes (62 epochs here), so ``adapt``
+saves at most the epochs a restart needs beyond that; [S]'s own saving (12 s -> 3 s) comes from
+delta. Restarting at delta = 0.004 loses reward ([S] Fig. 16, and
+``experiments.team_adapt_restart``), adapting does not, so the headline compares the fast
+adapting re-plan against the restart at the delta a restart needs. Kernels are warm (the
+episode's own plans compiled them).
+
+    python -m experiments.bench.bench_team [--steps 100] [--repeats 3] [--seed 0]
+
+Prints per state the median wall time, epochs and planned reward of each; then, as medians over
+the states of the per-state ratios, ``default_replan_vs_restart_time`` (adapt / restart) and the
+fast re-plan's planned reward over the restart's; the fast re-plans' summed time over the
+restarts' (what an episode's re-planning costs in all); the simulated walking time a re-plan
+covers (15 m at 1 m/s); and last ``replan_vs_restart_time=X``, the median over the states of
+fast / restart (the conservative summary: late states, with little budget left, have restarts
+that converge right at the freeze floor).
 """
 
 from __future__ import annotations
 
 import argparse
-import math
 import statistics
 import time
 
 import agents.team  # noqa: F401  (registers the pipeline region model)
-from agents.som import Plan, SOMConfig, SOMPlanner
+from agents.som import Plan, Problem, SOMResult, freeze_epoch
 from agents.team.planner_agent import SOMTeamAgent, TeamPlannerConfig
-from envs.cli_types import positive_float, positive_int
+from envs.cli_types import positive_int
+from envs.result_files import markdown_table
 from envs.team import TeamConfig, TeamWorld
 
+METHODS = ("restart", "adapt", "fast")
 
-def freeze_epoch(sigma0: float, delta: float) -> int:
-    """First epoch after which sigma <- (1 - i delta) sigma has made exp(-1 / sigma^2) zero."""
-    sigma, epoch = sigma0, 0
-    while sigma * sigma > 0 and math.exp(-1.0 / (sigma * sigma)) > 0:
-        epoch += 1
-        sigma *= 1.0 - epoch * delta
-    return epoch
+
+def replan_states(
+    world: TeamWorld, agent: SOMTeamAgent, steps: int
+) -> list[tuple[int, Problem, Plan]]:
+    """Walk ``steps`` steps with ``agent``; before each of its re-plans, (step, problem, the paths
+    still ahead evaluated on it), exactly what the agent's re-plan starts from."""
+    states = []
+    for _ in range(steps):
+        if agent.records and agent.due(world):
+            problem = agent.problem(world)
+            if problem is not None:
+                previous = Plan.evaluate(problem, agent.remaining_paths(world))
+                states.append((world.steps, problem, previous))
+        world.step(agent.act(world))
+    return states
+
+
+def time_state(
+    problem: Problem, previous: Plan, k: int, seed: int, repeats: int
+) -> dict[str, list[SOMResult]]:
+    """The three re-plans of one state, ``repeats`` times each, interleaved; plan index ``k``
+    seeds them as the agent would."""
+    default = SOMTeamAgent(TeamPlannerConfig(seed=seed))
+    fast = SOMTeamAgent(TeamPlannerConfig.fast_replan(seed=seed))
+    sigma0 = default.config.sigma0
+    runs = {
+        "restart": lambda: default.som_planner(False, k).plan(problem),
+        "adapt": lambda: default.som_planner(False, k).replan(problem, previous, sigma0),
+        "fast": lambda: fast.som_planner(False, k).replan(problem, previous, sigma0),
+    }
+    out: dict[str, list[SOMResult]] = {m: [] for m in METHODS}
+    for _ in range(repeats):
+        for m in METHODS:
+            out[m].append(runs[m]())
+    return out
 
 
 def main(argv: list[str] | None = None) -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
-    ap.add_argument("--steps", type=positive_int, default=30, help="steps before the timed re-plan")
+    ap.add_argument("--steps", type=positive_int, default=100, help="episode steps walked")
     ap.add_argument("--repeats", type=positive_int, default=3)
-    ap.add_argument("--sigma0", type=positive_float, default=2.0)
-    ap.add_argument("--delta", type=positive_float, default=0.002)
-    ap.add_argument(
-        "--adapt-delta", type=positive_float, default=None, help="delta of the adapting re-plan"
-    )
-    ap.add_argument(
-        "--adapt-max-epochs", type=positive_int, default=None, help="anytime cap of the adapting"
-    )
     ap.add_argument("--seed", type=int, default=0)
     args = ap.parse_args(argv)
     t0 = time.perf_counter()
     world = TeamWorld(TeamConfig())
     print(f"world built in {time.perf_counter() - t0:.1f}s: {len(world.truth)} parts")
-    agent = SOMTeamAgent(TeamPlannerConfig(delta=args.delta, seed=args.seed))
+    agent = SOMTeamAgent(TeamPlannerConfig(seed=args.seed))
     t0 = time.perf_counter()
-    for _ in range(args.steps):
-        world.step(agent.act(world))
+    states = replan_states(world, agent, args.steps)
     print(
         f"{args.steps} steps in {time.perf_counter() - t0:.1f}s, plans "
         + ", ".join(f"{r.wall_time:.2f}s/{r.epochs} epochs" for r in agent.records)
     )
-    world.update_regions()
-    problem = agent.problem(world)
-    previous = Plan.evaluate(problem, agent.remaining_paths(world))
+    if not states:
+        raise SystemExit(f"no re-plan within {args.steps} steps: use --steps >= 16")
+    cfg = agent.config
+    fast_cfg = TeamPlannerConfig.fast_replan()
     print(
-        f"state: {problem.n_nodes} regions (total reward {problem.total_reward:g}), previous "
-        f"paths still ahead collect {previous.reward:g}"
+        f"restart and adapt: sigma0 {cfg.sigma0:g}, delta {cfg.delta:g}, to convergence "
+        f"(the neighbourhood freezes after {freeze_epoch(cfg.sigma0, cfg.delta)} epochs); fast: "
+        f"sigma0 {fast_cfg.sigma0:g}, delta {fast_cfg.replan_delta:g}, stopped at epoch "
+        f"{fast_cfg.replan_max_epochs}"
     )
-    adapt_delta = args.delta if args.adapt_delta is None else args.adapt_delta
-    cfg = SOMConfig(sigma0=args.sigma0, delta=args.delta, seed=args.seed)
-    adapt_cfg = SOMConfig(
-        sigma0=args.sigma0, delta=adapt_delta, max_epochs=args.adapt_max_epochs, seed=args.seed
-    )
+    rows, ratios, fast_ratios, reward_ratios = [], [], [], []
+    for k, (step, problem, previous) in enumerate(states, start=1):
+        res = time_state(problem, previous, k, args.seed, args.repeats)
+        med = {m: statistics.median(r.wall_time for r in res[m]) for m in METHODS}
+        row: dict[str, object] = {
+            "step": step,
+            "regions": problem.n_nodes,
+            "ahead_reward": previous.reward,
+        }
+        for m in METHODS:
+            row[f"{m}_s"] = round(med[m], 3)
+            row[f"{m}_epochs"] = res[m][0].epochs
+            row[f"{m}_reward"] = res[m][0].plan.reward
+        rows.append(row)
+        ratios.append(med["adapt"] / med["restart"])
+        fast_ratios.append(med["fast"] / med["restart"])
+        reward_ratios.append(res["fast"][0].plan.reward / max(res["restart"][0].plan.reward, 1e-9))
+    print(markdown_table(rows))
+    walk = cfg.replan_every * world.config.step
+    fast_s = statistics.median(float(r["fast_s"]) for r in rows)
+    print(f"default_replan_vs_restart_time={statistics.median(ratios):.3f}")
+    print(f"fast_replan_reward_vs_restart={statistics.median(reward_ratios):.3f}")
+    total = sum(float(r["fast_s"]) for r in rows) / sum(float(r["restart_s"]) for r in rows)
+    print(f"summed over the {len(rows)} states: fast / restart = {total:.3f}")
     print(
-        f"sigma0 = {args.sigma0:g}; delta: adapt {adapt_delta:g}, restart {args.delta:g}; "
-        f"adapt max epochs: {args.adapt_max_epochs}"
+        f"simulated travel per re-plan: {walk:g} m = {walk:g} s at 1 m/s; fast re-plan "
+        f"{fast_s:.3f}s (median over states) = {fast_s / walk:.4f} of it"
     )
-    results: dict[str, list] = {"adapt": [], "restart": []}
-    for _ in range(args.repeats):
-        results["adapt"].append(SOMPlanner(adapt_cfg).replan(problem, previous, args.sigma0))
-        results["restart"].append(SOMPlanner(cfg).plan(problem))
-    med = {}
-    for name, runs in results.items():
-        med[name] = statistics.median(r.wall_time for r in runs)
-        print(
-            f"{name:8s} replan_time={med[name]:.3f}s epochs={runs[0].epochs} "
-            f"reward={runs[0].plan.reward:g} stop={runs[0].stop_reason}"
-        )
-    print(
-        f"epochs before the neighbourhood freezes (f(sigma, 1) = 0), the least any run to "
-        f"convergence takes: adapt {freeze_epoch(args.sigma0, adapt_delta)}, restart "
-        f"{freeze_epoch(args.sigma0, args.delta)} (sigma0 = {args.sigma0:g})"
-    )
-    walk = agent.config.replan_every * world.config.step
-    print(
-        f"simulated travel per re-plan: {walk:g} m = {walk:g} s at 1 m/s; adapt re-plan "
-        f"{med['adapt']:.3f}s = {med['adapt'] / walk:.3f} of it"
-    )
-    print(f"replan_vs_restart_time={med['adapt'] / med['restart']:.3f}")
+    print(f"replan_vs_restart_time={statistics.median(fast_ratios):.3f}")
 
 
 if __name__ == "__main__":

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 
+from agents.som import freeze_epoch
 from agents.som.generator import EnvConfig, random_environment
 from agents.som.plan import Plan
 from agents.som.planner import SOMConfig, SOMPlanner, duplication_counts
@@ -211,3 +212,18 @@ def test_nodes_are_presented_by_reward_and_go_to_the_least_loaded_robot():
     assert run.present(0, paths, fixed, 1.0)
     np.testing.assert_array_equal(paths[0], before[0])  # robot 0 did not take it
     assert not np.array_equal(paths[1], before[1])
+
+
+def test_freeze_epoch_matches_the_paper_and_the_planner():
+    # [S] §5.1.1: with sigma0 = 4, delta = 0.002, f(sigma, l > 0) becomes zero at epoch 68.
+    assert freeze_epoch(4.0, 0.002) == 67
+    problem = random_environment(0, EnvConfig(n_nodes=30))
+    cfg = SOMConfig(sigma0=2.0, delta=0.004, seed=0, stop_on_convergence=False, max_epochs=60)
+    sigmas = []
+    SOMPlanner(cfg).plan(problem, callback=lambda info: sigmas.append(info.sigma))
+    first_frozen = next(i for i, s in enumerate(sigmas, 1) if math.exp(-1 / s**2) == 0)
+    assert first_frozen == freeze_epoch(2.0, 0.004) + 1
+    result = SOMPlanner(SOMConfig(sigma0=2.0, delta=0.004, seed=0)).plan(problem)
+    assert result.converged_epoch >= freeze_epoch(2.0, 0.004) + cfg.patience
+    with pytest.raises(ValueError, match="delta"):
+        freeze_epoch(2.0, 1.5)

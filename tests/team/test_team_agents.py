@@ -8,6 +8,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
+from agents.som import freeze_epoch
 from agents.team import PipelineRegionModel
 from agents.team.episode import run_episode
 from agents.team.greedy import GreedyTeamAgent
@@ -104,4 +105,17 @@ def test_pipeline_region_model_on_the_tiny_world(tiny):
     assert [r.reward for r in again] == [r.reward for r in fresh] == [r.reward for r in world.truth]
     assert all(np.array_equal(a.polygon, b.polygon) for a, b in zip(again, fresh, strict=True))
     res = run_episode(TeamExplorationEnv(cfg, model), SOMTeamAgent(TeamPlannerConfig(**FAST)))
+    assert res.primary > 0
+
+
+def test_fast_replan_preset_caps_re_plans_at_their_freeze_epoch(tiny):
+    cfg = TeamPlannerConfig.fast_replan(replan_every=3)
+    assert cfg.replan_delta == 0.004 and cfg.replan_max_epochs == freeze_epoch(2.0, 0.004) == 43
+    assert TeamPlannerConfig.fast_replan(sigma0=1.0).replan_max_epochs == freeze_epoch(1.0, 0.004)
+    with pytest.raises(TypeError, match="replan_max_epochs"):
+        TeamPlannerConfig.fast_replan(replan_max_epochs=10)
+    agent = SOMTeamAgent(cfg)
+    res = run_episode(TeamExplorationEnv(tiny), agent)
+    first, *later = agent.records
+    assert later and all(r.epochs <= 43 for r in later)
     assert res.primary > 0
