@@ -24,11 +24,11 @@ import numpy as np
 
 from experiments.team_common import (
     TeamOptions,
-    report,
+    groups_of,
     run_all,
     settings_table,
+    summarise,
     task,
-    tests_table,
     values,
 )
 from experiments.team_plots import box
@@ -66,15 +66,8 @@ def main(argv: list[str] | None = None) -> list[dict]:
         for a in (True, False)
     }
     settings[FAST] = {"method": "som", "sigma0": 2.0, "delta": 0.002, "fast_replan": True}
-    groups = {name: values(rows, **match) for name, match in settings.items()}
+    groups = groups_of(rows, settings)
     times = {name: values(rows, "replan_mean_s", **match) for name, match in settings.items()}
-    total = float(rows[0]["primary_total"])
-    box(
-        groups,
-        opt.out / "fig16.png",
-        "weighted primary parts observed",
-        f"[S] Fig. 16: adapt vs restart (sigma0/delta), total {total:g}",
-    )
     box(times, opt.out / "fig16_time.png", "mean wall time per re-plan (s)", "re-plan runtime")
     pairs = [(f"adapt {s:g}/{d:g}", f"restart {s:g}/{d:g}") for s, d in grid]
     pairs += [
@@ -83,27 +76,25 @@ def main(argv: list[str] | None = None) -> list[dict]:
         (FAST, "restart 2/0.002"),
     ]
     fast_time = float(np.mean(times[FAST]))
-    ratios = (
-        f"Mean re-plan time of `{FAST}` over restarting (2/0.002): "
-        f"`fast_replan_vs_restart_time={fast_time / np.mean(times['restart 2/0.002']):.3f}`; "
-        f"over adapting (2/0.002): {fast_time / np.mean(times['adapt 2/0.002']):.3f}."
-    )
-    table = settings_table(rows, settings)
-    report(
+    summarise(
         opt,
-        "Adapting vs restarting when re-planning ([S] Fig. 16)",
-        f"Default team world, full horizon, medium density, {opt.runs} runs per setting; total "
-        f"weighted primary parts {total:g}. Settings are sigma0/delta.",
+        rows,
+        settings,
+        groups,
+        pairs,
+        "fig16",
+        "[S] Fig. 16: adapting vs restarting when re-planning",
+        f"Default team world, full horizon, medium density, {opt.runs} runs per setting. "
+        "Settings are sigma0/delta; [S] reports p < 0.001 for each adapt > restart and for "
+        "restart 2/0.004 > restart 1/0.004.",
         [
-            "![fig16](fig16.png)",
-            "![time](fig16_time.png)",
-            table,
-            "One-sided Welch t-tests ([S]: p < 0.001 for each of its claims):",
-            tests_table(groups, pairs),
-            ratios,
+            f"Mean re-plan time of `{FAST}` over restarting (2/0.002): "
+            f"`fast_replan_vs_restart_time={fast_time / np.mean(times['restart 2/0.002']):.3f}`; "
+            f"over adapting (2/0.002): {fast_time / np.mean(times['adapt 2/0.002']):.3f}."
         ],
+        ["fig16_time.png"],
     )
-    return table
+    return settings_table(rows, settings)
 
 
 if __name__ == "__main__":

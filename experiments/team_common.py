@@ -13,6 +13,7 @@ from __future__ import annotations
 import argparse
 import functools
 import time
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -29,7 +30,7 @@ from envs.result_files import markdown_table, write_text
 from envs.team import TeamConfig, TeamExplorationEnv
 from experiments.backends import BACKENDS
 from experiments.som_common import Row, Task, run_tasks
-from experiments.team_plots import Recorder, strip
+from experiments.team_plots import Recorder, box, strip
 
 TEAM_CODE = (
     "envs/team",
@@ -203,6 +204,55 @@ def tests_table(groups: dict[str, np.ndarray], pairs: list[tuple[str, str]]) -> 
         for a, b in pairs
         if a in groups and b in groups
     ]
+
+
+def with_strip(opt: TeamOptions, name: str, method: str, **settings: Any) -> list[Task]:
+    """``opt.runs`` tasks ``task(method, run, **settings)``; the first also draws its episode
+    strip to ``opt.out / name``."""
+    tasks = [task(method, r, **settings) for r in range(opt.runs)]
+    tasks[0]["strip"] = str(opt.out / name)
+    return tasks
+
+
+def groups_of(rows: list[Row], settings: dict[str, dict[str, Any]]) -> dict[str, np.ndarray]:
+    """Primary reward of each named setting's runs (``values`` matches)."""
+    return {name: values(rows, **match) for name, match in settings.items()}
+
+
+def summarise(
+    opt: TeamOptions,
+    rows: list[Row],
+    settings: dict[str, dict[str, Any]],
+    groups: dict[str, np.ndarray],
+    pairs: list[tuple[str, str]],
+    figure: str,
+    title: str,
+    intro: str,
+    notes: Sequence[str] = (),
+    figures: Sequence[str] = (),
+) -> None:
+    """Box plot ``figure``.png of each named setting's primary reward (``groups``) and
+    summary.md: ``title``, ``intro`` and the total, the plot and ``figures`` (other PNGs in
+    ``opt.out``), the settings table, one-sided Welch t-tests of ``pairs`` and ``notes``."""
+    total = float(rows[0]["primary_total"])
+    box(
+        groups,
+        opt.out / f"{figure}.png",
+        "weighted primary parts observed",
+        f"{title}, total {total:g}",
+    )
+    report(
+        opt,
+        title,
+        f"{intro} Total weighted primary parts {total:g}.",
+        [
+            *(f"![{Path(f).stem}]({f})" for f in (f"{figure}.png", *figures)),
+            settings_table(rows, settings),
+            "One-sided Welch t-tests:",
+            tests_table(groups, pairs),
+            *notes,
+        ],
+    )
 
 
 def report(opt: TeamOptions, title: str, intro: str, parts: list[str | list[Row]]) -> str:

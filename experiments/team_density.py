@@ -14,14 +14,11 @@ from __future__ import annotations
 
 from experiments.team_common import (
     TeamOptions,
-    report,
+    groups_of,
     run_all,
-    settings_table,
-    task,
-    tests_table,
-    values,
+    summarise,
+    with_strip,
 )
-from experiments.team_plots import box
 
 NAME = "team_density"
 
@@ -29,39 +26,25 @@ NAME = "team_density"
 def main(argv: list[str] | None = None) -> float:
     opt = TeamOptions.parse(NAME, __doc__, argv)
     densities = ("low", "high") if opt.quick else ("low", "medium", "high")
-    settings = [("som", d) for d in densities] + [("offline", "medium")]
     tasks = []
-    for method, d in settings:
-        for r in range(opt.runs):
-            t = task(method, r, density=d)
-            if r == 0:
-                t["strip"] = str(opt.out / f"strip_{method}_{d}.png")
-            tasks.append(t)
+    for method, d in [("som", d) for d in densities] + [("offline", "medium")]:
+        tasks += with_strip(opt, f"strip_{method}_{d}.png", method, density=d)
     rows = run_all(opt, tasks)
     settings = {d: {"method": "som", "density": d} for d in densities}
     settings["full information"] = {"method": "offline"}
-    groups = {name: values(rows, **match) for name, match in settings.items()}
-    total = float(rows[0]["primary_total"])
-    box(
-        groups,
-        opt.out / "fig15.png",
-        "weighted primary parts observed",
-        f"[S] Fig. 15: exploration densities and full information, total {total:g}",
-    )
-    share = float(groups["high"].mean() / groups["full information"].mean())
     pairs = [("high", "low"), ("medium", "low"), ("high", "medium"), ("full information", "high")]
-    report(
+    groups = groups_of(rows, settings)
+    share = float(groups["high"].mean() / groups["full information"].mean())
+    summarise(
         opt,
-        "Exploration density and full information ([S] Fig. 15)",
-        f"Default team world, full horizon, {opt.runs} runs per setting; total weighted primary "
-        f"parts {total:g}.",
-        [
-            "![fig15](fig15.png)",
-            settings_table(rows, settings),
-            "One-sided Welch t-tests:",
-            tests_table(groups, pairs),
-            f"high density / full information = {share:.3f} ([S]: 0.95)",
-        ],
+        rows,
+        settings,
+        groups,
+        pairs,
+        "fig15",
+        "[S] Fig. 15: exploration density and full information",
+        f"Default team world, full horizon, {opt.runs} runs per setting.",
+        [f"high density / full information = {share:.3f} ([S]: 0.95)"],
     )
     print(f"high_density_vs_full_information={share:.3f}")
     return share

@@ -15,14 +15,12 @@ from __future__ import annotations
 from experiments.team_common import (
     FULL,
     TeamOptions,
-    report,
+    groups_of,
     run_all,
-    settings_table,
+    summarise,
     task,
-    tests_table,
-    values,
+    with_strip,
 )
-from experiments.team_plots import box
 
 NAME = "team_horizons"
 
@@ -36,38 +34,26 @@ def main(argv: list[str] | None = None) -> float:
     horizons = (15.0, FULL) if opt.quick else (15.0, 45.0, FULL)
     tasks = []
     for h in horizons:
-        for r in range(opt.runs):
-            t = task("som", r, horizon=h)
-            if r == 0:
-                t["strip"] = str(opt.out / f"strip_h{label(h).replace(' ', '')}.png")
-            tasks.append(t)
+        tasks += with_strip(opt, f"strip_h{label(h).replace(' ', '')}.png", "som", horizon=h)
     # The greedy baseline draws nothing at random: one run is all its runs.
     tasks.append({**task("greedy", 0), "strip": str(opt.out / "strip_greedy.png")})
     rows = run_all(opt, tasks)
     settings = {label(h): {"method": "som", "horizon": h} for h in horizons}
     settings["greedy"] = {"method": "greedy"}
-    groups = {name: values(rows, **match) for name, match in settings.items()}
-    total = float(rows[0]["primary_total"])
-    box(
-        groups,
-        opt.out / "fig14.png",
-        "weighted primary parts observed",
-        f"[S] Fig. 14: planning horizons, medium density, total {total:g}",
-    )
     pairs = [("budget", "15 m"), ("budget", "45 m"), ("45 m", "15 m"), ("budget", "greedy")]
+    groups = groups_of(rows, settings)
     ratio = float(groups["budget"].mean() / groups["15 m"].mean())
-    report(
+    summarise(
         opt,
-        "Online planning horizons ([S] Figs. 13-14)",
+        rows,
+        settings,
+        groups,
+        pairs,
+        "fig14",
+        "[S] Figs. 13-14: online planning horizons",
         f"Default team world (140 x 50 m, 5 robots, 100 m budget), medium exploration density, "
-        f"{opt.runs} runs per horizon; total weighted primary parts {total:g}.",
-        [
-            "![fig14](fig14.png)",
-            settings_table(rows, settings),
-            "One-sided Welch t-tests:",
-            tests_table(groups, pairs),
-            f"full_vs_short_horizon = {ratio:.3f} ([S]: 1.24)",
-        ],
+        f"{opt.runs} runs per horizon.",
+        [f"full_vs_short_horizon = {ratio:.3f} ([S]: 1.24)"],
     )
     print(f"full_vs_short_horizon={ratio:.3f}")
     return ratio

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from scipy import stats
 
-from experiments.team_common import TeamOptions, greater, task
+from experiments.team_common import TeamOptions, greater, groups_of, summarise, task, with_strip
 
 
 @pytest.mark.parametrize("args", [["--runs", "0"], ["--backend", "dask"], ["--nope"]])
@@ -33,6 +33,8 @@ def test_task_keys_are_unique_per_setting():
         for dl in (0.002, 0.004)
     }
     assert len(keys) == 2 * 2 * 2 * 2 * 2 * 2 * 2
+    fast = task("som", 0, fast_replan=True)
+    assert fast["key"] not in keys and fast["key"] != task("som", 0)["key"]
 
 
 def test_greater_is_scipys_one_sided_welch_test():
@@ -63,3 +65,32 @@ def test_episode_strip_draws_one_panel_per_snapshot(tiny, tmp_path):
     strip(env.world, rec.snapshots[:1], tmp_path / "one.png", "tiny")
     three, one = imread(tmp_path / "three.png"), imread(tmp_path / "one.png")
     assert three.shape[0] > 2.5 * one.shape[0]  # panels stacked vertically
+
+
+def test_summarise_writes_the_plot_the_table_and_the_tests(tmp_path):
+    opt = TeamOptions.parse("x", "", ["--out", str(tmp_path), "--runs", "3"])
+    tasks = with_strip(opt, "strip.png", "som", horizon=15.0)
+    assert [t["run"] for t in tasks] == [0, 1, 2] and "strip" in tasks[0]
+    assert all("strip" not in t for t in tasks[1:])
+    rewards = {"a": [10.0, 12.0, 11.0], "b": [5.0, 9.0, 4.0]}
+    rows = [
+        {
+            "method": m,
+            "run": r,
+            "primary": v,
+            "primary_total": 40.0,
+            "goals": 1.0,
+            "replan_mean_s": 0.1,
+        }
+        for m, vs in rewards.items()
+        for r, v in enumerate(vs)
+    ]
+    settings = {"A": {"method": "a"}, "B": {"method": "b"}}
+    groups = groups_of(rows, settings)
+    assert list(groups["B"]) == rewards["b"]
+    summarise(opt, rows, settings, groups, [("A", "B")], "fig", "Title", "Intro.", ["a note"])
+    text = (tmp_path / "summary.md").read_text()
+    assert (tmp_path / "fig.png").stat().st_size > 0
+    assert "Total weighted primary parts 40." in text and "a note" in text
+    assert "| A | 3 | 11" in text
+    assert f"{greater(groups['A'], groups['B']):.4g}" in text
