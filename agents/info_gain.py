@@ -29,7 +29,8 @@ from numpy.typing import NDArray
 from agents.voxel_loss import LossTables, loss_tables, tabulated_entropy, voxel_loss
 from envs.occupancy import OccupancyMap
 from envs.sensor_model import log_odds_entropy_bits
-from envs.voxel_kernels import touched_value, traverse_segment, walk_advance, walk_setup
+from envs.voxel_kernels import touched_value
+from envs.voxel_walk import traverse_segment, walk_advance, walk_setup
 
 METRICS = (
     "entropy",

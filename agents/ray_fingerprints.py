@@ -15,7 +15,8 @@ from numpy.typing import NDArray
 
 from agents.visibility_gain import centre_distance, grid_arguments
 from envs.occupancy import OccupancyMap
-from envs.voxel_kernels import touched_value, walk_advance, walk_setup
+from envs.voxel_kernels import touched_value
+from envs.voxel_walk import walk_advance, walk_setup
 
 
 @njit(cache=True)

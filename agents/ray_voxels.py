@@ -19,7 +19,7 @@ from numpy.typing import NDArray
 
 from agents.voxel_loss import LossTables, loss_tables, voxel_loss
 from envs.occupancy import OccupancyMap
-from envs.voxel_kernels import traverse_segment
+from envs.voxel_walk import traverse_segment
 
 
 @njit(cache=True, parallel=True)

@@ -31,7 +31,8 @@ from numpy.typing import NDArray
 
 from agents.voxel_loss import LossTables, loss_tables, tabulated_entropy, voxel_loss
 from envs.occupancy import OccupancyMap
-from envs.voxel_kernels import touched_value, walk_advance, walk_setup
+from envs.voxel_kernels import touched_value
+from envs.voxel_walk import walk_advance, walk_setup
 
 VISIBILITY_FLOOR = 1e-4  # a ray whose visibility fell below this adds nothing measurable
 

@@ -14,7 +14,7 @@ else differs.
 Voxels reaching within ``NEAR_DEPTH`` voxels of the image plane cannot be projected; they lie
 within a few voxels of the optical centre, where each ray's first voxels are walked instead.
 
-Grid units: positions are :func:`envs.voxel_kernels.grid_coordinate` of world positions, so
+Grid units: positions are :func:`envs.voxel_walk.grid_coordinate` of world positions, so
 voxel ``(i, j, k)`` is the box ``[i, i+1) × [j, j+1) × [k, k+1)``. Camera frame as
 :mod:`envs.camera` (OpenCV optical).
 """
@@ -34,7 +34,8 @@ from envs.frustum_voxels import (
     apply_hit,
     free_frustum_voxels,
 )
-from envs.voxel_kernels import HIT, UNMARKED, apply_update, grid_coordinate, origin_key
+from envs.voxel_kernels import HIT, UNMARKED, apply_update
+from envs.voxel_walk import grid_coordinate, origin_key
 
 SETTLED = np.uint8(3)  # mark of a near voxel already updated by settle_near
 
@@ -104,7 +105,7 @@ def grid_point(point: np.ndarray, keys: np.ndarray, resolution: float) -> np.nda
 
 @njit(cache=True, inline="always")
 def origin_keys(grid_origin: np.ndarray, resolution: float) -> np.ndarray:
-    """(3,) :func:`envs.voxel_kernels.origin_key` of each axis, computed once per frame."""
+    """(3,) :func:`envs.voxel_walk.origin_key` of each axis, computed once per frame."""
     keys = np.empty(3)
     for a in range(3):
         keys[a] = origin_key(grid_origin[a], resolution)
@@ -144,7 +145,7 @@ def trace_frame(
         The first row whose point is not finite, does not project onto its pixel within
         ``PIXEL_TOLERANCE`` or lies behind the camera; -1 if none.
 
-    Segments are computed as :func:`envs.voxel_kernels.walk_setup` does. All rays leave the
+    Segments are computed as :func:`envs.voxel_walk.walk_setup` does. All rays leave the
     optical centre's voxel, whose near box lies inside the grid, so their first voxels are
     walked without clipping.
     Threads only ever store HIT into ``marks`` and 1 into ``buffers.near``, so overlapping

@@ -13,7 +13,7 @@ get the occupied update instead. The rays come from :func:`envs.frame_insertion.
 Voxels reaching within ``NEAR_DEPTH`` voxels of the image plane cannot be projected; the
 caller finds those by walking each ray's first voxels.
 
-Grid units: positions are :func:`envs.voxel_kernels.grid_coordinate` of world positions, so
+Grid units: positions are :func:`envs.voxel_walk.grid_coordinate` of world positions, so
 voxel ``(i, j, k)`` is the box ``[i, i+1) × [j, j+1) × [k, k+1)``. Camera frame as
 :mod:`envs.camera` (OpenCV optical).
 """
@@ -25,15 +25,8 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from envs.voxel_kernels import (
-    HIT,
-    UNMARKED,
-    apply_update,
-    grid_coordinate,
-    hit_log_odds,
-    ordered_sum,
-    origin_key,
-)
+from envs.voxel_kernels import HIT, UNMARKED, apply_update, hit_log_odds, ordered_sum
+from envs.voxel_walk import grid_coordinate, origin_key
 
 PIXEL_TOLERANCE = 1e-3  # pixels: how far a frame's point may project from its own pixel centre
 NEAR_DEPTH = 0.1  # grid units: a voxel is projected when all its corners lie this far in front

@@ -15,7 +15,8 @@ from numpy.typing import ArrayLike, NDArray
 from envs.geometry import as_finite_array
 from envs.occupancy import OccupancyMap
 from envs.sensor_model import log_odds_entropy_bits
-from envs.voxel_kernels import touched_value, walk_advance, walk_setup
+from envs.voxel_kernels import touched_value
+from envs.voxel_walk import walk_advance, walk_setup
 
 
 @njit(cache=True)

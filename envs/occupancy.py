@@ -14,7 +14,6 @@ total entropy (bits) and surface count up to date incrementally:
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -28,9 +27,8 @@ from envs.voxel_kernels import (
     BLOCK_SHIFT,
     apply_marks,
     finite_bounds,
-    from_prior_entropy_change,
     mark_cloud,
-    probability_log_odds,
+    update_parameters,
 )
 
 if TYPE_CHECKING:
@@ -125,7 +123,7 @@ class OccupancyMap:
         self._block_shape = -(-shape // (1 << BLOCK_SHIFT))
         self._blocks = np.zeros(int(np.prod(self._block_shape)), dtype=np.uint8)
         self._ray_buffers: dict[tuple, frame_insertion.RayBuffers] = {}
-        self._update = self._compute_update_parameters()
+        self._update = update_parameters(self.sensor_model)
         # The map as the depth-frame kernels take it (the arrays are only ever changed in place).
         self._kernel_grid = (
             self._log_odds,
@@ -167,7 +165,7 @@ class OccupancyMap:
     def voxel_keys(self, points: ArrayLike) -> NDArray[np.float64]:
         """(N, 3) voxel indices of world points (N, 3), unclipped (floats, so a point far
         outside the grid does not overflow): ``floor(p / δ) − floor(origin / δ)``, the index
-        the kernels give (:func:`envs.voxel_kernels.grid_coordinate`), whatever the centre."""
+        the kernels give (:func:`envs.voxel_walk.grid_coordinate`), whatever the centre."""
         pts = np.asarray(points, dtype=np.float64).reshape(-1, 3)
         with np.errstate(invalid="ignore"):
             return np.floor(pts / self.resolution) - self._origin_key
@@ -246,35 +244,6 @@ class OccupancyMap:
             self._entropy, self._surface = self.recompute_metrics()
 
     # ----------------------------------------------------------------------------- updates
-    def _compute_update_parameters(self) -> tuple:
-        """The (frozen) sensor model as the update kernels take it, computed once:
-        ``(free_log_odds, clamp_min, clamp_max, occupied_threshold,
-        free_from_prior_entropy_change, gaussian, axial_noise_coefficient,
-        fixed_hit_probability, clamp_max_probability, fixed_hit_log_odds,
-        fixed_hit_from_prior_entropy_change)`` (see :func:`envs.voxel_kernels.apply_update`),
-        by the kernels' own functions so the constants equal what they would compute per
-        voxel."""
-        model = self.sensor_model
-        low, high = model.clamp_min_log_odds, model.clamp_max_log_odds
-        if model.gaussian:
-            fixed_hit_log_odds = fixed_hit_change = math.nan
-        else:
-            fixed_hit_log_odds = probability_log_odds(model.fixed_hit_probability)
-            fixed_hit_change = from_prior_entropy_change(fixed_hit_log_odds, low, high)
-        return (
-            model.free_log_odds,
-            low,
-            high,
-            model.occupied_threshold_log_odds,
-            from_prior_entropy_change(model.free_log_odds, low, high),
-            model.gaussian,
-            model.axial_noise_coefficient,
-            model.fixed_hit_probability,
-            model.clamp_max,
-            fixed_hit_log_odds,
-            fixed_hit_change,
-        )
-
     def insert_point_cloud(
         self, origin: ArrayLike, points: ArrayLike, invalid_points: str = "skip"
     ) -> InsertionResult:

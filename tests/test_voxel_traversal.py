@@ -6,7 +6,7 @@ import numpy as np
 from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
-from envs.voxel_kernels import traverse_segment
+from envs.voxel_walk import traverse_segment
 
 # Binary-exact geometry, so segments through voxel corners and along faces are exactly that.
 RESOLUTION = 0.25
