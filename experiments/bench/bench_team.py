@@ -24,13 +24,15 @@ episode's own plans compiled them).
 
     python -m experiments.bench.bench_team [--steps 100] [--repeats 3] [--seed 0]
 
-Prints per state the median wall time, epochs and planned reward of each; then, as medians over
-the states of the per-state ratios, ``default_replan_vs_restart_time`` (adapt / restart) and the
-fast re-plan's planned reward over the restart's; the fast re-plans' summed time over the
-restarts' (what an episode's re-planning costs in all); the simulated walking time a re-plan
-covers (15 m at 1 m/s); and last ``replan_vs_restart_time=X``, the median over the states of
-fast / restart (the conservative summary: late states, with little budget left, have restarts
-that converge right at the freeze floor).
+Prints per state the median wall time, epochs and planned reward of each; then, over the
+states, ``default_replan_vs_restart_time`` (adapt / restart: summed times, and the median and
+range of the per-state ratios), the same for the fast re-plan and the median of its planned
+reward over the restart's, the simulated walking time a re-plan covers (15 m at 1 m/s), and
+last ``replan_vs_restart_time=X``: the fast re-plans' summed wall time over the restarts' on the
+same states, i.e. what re-planning costs over the episode either way
+(``experiments.team_adapt_restart`` measures the same ratio inside whole episodes). Single
+states differ: late ones, with little budget left, have restarts that converge right at the
+freeze floor (65 epochs), where no 43-epoch re-plan can cost less than about 0.66 of them.
 """
 
 from __future__ import annotations
@@ -111,35 +113,37 @@ def main(argv: list[str] | None = None) -> None:
         f"sigma0 {fast_cfg.sigma0:g}, delta {fast_cfg.replan_delta:g}, stopped at epoch "
         f"{fast_cfg.replan_max_epochs}"
     )
-    rows, ratios, fast_ratios, reward_ratios = [], [], [], []
+    rows, reward_ratios = [], []
     for k, (step, problem, previous) in enumerate(states, start=1):
         res = time_state(problem, previous, k, args.seed, args.repeats)
-        med = {m: statistics.median(r.wall_time for r in res[m]) for m in METHODS}
         row: dict[str, object] = {
             "step": step,
             "regions": problem.n_nodes,
             "ahead_reward": previous.reward,
         }
         for m in METHODS:
-            row[f"{m}_s"] = round(med[m], 3)
+            row[f"{m}_s"] = statistics.median(r.wall_time for r in res[m])
             row[f"{m}_epochs"] = res[m][0].epochs
             row[f"{m}_reward"] = res[m][0].plan.reward
         rows.append(row)
-        ratios.append(med["adapt"] / med["restart"])
-        fast_ratios.append(med["fast"] / med["restart"])
         reward_ratios.append(res["fast"][0].plan.reward / max(res["restart"][0].plan.reward, 1e-9))
     print(markdown_table(rows))
+    summed = {m: sum(float(r[f"{m}_s"]) for r in rows) for m in METHODS}
+    for m, name in (("adapt", "default_replan"), ("fast", "fast_replan")):
+        per_state = [float(r[f"{m}_s"]) / float(r["restart_s"]) for r in rows]
+        print(
+            f"{name}_vs_restart_time={summed[m] / summed['restart']:.3f} (summed over the "
+            f"{len(rows)} states; per state median {statistics.median(per_state):.3f}, "
+            f"{min(per_state):.3f}-{max(per_state):.3f})"
+        )
+    print(f"fast_replan_reward_vs_restart={statistics.median(reward_ratios):.3f} (median)")
     walk = cfg.replan_every * world.config.step
-    fast_s = statistics.median(float(r["fast_s"]) for r in rows)
-    print(f"default_replan_vs_restart_time={statistics.median(ratios):.3f}")
-    print(f"fast_replan_reward_vs_restart={statistics.median(reward_ratios):.3f}")
-    total = sum(float(r["fast_s"]) for r in rows) / sum(float(r["restart_s"]) for r in rows)
-    print(f"summed over the {len(rows)} states: fast / restart = {total:.3f}")
+    fast_s = summed["fast"] / len(rows)
     print(
         f"simulated travel per re-plan: {walk:g} m = {walk:g} s at 1 m/s; fast re-plan "
-        f"{fast_s:.3f}s (median over states) = {fast_s / walk:.4f} of it"
+        f"{fast_s:.3f}s on average = {fast_s / walk:.4f} of it"
     )
-    print(f"replan_vs_restart_time={statistics.median(fast_ratios):.3f}")
+    print(f"replan_vs_restart_time={summed['fast'] / summed['restart']:.3f}")
 
 
 if __name__ == "__main__":
