@@ -3,8 +3,9 @@ planning from scratch, on the same mid-episode states of the team world.
 
 The default world (three scenes, five robots, medium exploration density) is run with the SOM
 agent at [S]'s defaults (full horizon; first plan sigma0 = 4, re-plans adapt with sigma0 = 2,
-delta = 0.002) for ``--steps`` steps. At every re-plan of that episode (every 15 steps) the state
-is kept, and each state's re-plan is timed ``--repeats`` times, interleaved, in three ways:
+delta = 0.002) for ``--steps`` steps, once per planner seed in ``--seeds``. At every re-plan of
+each episode (every 15 steps) the state is kept, and each state's re-plan is timed
+``--repeats`` times, interleaved, in three ways:
 
 * ``restart``: the agent's restart variant, from fresh initial paths (sigma0 = 2, delta =
   0.002, to the SOM's convergence test);
@@ -22,14 +23,14 @@ delta. Restarting at delta = 0.004 loses reward ([S] Fig. 16, and
 adapting re-plan against the restart at the delta a restart needs. Kernels are warm (the
 episode's own plans compiled them).
 
-    python -m experiments.bench.bench_team [--steps 100] [--repeats 3] [--seed 0]
+    python -m experiments.bench.bench_team [--steps 100] [--repeats 3] [--seeds 0 1 2 3]
 
 Prints per state the median wall time, epochs and planned reward of each; then, over the
 states, ``default_replan_vs_restart_time`` (adapt / restart: summed times, and the median and
 range of the per-state ratios), the same for the fast re-plan and the median of its planned
 reward over the restart's, the simulated walking time a re-plan covers (15 m at 1 m/s), and
 last ``replan_vs_restart_time=X``: the fast re-plans' summed wall time over the restarts' on the
-same states, i.e. what re-planning costs over the episode either way
+same states (all seeds' states together), i.e. what re-planning costs over the episodes either way
 (``experiments.team_adapt_restart`` measures the same ratio inside whole episodes). Single
 states differ: late ones, with little budget left, have restarts that converge right at the
 freeze floor (65 epochs), where no 43-epoch re-plan can cost less than about 0.66 of them.
@@ -53,16 +54,17 @@ METHODS = ("restart", "adapt", "fast")
 
 def replan_states(
     world: TeamWorld, agent: SOMTeamAgent, steps: int
-) -> list[tuple[int, Problem, Plan]]:
-    """Walk ``steps`` steps with ``agent``; before each of its re-plans, (step, problem, the paths
-    still ahead evaluated on it), exactly what the agent's re-plan starts from."""
+) -> list[tuple[int, int, Problem, Plan]]:
+    """Walk ``steps`` steps with ``agent``; before each of its re-plans, (step, the plan's index k,
+    problem, the paths still ahead evaluated on it), exactly what the agent's re-plan starts
+    from."""
     states = []
     for _ in range(steps):
         if agent.records and agent.due(world):
             problem = agent.problem(world)
             if problem is not None:
                 previous = Plan.evaluate(problem, agent.remaining_paths(world))
-                states.append((world.steps, problem, previous))
+                states.append((world.steps, len(agent.records), problem, previous))
         world.step(agent.act(world))
     return states
 
@@ -91,18 +93,21 @@ def main(argv: list[str] | None = None) -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
     ap.add_argument("--steps", type=positive_int, default=100, help="episode steps walked")
     ap.add_argument("--repeats", type=positive_int, default=3)
-    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2, 3], help="planner seeds")
     args = ap.parse_args(argv)
     t0 = time.perf_counter()
     world = TeamWorld(TeamConfig())
     print(f"world built in {time.perf_counter() - t0:.1f}s: {len(world.truth)} parts")
-    agent = SOMTeamAgent(TeamPlannerConfig(seed=args.seed))
-    t0 = time.perf_counter()
-    states = replan_states(world, agent, args.steps)
-    print(
-        f"{args.steps} steps in {time.perf_counter() - t0:.1f}s, plans "
-        + ", ".join(f"{r.wall_time:.2f}s/{r.epochs} epochs" for r in agent.records)
-    )
+    states = []
+    for seed in args.seeds:
+        world.reset()
+        agent = SOMTeamAgent(TeamPlannerConfig(seed=seed))
+        t0 = time.perf_counter()
+        states += [(seed, *state) for state in replan_states(world, agent, args.steps)]
+        print(
+            f"seed {seed}: {args.steps} steps in {time.perf_counter() - t0:.1f}s, plans "
+            + ", ".join(f"{r.wall_time:.2f}s/{r.epochs} epochs" for r in agent.records)
+        )
     if not states:
         raise SystemExit(f"no re-plan within {args.steps} steps: use --steps >= 16")
     cfg = agent.config
@@ -114,9 +119,10 @@ def main(argv: list[str] | None = None) -> None:
         f"{fast_cfg.replan_max_epochs}"
     )
     rows, reward_ratios = [], []
-    for k, (step, problem, previous) in enumerate(states, start=1):
-        res = time_state(problem, previous, k, args.seed, args.repeats)
+    for seed, step, k, problem, previous in states:
+        res = time_state(problem, previous, k, seed, args.repeats)
         row: dict[str, object] = {
+            "seed": seed,
             "step": step,
             "regions": problem.n_nodes,
             "ahead_reward": previous.reward,
@@ -135,6 +141,12 @@ def main(argv: list[str] | None = None) -> None:
             f"{name}_vs_restart_time={summed[m] / summed['restart']:.3f} (summed over the "
             f"{len(rows)} states; per state median {statistics.median(per_state):.3f}, "
             f"{min(per_state):.3f}-{max(per_state):.3f})"
+        )
+    for seed in args.seeds:
+        mine = [r for r in rows if r["seed"] == seed]
+        fast, restart = (sum(float(r[f"{m}_s"]) for r in mine) for m in ("fast", "restart"))
+        print(
+            f"seed {seed}: fast / restart summed over its {len(mine)} states {fast / restart:.3f}"
         )
     print(f"fast_replan_reward_vs_restart={statistics.median(reward_ratios):.3f} (median)")
     walk = cfg.replan_every * world.config.step
