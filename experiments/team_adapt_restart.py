@@ -29,7 +29,6 @@ from experiments.team_common import (
     settings_table,
     summarise,
     task,
-    values,
 )
 from experiments.team_plots import box
 
@@ -67,7 +66,7 @@ def main(argv: list[str] | None = None) -> list[dict]:
     }
     settings[FAST] = {"method": "som", "sigma0": 2.0, "delta": 0.002, "fast_replan": True}
     groups = groups_of(rows, settings)
-    times = {name: values(rows, "replan_mean_s", **match) for name, match in settings.items()}
+    times = groups_of(rows, settings, "replan_mean_s")
     box(times, opt.out / "fig16_time.png", "mean wall time per re-plan (s)", "re-plan runtime")
     pairs = [(f"adapt {s:g}/{d:g}", f"restart {s:g}/{d:g}") for s, d in grid]
     pairs += [

@@ -108,9 +108,8 @@ def make_agent(t: Task) -> SOMTeamAgent | GreedyTeamAgent:
         full_information=t["method"] == "offline",
         seed=int(t["run"]),
     )
-    fast = t.get("fast_replan", False)
     return SOMTeamAgent(
-        TeamPlannerConfig.fast_replan(**fields) if fast else TeamPlannerConfig(**fields)
+        TeamPlannerConfig.fast_replan(**fields) if t["fast_replan"] else TeamPlannerConfig(**fields)
     )
 
 
@@ -119,9 +118,18 @@ def row(t: Task, res: EpisodeResult, wall: float) -> Row:
     return {
         **{
             k: t[k]
-            for k in ("key", "method", "run", "density", "horizon", "adapt", "sigma0", "delta")
+            for k in (
+                "key",
+                "method",
+                "run",
+                "density",
+                "horizon",
+                "adapt",
+                "sigma0",
+                "delta",
+                "fast_replan",
+            )
         },
-        "fast_replan": t.get("fast_replan", False),
         "primary": res.primary,
         "primary_total": res.primary_total,
         "goals": res.goals,
@@ -214,9 +222,12 @@ def with_strip(opt: TeamOptions, name: str, method: str, **settings: Any) -> lis
     return tasks
 
 
-def groups_of(rows: list[Row], settings: dict[str, dict[str, Any]]) -> dict[str, np.ndarray]:
-    """Primary reward of each named setting's runs (``values`` matches)."""
-    return {name: values(rows, **match) for name, match in settings.items()}
+def groups_of(
+    rows: list[Row], settings: dict[str, dict[str, Any]], field: str = "primary"
+) -> dict[str, np.ndarray]:
+    """``field`` (default: the primary reward) of each named setting's runs (``values``
+    matches)."""
+    return {name: values(rows, field, **match) for name, match in settings.items()}
 
 
 def summarise(
