@@ -255,7 +255,7 @@ def walk_ray(
 
 
 @njit(cache=True, parallel=True)
-def _ray_gains(
+def ray_walks(
     log_odds: np.ndarray,
     blocks: np.ndarray,
     block_shape: np.ndarray,
@@ -270,21 +270,24 @@ def _ray_gains(
     footprint: float,
     occupied_threshold: float,
     tables: LossTables,
-) -> tuple[np.ndarray, np.ndarray]:
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Per ray (R,): :func:`walk_ray`'s expected loss (bits), return probability and voxels
+    visited, for the arguments :func:`kernel_arguments` builds."""
     n = starts.shape[0]
     gains = np.zeros(n)
     returns = np.ones(n)
+    visited = np.zeros(n, np.int64)
     threshold32 = np.float32(occupied_threshold)
     no_ids, no_values = np.empty(0, np.int64), np.empty(0)  # no per-voxel output
     n_chunks = min(n, 32)
     args = (log_odds, blocks, block_shape, starts, ends, occluded_from, grid_origin, resolution)
     for chunk in prange(n_chunks):
         for r in range(chunk * n // n_chunks, (chunk + 1) * n // n_chunks):
-            gains[r], returns[r], _ = walk_ray(
+            gains[r], returns[r], visited[r] = walk_ray(
                 r, *args, shape, visibility, unknown_hazard, footprint, threshold32, tables,
                 no_ids, no_values, no_values, 0,
             )  # fmt: skip
-    return gains, returns
+    return gains, returns, visited
 
 
 def grid_arguments(grid: OccupancyMap) -> tuple:
@@ -306,7 +309,7 @@ def kernel_arguments(
     unknown_hazard: float,
     pixel_solid_angle: float | None,
 ) -> tuple:
-    """The positional arguments of the ray kernels (:func:`_ray_gains` and
+    """The positional arguments of the ray kernels (:func:`ray_walks` and
     :func:`agents.visibility_voxels.ray_visibility_voxels`'s) for :func:`ray_gains`' inputs."""
     occluded = (
         np.full(len(starts), np.inf) if occluded_from is None else np.asarray(occluded_from, float)
@@ -349,8 +352,9 @@ def ray_gains(
     (inf or None: never). With ``visibility`` the loss is the module docstring's; without, it
     is the sum of [P] eq. 13 up to the first voxel believed occupied (return probability 1).
     """
-    return _ray_gains(
+    gains, returns, _ = ray_walks(
         *kernel_arguments(
             grid, starts, ends, occluded_from, visibility, unknown_hazard, pixel_solid_angle
         )
     )
+    return gains, returns

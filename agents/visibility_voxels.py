@@ -20,13 +20,13 @@ from numba import njit, prange
 from numpy.typing import NDArray
 
 from agents.ray_voxels import RayVoxelGains
-from agents.visibility_gain import kernel_arguments, walk_ray
+from agents.visibility_gain import kernel_arguments, ray_walks, walk_ray
 from agents.voxel_loss import LossTables
 from envs.occupancy import OccupancyMap
 
 
 @njit(cache=True, parallel=True)
-def _ray_entries(
+def _fill_entries(
     log_odds: np.ndarray,
     blocks: np.ndarray,
     block_shape: np.ndarray,
@@ -41,35 +41,30 @@ def _ray_entries(
     footprint: float,
     occupied_threshold: float,
     tables: LossTables,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    returns: np.ndarray,
+    visited: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Second walk of each ray, writing its voxels' entries (offsets, ids, shares) after the
+    first (:func:`agents.visibility_gain.ray_walks`) gave the return probabilities and counts."""
     n = starts.shape[0]
-    visited = np.zeros(n, np.int64)
-    unseen = np.zeros(n)  # p_vis at the end of each ray
     threshold32 = np.float32(occupied_threshold)
-    no_ids, no_values = np.empty(0, np.int64), np.empty(0)
-    n_chunks = min(n, 32)
-    args = (log_odds, blocks, block_shape, starts, ends, occluded_from, grid_origin, resolution)
-    for chunk in prange(n_chunks):
-        for r in range(chunk * n // n_chunks, (chunk + 1) * n // n_chunks):
-            _, returns, visited[r] = walk_ray(
-                r, *args, shape, visibility, unknown_hazard, footprint, threshold32, tables,
-                no_ids, no_values, no_values, 0,
-            )  # fmt: skip
-            unseen[r] = 1.0 - returns
     offsets = np.zeros(n + 1, np.int64)
     offsets[1:] = np.cumsum(visited)
     ids = np.empty(offsets[-1], np.int64)
     shares = np.zeros(offsets[-1])
     free = np.zeros(offsets[-1])
+    n_chunks = min(n, 32)
+    args = (log_odds, blocks, block_shape, starts, ends, occluded_from, grid_origin, resolution)
     for chunk in prange(n_chunks):
         for r in range(chunk * n // n_chunks, (chunk + 1) * n // n_chunks):
             walk_ray(
                 r, *args, shape, visibility, unknown_hazard, footprint, threshold32, tables,
                 ids, shares, free, offsets[r],
             )  # fmt: skip
+            unseen = 1.0 - returns[r]  # p_vis at the end of the ray
             for e in range(offsets[r], offsets[r + 1]):
-                shares[e] -= unseen[r] * free[e]
-    return visited, offsets, ids, shares
+                shares[e] -= unseen * free[e]
+    return offsets, ids, shares
 
 
 def ray_visibility_voxels(
@@ -84,9 +79,9 @@ def ray_visibility_voxels(
     """Per ray the visited voxels (flat map indices) and their shares of the ray's expected
     entropy loss (bits), for the arguments of :func:`agents.visibility_gain.ray_gains` (same
     meaning, same units); ``gains`` summed per ray equals its loss."""
-    visited, offsets, ids, shares = _ray_entries(
-        *kernel_arguments(
-            grid, starts, ends, occluded_from, visibility, unknown_hazard, pixel_solid_angle
-        )
+    args = kernel_arguments(
+        grid, starts, ends, occluded_from, visibility, unknown_hazard, pixel_solid_angle
     )
+    _, returns, visited = ray_walks(*args)
+    offsets, ids, shares = _fill_entries(*args, returns, visited)
     return RayVoxelGains(visited, offsets, ids, shares)
